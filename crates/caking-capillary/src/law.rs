@@ -1,0 +1,254 @@
+//! The one interface through which the engine, the CLI and validation take any bridge law.
+//!
+//! Every law answers the same question: for two spheres at a surface-to-surface gap,
+//! joined by a liquid bridge of a given volume, what is the attractive force, and does the
+//! bridge exist at all? [`BridgeLaw`] is the trait; [`LawKind`] names the laws (the CLI's
+//! `--model` names and the scene file's `law` key); [`AnyLaw`] is a concrete law chosen at
+//! run time, dispatched by one `match` per call (the engine may instead be generic over a
+//! concrete law to dispatch once per stage).
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::error::{require_finite, require_non_negative, require_positive, CapillaryError};
+
+/// Geometry and liquid of one bridge, in SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BridgeInput {
+    /// Radius of the first sphere [m].
+    pub radius1: f64,
+    /// Radius of the second sphere [m].
+    pub radius2: f64,
+    /// Surface-to-surface gap s [m] (the seed's `2h`). Must be non-negative: the engine
+    /// passes 0 for overlapping spheres.
+    pub gap: f64,
+    /// Liquid volume of the bridge V [m^3].
+    pub volume: f64,
+    /// Liquid-solid contact angle theta [rad].
+    pub contact_angle: f64,
+    /// Liquid-vapour surface tension gamma [N/m].
+    pub surface_tension: f64,
+}
+
+impl BridgeInput {
+    /// A bridge between two equal spheres of radius `radius` [m].
+    pub fn equal(radius: f64, gap: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> Self {
+        Self {
+            radius1: radius,
+            radius2: radius,
+            gap,
+            volume,
+            contact_angle,
+            surface_tension,
+        }
+    }
+
+    /// Effective radius R = 2 R1 R2 / (R1 + R2) [m] (equal to R for equal spheres), the
+    /// radius the closed-form fits take for unequal spheres (physics.md section 1).
+    pub fn effective_radius(&self) -> f64 {
+        2.0 * self.radius1 * self.radius2 / (self.radius1 + self.radius2)
+    }
+
+    /// Checks every field: radii and surface tension positive, gap and volume non-negative,
+    /// all finite, contact angle in [0, pi/2). Laws with narrower ranges check more.
+    pub fn validate(&self) -> Result<(), CapillaryError> {
+        require_positive("radius1", self.radius1)?;
+        require_positive("radius2", self.radius2)?;
+        require_non_negative("gap", self.gap)?;
+        require_non_negative("volume", self.volume)?;
+        require_positive("surface_tension", self.surface_tension)?;
+        let theta = require_finite("contact_angle", self.contact_angle)?;
+        if !(0.0..std::f64::consts::FRAC_PI_2).contains(&theta) {
+            return Err(CapillaryError::OutOfRange {
+                name: "contact_angle",
+                value: theta,
+                requirement: "in [0, pi/2) rad",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The force of an existing bridge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BridgeForce {
+    /// Capillary force [N], attraction positive.
+    pub force: f64,
+    /// Filling (half-filling) angle psi [rad], where the law defines it.
+    pub filling_angle: Option<f64>,
+    /// Suction Dp = p_gas - p_liquid [Pa] (positive for a concave bridge), where the law
+    /// defines it.
+    pub suction: Option<f64>,
+}
+
+/// Why a law says there is no bridge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NoBridgeReason {
+    /// The volume is zero.
+    NoLiquid,
+    /// The gap is past the law's rupture distance.
+    BeyondRupture,
+    /// Toroidal model: the volume lies outside [V(psi_min), V(psi_max)] for this gap, or the
+    /// condensation window is closed at this gap.
+    OutsideCondensationWindow,
+    /// The law's formula is undefined here (e.g. Weigert's asin argument exceeds 1).
+    OutsideLawDomain,
+}
+
+/// What a law answers for one bridge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum BridgeOutcome {
+    /// The bridge exists and pulls with this force.
+    Bridge(BridgeForce),
+    /// There is no bridge (force zero), for this reason.
+    NoBridge(NoBridgeReason),
+}
+
+impl BridgeOutcome {
+    /// Attractive force [N]; zero where there is no bridge.
+    pub fn force(&self) -> f64 {
+        match self {
+            BridgeOutcome::Bridge(f) => f.force,
+            BridgeOutcome::NoBridge(_) => 0.0,
+        }
+    }
+
+    /// Whether a bridge exists.
+    pub fn exists(&self) -> bool {
+        matches!(self, BridgeOutcome::Bridge(_))
+    }
+}
+
+/// A liquid-bridge force law (volume-controlled: the bridge keeps its liquid).
+pub trait BridgeLaw: Send + Sync {
+    /// The law's name as the CLI and scene files spell it.
+    fn name(&self) -> &'static str;
+
+    /// Rupture gap s_c [m] for the input's radii, volume and contact angle (its gap is
+    /// ignored); `None` where the law defines no rupture distance.
+    fn rupture_gap(&self, input: &BridgeInput) -> Result<Option<f64>, CapillaryError>;
+
+    /// Force of the bridge described by `input`.
+    fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError>;
+
+    /// As [`BridgeLaw::evaluate`], with a per-bridge warm-start hint that the law may read
+    /// and update (laws with an inner solve store the last filling angle [rad] there; NaN
+    /// means no hint). Closed forms ignore it.
+    fn evaluate_warm(&self, input: &BridgeInput, hint: &mut f64) -> Result<BridgeOutcome, CapillaryError> {
+        let _ = hint;
+        self.evaluate(input)
+    }
+}
+
+/// A bridge at a prescribed suction (humidity via Kelvin): the liquid volume follows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SuctionBridge {
+    /// Capillary force [N], attraction positive.
+    pub force: f64,
+    /// Filling angle psi [rad].
+    pub filling_angle: f64,
+    /// Liquid volume of the bridge [m^3].
+    pub volume: f64,
+}
+
+/// A law that can also be evaluated at a given suction (constant-humidity bridges).
+pub trait SuctionLaw {
+    /// Bridge between equal spheres of `radius` [m] at `gap` [m], suction `suction` [Pa]
+    /// (Dp = p_gas - p_liquid), contact angle [rad] and surface tension [N/m]. `None` where
+    /// no bridge exists at this suction and gap.
+    fn at_suction(
+        &self,
+        radius: f64,
+        gap: f64,
+        suction: f64,
+        contact_angle: f64,
+        surface_tension: f64,
+    ) -> Result<Option<SuctionBridge>, CapillaryError>;
+}
+
+/// The laws `caking` offers, by the names the CLI (`--model`) and scene files use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum LawKind {
+    /// The seed's toroidal model, boundary (seed eq. 4) force.
+    Toroidal,
+    /// Toroidal model, gorge (neck) force.
+    ToroidalGorge,
+    /// Exact axisymmetric Young-Laplace bridge (the reference; slow).
+    YoungLaplace,
+    /// Table of the exact solution, interpolated.
+    Tabulated,
+    /// Willett et al. 2000 numeric fit, as YADE computes it.
+    WillettNumeric,
+    /// Willett et al. 2000 analytic approximation, as YADE computes it.
+    WillettAnalytic,
+    /// Rabinovich et al. 2005, as YADE computes it.
+    Rabinovich,
+    /// Lambert et al. 2008, as YADE computes it.
+    Lambert,
+    /// Soulie et al. 2006, as YADE computes it.
+    Soulie,
+    /// Weigert & Ripperger 1999, as YADE computes it.
+    Weigert,
+    /// LIGGGHTS `easo/capillary/viscous` (Soulie fit), as LIGGGHTS 3.8.0 computes it.
+    Easo,
+    /// LIGGGHTS `washino/capillary/viscous` (Rabinovich with R_eff = R/2).
+    Washino,
+}
+
+impl LawKind {
+    /// Every law, in the order reports list them.
+    pub const ALL: [LawKind; 12] = [
+        LawKind::Toroidal,
+        LawKind::ToroidalGorge,
+        LawKind::YoungLaplace,
+        LawKind::Tabulated,
+        LawKind::WillettNumeric,
+        LawKind::WillettAnalytic,
+        LawKind::Rabinovich,
+        LawKind::Lambert,
+        LawKind::Soulie,
+        LawKind::Weigert,
+        LawKind::Easo,
+        LawKind::Washino,
+    ];
+
+    /// The law's name as the CLI and scene files spell it.
+    pub fn name(self) -> &'static str {
+        match self {
+            LawKind::Toroidal => "toroidal",
+            LawKind::ToroidalGorge => "toroidal-gorge",
+            LawKind::YoungLaplace => "young-laplace",
+            LawKind::Tabulated => "tabulated",
+            LawKind::WillettNumeric => "willett-numeric",
+            LawKind::WillettAnalytic => "willett-analytic",
+            LawKind::Rabinovich => "rabinovich",
+            LawKind::Lambert => "lambert",
+            LawKind::Soulie => "soulie",
+            LawKind::Weigert => "weigert",
+            LawKind::Easo => "easo",
+            LawKind::Washino => "washino",
+        }
+    }
+}
+
+impl fmt::Display for LawKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A law name that `caking` does not know.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("unknown bridge law '{0}'; known laws: toroidal, toroidal-gorge, young-laplace, tabulated, willett-numeric, willett-analytic, rabinovich, lambert, soulie, weigert, easo, washino")]
+pub struct UnknownLaw(pub String);
+
+impl FromStr for LawKind {
+    type Err = UnknownLaw;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        LawKind::ALL
+            .iter()
+            .copied()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| UnknownLaw(s.to_string()))
+    }
+}

@@ -1,0 +1,71 @@
+//! `caking`: the command line of the caking DEM simulator (thin: parsing and printing only).
+
+mod bridge;
+mod pack;
+mod run;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// DEM of powder caking by capillary liquid bridges.
+#[derive(Debug, Parser)]
+#[command(name = "caking", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Evaluate one liquid bridge, or sweep it over gaps, with any bridge law.
+    Bridge(bridge::BridgeArgs),
+    /// Generate a random sphere packing at a target porosity.
+    Pack(pack::PackArgs),
+    /// Run a scene file.
+    Run(run::RunArgs),
+    /// Check a scene file: print the resolved stage schedule and derived values.
+    Check(run::CheckArgs),
+}
+
+/// How a subcommand failed: bad input (exit code 2) or a failure while working (exit 1).
+#[derive(Debug)]
+pub enum CliError {
+    /// The user asked for something invalid; the message names the bad value.
+    Usage(anyhow::Error),
+    /// The work itself failed.
+    Failure(anyhow::Error),
+}
+
+impl From<anyhow::Error> for CliError {
+    fn from(e: anyhow::Error) -> Self {
+        CliError::Failure(e)
+    }
+}
+
+/// Shorthand for a usage error (exit code 2) with a formatted message.
+#[macro_export]
+macro_rules! usage {
+    ($($arg:tt)*) => { $crate::CliError::Usage(anyhow::anyhow!($($arg)*)) };
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Bridge(args) => bridge::main(args),
+        Command::Pack(args) => pack::main(args),
+        Command::Run(args) => run::run_main(args),
+        Command::Check(args) => run::check_main(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::Usage(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+        Err(CliError::Failure(e)) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(1)
+        }
+    }
+}

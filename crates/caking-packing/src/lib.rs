@@ -1,0 +1,1 @@
+//! Seeded random sphere packings at a target porosity (being written).

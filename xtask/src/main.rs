@@ -1,0 +1,12 @@
+//! `cargo xtask`: project automation (validate, reference, bench, tidy).
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match args.first().map(String::as_str) {
+        Some("validate") => caking_validation::run_validate(&args[1..]),
+        _ => {
+            eprintln!("usage: cargo xtask validate [--full]");
+            std::process::exit(2);
+        }
+    }
+}
