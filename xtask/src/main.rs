@@ -1,11 +1,14 @@
 //! `cargo xtask`: project automation (validate, reference, bench, tidy).
 
+mod reference;
+
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match args.first().map(String::as_str) {
         Some("validate") => caking_validation::run_validate(&args[1..]),
+        Some("reference") => reference::main(&args[1..]),
         _ => {
-            eprintln!("usage: cargo xtask validate [--full]");
+            eprintln!("usage: cargo xtask <validate [--full] | reference [--case NAME] [--check]>");
             std::process::exit(2);
         }
     }
