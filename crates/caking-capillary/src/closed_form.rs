@@ -1,1 +1,544 @@
-//! Placeholder: this module is being written.
+//! The peer codes' closed-form bridge laws, as YADE 2023.02a and LIGGGHTS-PUBLIC 3.8.0 compute them.
+//!
+//! # YADE (`pkg/dem/ViscoelasticCapillarPM.cpp`, `Law2_ScGeom_ViscElCapPhys_Basic`)
+//!
+//! Conventions of YADE's `ViscElCapPhys` laws, which the functions below follow:
+//! - R is `phys.R = 2 R1 R2 / (R1 + R2)` for two spheres (the sphere's radius against a
+//!   wall), [`BridgeInput::effective_radius`].
+//! - The gap is `s = -geom.penetrationDepth`, the surface-to-surface distance [m].
+//! - `Vb` is the bridge volume [m^3]; `theta` is given to YADE in degrees and converted to
+//!   radians (`theta * M_PI / 180`) before any formula; every function here takes radians.
+//! - Rupture: `critDist = (1 + theta/2)((Vb/R^3)^(1/3) + 0.1 (Vb/R^3)^(2/3)) R`
+//!   ([`crate::rupture::willett`]) for EVERY `CapillarType`.
+//! - The capillary force acts only while `0 < s < critDist`: a bridge forms on touching
+//!   contact (`penetrationDepth >= 0`) and, while the spheres overlap, only the
+//!   visco-elastic contact force acts. The law types here answer at s = 0 too, with the
+//!   s -> 0+ limit of the formula, so that the force is continuous at contact; a
+//!   YADE-faithful engine mode applies no capillary force at s = 0.
+//!
+//! # LIGGGHTS (`src/cohesion_model_easo_capillary_viscous.h`, `..._washino_capillary_viscous.h`)
+//!
+//! Only the capillary part of the two cohesion models (their viscous terms are separate
+//! effects). LIGGGHTS must run these models in `units cgs` (physics.md, peers.md); the
+//! formulas are dimensionally consistent, so they are written here in SI, except for one
+//! threshold: a bridge whose `volBond1000` = 1000 x (bond volume in run units) is below
+//! 1e-14 exerts no force. In cgs that is a bond volume below 1e-17 cm^3 =
+//! [`LIGGGHTS_MIN_BOND_VOLUME`] = 1e-23 m^3, which the laws answer as
+//! [`NoBridgeReason::NoLiquid`]. (In SI units the same threshold, 1e-17 m^3, silently
+//! zeroes every micrometre bridge: the reason LIGGGHTS runs in cgs.)
+//!
+//! - `easo/capillary/viscous`: Soulie et al. (2006) eqs. 13-14 with the two radii:
+//!   `F = pi gamma sqrt(Ri Rj) (exp(A s / R2 + B) + C)`, R2 = max(Ri, Rj), V* = V / R2^3,
+//!   `A = -1.1 V*^-0.53`, `B = (-0.148 ln V* - 0.96) theta^2 - 0.0082 ln V* + 0.48`,
+//!   `C = 0.0018 ln V* + 0.078`. While overlapping, the s = 0 value (constant). Bond volume:
+//!   each particle gives `0.5 V_liquid,i (1 - sqrt(1 - Rj^2/(Ri+Rj)^2))`
+//!   ([`easo_bond_volume`]; 0.134 x liquid fraction x particle volume for equal spheres).
+//!   Rupture: `s >= (1 + theta/2) V^(1/3)` (Lian; LIGGGHTS writes `cbrt(volBond1000) 0.1`),
+//!   the bridge forming only after contact. (The neighbour cut-off
+//!   `(maxSeparationDistanceRatio - 1)(Ri + Rj)` can end it earlier: a scene setting, not
+//!   part of the law.)
+//! - `washino/capillary/viscous`: Rabinovich et al. (2005) with `R_eff = Ri Rj / (Ri + Rj)`
+//!   (R/2 for equal spheres): `F = 2 pi R_eff gamma [cos theta / (1 + s / (2 d_sp)) +
+//!   sin alpha sin(alpha + theta)]`, `d_sp = (s/2)(-1 + sqrt(1 + 2V/(pi R_eff s^2)))`,
+//!   `alpha = sqrt((s/R_eff)(-1 + sqrt(1 + 2V/(pi R_eff s^2))))`. While overlapping
+//!   (`dist < 0`): `F = 2 pi R_eff gamma cos theta (1 - dist sqrt(pi R_eff / (2 V)))`
+//!   ([`washino_force_overlap`]), so the force JUMPS at contact (from 2 pi R_eff gamma cos
+//!   theta to the s -> 0+ limit, which keeps the sin alpha term). Bond volume
+//!   `lbVolumeFraction (V_liquid,i + V_liquid,j)`, default fraction 0.05
+//!   ([`washino_bond_volume`]). Stateless: forms and breaks at `s = (1 + theta/2) V^(1/3)`.
+//!   The law answers s = 0 with LIGGGHTS's touching value 2 pi R_eff gamma cos theta (the
+//!   `surfacesIntersect` branch; LIGGGHTS's `surfacesClose` branch is 0 x inf = NaN there).
+//!
+//! **The contact-angle trap.** Both LIGGGHTS models use `contactAngleEff = 0.5 *
+//! contactAngle[itype] * contactAngle[jtype]` (a product of radians, not a mean): for
+//! equal materials that is theta^2 / 2, not theta. The laws here take ONE contact angle
+//! and use it as is, i.e. what LIGGGHTS intended; to reproduce a LIGGGHTS run with
+//! theta != 0, pass [`liggghts_effective_contact_angle`]`(theta_i, theta_j)`. Compare at
+//! theta = 0 where the two agree.
+//!
+//! Every plain function below is the raw formula, without input checks, as the peer code
+//! evaluates it: it can return NaN or infinity exactly where the peer's formula does (e.g.
+//! Weigert's asin argument above 1). The law types check their inputs and answer such
+//! cases, and negative (repulsive) values, with [`NoBridgeReason::OutsideLawDomain`].
+
+use std::f64::consts::PI;
+
+use crate::error::CapillaryError;
+use crate::law::{BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, NoBridgeReason};
+use crate::rupture::RuptureRule;
+
+/// Bond volume [m^3] below which LIGGGHTS's easo and washino models exert no force, for a
+/// run in `units cgs` (`volBond1000 < 1e-14`, i.e. 1e-17 cm^3).
+pub const LIGGGHTS_MIN_BOND_VOLUME: f64 = 1e-23;
+
+/// Willett et al. (2000) numeric fit, as YADE's `Willett_numeric_f` [N].
+///
+/// `ln(F / (2 pi R gamma)) = f1 - f2 exp(f3 ln S + f4 ln^2 S)`, `S = (s/2) / sqrt(V/R)`,
+/// with f1..f4 polynomials in `ln(V/R^3)` whose coefficients are quadratic in theta [rad]
+/// (Willett 2000, appendix; coefficients as in YADE). `radius` R [m] (effective),
+/// `gap` s [m], `volume` V [m^3], `contact_angle` theta [rad], `surface_tension` [N/m].
+/// At s = 0 (where YADE applies no capillary force) the s -> 0+ limit of the exponential
+/// term is used: 0 when f4 < 0 (the fit's range), so F = 2 pi R gamma exp(f1).
+pub fn willett_numeric_force(
+    radius: f64,
+    gap: f64,
+    volume: f64,
+    contact_angle: f64,
+    surface_tension: f64,
+) -> f64 {
+    let r = radius;
+    let vb_s = volume / (r * r * r);
+    let th1 = contact_angle;
+    let th2 = contact_angle * contact_angle;
+    let l = vb_s.ln();
+    let f1 = (-0.44507 + 0.050832 * th1 - 1.1466 * th2)
+        + (-0.1119 - 0.000411 * th1 - 0.1490 * th2) * l
+        + (-0.012101 - 0.0036456 * th1 - 0.01255 * th2) * l * l
+        + (-0.0005 - 0.0003505 * th1 - 0.00029076 * th2) * l * l * l;
+    let f2 = (1.9222 - 0.57473 * th1 - 1.2918 * th2)
+        + (-0.0668 - 0.1201 * th1 - 0.22574 * th2) * l
+        + (-0.0013375 - 0.0068988 * th1 - 0.01137 * th2) * l * l;
+    let f3 = (1.268 - 0.01396 * th1 - 0.23566 * th2)
+        + (0.198 + 0.092 * th1 - 0.06418 * th2) * l
+        + (0.02232 + 0.02238 * th1 - 0.009853 * th2) * l * l
+        + (0.0008585 + 0.001318 * th1 - 0.00053 * th2) * l * l * l;
+    let f4 = (-0.010703 + 0.073776 * th1 - 0.34742 * th2)
+        + (0.03345 + 0.04543 * th1 - 0.09056 * th2) * l
+        + (0.0018574 + 0.004456 * th1 - 0.006257 * th2) * l * l;
+    let s_pl = (gap / 2.0) / (volume / r).sqrt();
+    let growth = if s_pl > 0.0 {
+        let ls = s_pl.ln();
+        (f3 * ls + f4 * ls * ls).exp()
+    } else {
+        // Limit of exp(f3 x + f4 x^2) as x = ln S -> -infinity.
+        match (f4.partial_cmp(&0.0), f3.partial_cmp(&0.0)) {
+            (Some(std::cmp::Ordering::Less), _) => 0.0,
+            (Some(std::cmp::Ordering::Greater), _) => f64::INFINITY,
+            (_, Some(std::cmp::Ordering::Greater)) => 0.0,
+            (_, Some(std::cmp::Ordering::Less)) => f64::INFINITY,
+            _ => 1.0,
+        }
+    };
+    let ln_fs = f1 - f2 * growth;
+    ln_fs.exp() * 2.0 * PI * r * surface_tension
+}
+
+/// Willett et al. (2000) analytic approximation (their eqs. 12-13), as YADE's
+/// `Willett_analytic_f` [N]: `F = 2 pi R gamma cos theta / (1 + 2.1 S + 10 S^2)`,
+/// `S = (s/2) / sqrt(V/R)`. Inputs as [`willett_numeric_force`]. At s = 0:
+/// 2 pi R gamma cos theta.
+pub fn willett_analytic_force(
+    radius: f64,
+    gap: f64,
+    volume: f64,
+    contact_angle: f64,
+    surface_tension: f64,
+) -> f64 {
+    let s_pl = (gap / 2.0) / (volume / radius).sqrt();
+    let f_star = contact_angle.cos() / (1.0 + 2.1 * s_pl + 10.0 * s_pl.powi(2));
+    f_star * (2.0 * PI * radius * surface_tension)
+}
+
+/// The parts of Weigert & Ripperger (1999) as YADE's `Weigert_f` computes them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WeigertBridge {
+    /// Capillary force [N] (their eq. 21).
+    pub force: f64,
+    /// Filling angle beta [rad] (their eq. 15, from the volume).
+    pub filling_angle: f64,
+    /// Suction Pk = gamma (1/r1 - 1/r2) [Pa] (their eq. 22).
+    pub suction: f64,
+}
+
+/// Weigert & Ripperger (1999), as YADE's `Weigert_f`, with its intermediate values.
+///
+/// `Ca = 1 + 6 s / (2R)`, `Ct = 1 + 1.1 sin theta`,
+/// `beta = asin((V / (0.12 Ca Ct (2R)^3))^(1/4))`,
+/// `r1 = (2R (1 - cos beta) + s) / (2 cos(beta + theta))`,
+/// `r2 = R sin beta + r1 (sin(beta + theta) - 1)`, `Pk = gamma (1/r1 - 1/r2)`,
+/// `F = (pi/4)(2R)^2 sin^2 beta Pk + 2 pi R gamma sin beta sin(beta + theta)`.
+/// Inputs as [`willett_numeric_force`]. NaN fields where YADE gets NaN (asin argument
+/// above 1: large volumes at small gaps).
+pub fn weigert(
+    radius: f64,
+    gap: f64,
+    volume: f64,
+    contact_angle: f64,
+    surface_tension: f64,
+) -> WeigertBridge {
+    let r = radius;
+    let a = gap;
+    let ca = 1.0 + 6.0 * a / (r * 2.0);
+    let ct = 1.0 + 1.1 * contact_angle.sin();
+    let beta = (volume / (0.12 * ca * ct * (2.0 * r).powi(3)))
+        .powf(1.0 / 4.0)
+        .asin();
+    let r1 = (2.0 * r * (1.0 - beta.cos()) + a) / (2.0 * (beta + contact_angle).cos());
+    let r2 = r * beta.sin() + r1 * ((beta + contact_angle).sin() - 1.0);
+    let pk = surface_tension * (1.0 / r1 - 1.0 / r2);
+    let force = PI / 4.0 * (2.0 * r).powi(2) * beta.sin().powi(2) * pk
+        + surface_tension * PI * 2.0 * r * beta.sin() * (beta + contact_angle).sin();
+    WeigertBridge {
+        force,
+        filling_angle: beta,
+        suction: pk,
+    }
+}
+
+/// Weigert & Ripperger (1999) force [N], as YADE's `Weigert_f` (see [`weigert`]).
+pub fn weigert_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> f64 {
+    weigert(radius, gap, volume, contact_angle, surface_tension).force
+}
+
+/// The Rabinovich quantities for gap `h` > 0: (`h / (2 d_sp)`, `alpha`), written as YADE
+/// writes them, with the s -> 0 limits (0 and `(2V/(pi R^3))^(1/4)`) where `h^2`
+/// underflows. `d_sp = (h/2)(-1 + sqrt(1 + 2V/(pi R h^2)))` (Rabinovich 2005 eq. 20),
+/// `alpha = sqrt((h/R)(-1 + sqrt(1 + 2V/(pi R h^2))))` (eq. A3).
+fn rabinovich_terms(radius: f64, h: f64, volume: f64) -> (f64, f64) {
+    let x = 2.0 * volume / (PI * radius * h * h);
+    if h > 0.0 && x.is_finite() {
+        let dsp = h / 2.0 * (-1.0 + (1.0 + x).sqrt());
+        let alpha = (h / radius * (-1.0 + (1.0 + x).sqrt())).sqrt();
+        (h / (2.0 * dsp), alpha)
+    } else {
+        let alpha0 = (2.0 * volume / (PI * radius)).sqrt().sqrt() / radius.sqrt();
+        (0.0, alpha0)
+    }
+}
+
+/// Rabinovich et al. (2005) force [N], as YADE's `Rabinovich_f` for s > 0:
+/// `F = 2 pi R gamma cos theta / (1 + s/(2 d_sp)) + 2 pi R gamma sin alpha sin(theta + alpha)`
+/// with d_sp (their eq. 20) and alpha (eq. A3) from the volume (see module docs).
+/// Inputs as [`willett_numeric_force`].
+///
+/// At s = 0 this returns the s -> 0+ limit, alpha -> (2V/(pi R^3))^(1/4), so the force is
+/// continuous at contact. YADE's own s = 0 branch sets alpha = 0 (giving 2 pi R gamma cos
+/// theta), but YADE never applies it: its capillary force acts only for s > 0.
+pub fn rabinovich_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> f64 {
+    let r = radius;
+    let (ratio, alpha) = rabinovich_terms(r, gap, volume);
+    let mut f_c = -(2.0 * PI * r * surface_tension * contact_angle.cos()) / (1.0 + ratio);
+    f_c -= 2.0 * PI * r * surface_tension * alpha.sin() * (contact_angle + alpha).sin();
+    -f_c
+}
+
+/// Lambert et al. (2008) force [N] (their eq. 65, the first term of Rabinovich), as YADE's
+/// `Lambert_f`: `F = 2 pi R gamma cos theta / (1 + s/(2 d_sp))`; 2 pi R gamma cos theta at
+/// s = 0. Inputs as [`willett_numeric_force`].
+pub fn lambert_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> f64 {
+    let (ratio, _) = rabinovich_terms(radius, gap, volume);
+    (2.0 * PI * radius * surface_tension * contact_angle.cos()) / (1.0 + ratio)
+}
+
+/// Soulie et al. (2006) force [N], as YADE's `Soulie_f` (equal radii R):
+/// `F = pi gamma R (c + exp(a s/R + b))`, `V* = V/R^3`, `a = -1.1 V*^-0.53`,
+/// `b = (-0.148 ln V* - 0.96) theta^2 - 0.0082 ln V* + 0.48`, `c = 0.0018 ln V* + 0.078`.
+/// Inputs as [`willett_numeric_force`].
+pub fn soulie_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> f64 {
+    let r = radius;
+    let v_star = volume / (r * r * r);
+    let a = -1.1 * v_star.powf(-0.53);
+    let b = (-0.148 * v_star.ln() - 0.96) * contact_angle * contact_angle - 0.0082 * v_star.ln() + 0.48;
+    let c = 0.0018 * v_star.ln() + 0.078;
+    PI * surface_tension * (r * r).sqrt() * (c + (a * gap / r + b).exp())
+}
+
+/// LIGGGHTS `easo/capillary/viscous` capillary force [N] (Soulie fit with both radii; see
+/// module docs): `F = pi gamma sqrt(R1 R2) (exp(A s/R2 + B) + C)` with R2 = max(R1, R2),
+/// V* = V/R2^3. `gap` s [m] >= 0 (overlap: pass 0, LIGGGHTS's constant overlap value),
+/// `volume` V [m^3] the bond volume, `contact_angle` [rad] the effective angle,
+/// `surface_tension` [N/m].
+pub fn easo_force(
+    radius1: f64,
+    radius2: f64,
+    gap: f64,
+    volume: f64,
+    contact_angle: f64,
+    surface_tension: f64,
+) -> f64 {
+    let r_big = if radius1 >= radius2 { radius1 } else { radius2 };
+    let r_inv = 1.0 / r_big;
+    let v_scaled = volume * r_inv * r_inv * r_inv;
+    let a = -1.1 * v_scaled.powf(-0.53);
+    let b = (-0.148 * v_scaled.ln() - 0.96) * contact_angle * contact_angle - 0.0082 * v_scaled.ln() + 0.48;
+    let c = 0.0018 * v_scaled.ln() + 0.078;
+    PI * surface_tension * (radius1 * radius2).sqrt() * ((a * gap / r_big + b).exp() + c)
+}
+
+/// LIGGGHTS `washino/capillary/viscous` capillary force [N] at `gap` s >= 0 [m]
+/// (Rabinovich with R_eff = R1 R2 / (R1 + R2); see module docs). At s = 0 it returns
+/// LIGGGHTS's touching value 2 pi R_eff gamma cos theta (its overlap branch at zero
+/// overlap); for s > 0 the separated branch. Other inputs as [`easo_force`].
+pub fn washino_force(
+    radius1: f64,
+    radius2: f64,
+    gap: f64,
+    volume: f64,
+    contact_angle: f64,
+    surface_tension: f64,
+) -> f64 {
+    let r_eff = radius1 * radius2 / (radius1 + radius2);
+    if gap <= 0.0 {
+        return washino_force_overlap(radius1, radius2, 0.0, volume, contact_angle, surface_tension);
+    }
+    let dist = gap;
+    let prefactor = -1.0 + (1.0 + 2.0 * volume / (PI * r_eff * dist * dist)).sqrt();
+    let (ratio, alpha) = if prefactor.is_finite() {
+        let d_sp_sp = 0.5 * dist * prefactor;
+        (dist / (2.0 * d_sp_sp), (dist / r_eff * prefactor).sqrt())
+    } else {
+        rabinovich_terms(r_eff, dist, volume)
+    };
+    2.0 * PI
+        * r_eff
+        * surface_tension
+        * (contact_angle.cos() / (1.0 + ratio) + alpha.sin() * (alpha + contact_angle).sin())
+}
+
+/// LIGGGHTS `washino/capillary/viscous` capillary force [N] while the spheres overlap by
+/// `overlap` >= 0 [m] (`dist = -overlap`): `F = 2 pi R_eff gamma cos theta (1 - dist
+/// sqrt(pi R_eff / (2 V)))`, growing with the overlap. Other inputs as [`easo_force`].
+pub fn washino_force_overlap(
+    radius1: f64,
+    radius2: f64,
+    overlap: f64,
+    volume: f64,
+    contact_angle: f64,
+    surface_tension: f64,
+) -> f64 {
+    let r_eff = radius1 * radius2 / (radius1 + radius2);
+    let dist = -overlap;
+    2.0 * PI
+        * r_eff
+        * surface_tension
+        * contact_angle.cos()
+        * (1.0 - dist * (PI * r_eff / (2.0 * volume)).sqrt())
+}
+
+/// LIGGGHTS's effective contact angle [rad] of two particle types: `0.5 theta_i theta_j`,
+/// the 3.8.0 formula (a bug: the intended mean is `(theta_i + theta_j)/2`). Pass its value
+/// as the law's contact angle to reproduce a LIGGGHTS run.
+pub fn liggghts_effective_contact_angle(theta_i: f64, theta_j: f64) -> f64 {
+    0.5 * theta_i * theta_j
+}
+
+/// LIGGGHTS easo bond volume [m^3] from the particles' radii [m] and liquid contents
+/// (`surfaceLiquidContent`, a volume FRACTION of the particle): each particle gives
+/// `0.5 (4/3 pi Ri^3 c_i)(1 - sqrt(1 - Rj^2 / (Ri + Rj)^2))`.
+pub fn easo_bond_volume(radius1: f64, radius2: f64, liquid_content1: f64, liquid_content2: f64) -> f64 {
+    let sum = radius1 + radius2;
+    let v1 = 4.0 / 3.0 * PI * radius1.powi(3) * liquid_content1;
+    let v2 = 4.0 / 3.0 * PI * radius2.powi(3) * liquid_content2;
+    0.5 * v1 * (1.0 - (1.0 - radius2 * radius2 / (sum * sum)).sqrt())
+        + 0.5 * v2 * (1.0 - (1.0 - radius1 * radius1 / (sum * sum)).sqrt())
+}
+
+/// LIGGGHTS washino bond volume [m^3]: `volume_fraction (4/3 pi R1^3 c1 + 4/3 pi R2^3 c2)`
+/// (`lbVolumeFraction`, default 0.05), from radii [m] and liquid contents (fractions).
+pub fn washino_bond_volume(
+    radius1: f64,
+    radius2: f64,
+    liquid_content1: f64,
+    liquid_content2: f64,
+    volume_fraction: f64,
+) -> f64 {
+    let v1 = 4.0 / 3.0 * PI * radius1.powi(3) * liquid_content1;
+    let v2 = 4.0 / 3.0 * PI * radius2.powi(3) * liquid_content2;
+    (v1 + v2) * volume_fraction
+}
+
+/// The common answer of a closed-form law: checks, rupture, then the formula's value (a
+/// non-finite or negative value is outside the law's domain).
+fn closed_form_outcome(
+    input: &BridgeInput,
+    rupture: Result<f64, CapillaryError>,
+    min_volume: f64,
+    force: impl FnOnce() -> (f64, Option<f64>, Option<f64>),
+) -> Result<BridgeOutcome, CapillaryError> {
+    input.validate()?;
+    if input.volume == 0.0 || input.volume < min_volume {
+        return Ok(BridgeOutcome::NoBridge(NoBridgeReason::NoLiquid));
+    }
+    let s_c = rupture?;
+    if !(input.gap < s_c) {
+        return Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture));
+    }
+    let (f, filling_angle, suction) = force();
+    if !f.is_finite() || f < 0.0 {
+        return Ok(BridgeOutcome::NoBridge(NoBridgeReason::OutsideLawDomain));
+    }
+    Ok(BridgeOutcome::Bridge(BridgeForce {
+        force: f,
+        filling_angle,
+        suction,
+    }))
+}
+
+/// YADE's rupture rule for an input (Willett 2000 with the effective radius).
+fn yade_rupture(input: &BridgeInput) -> Result<f64, CapillaryError> {
+    RuptureRule::Willett.gap(input.volume, input.effective_radius(), input.contact_angle)
+}
+
+/// LIGGGHTS's rupture rule for an input (Lian 1993).
+fn liggghts_rupture(input: &BridgeInput) -> Result<f64, CapillaryError> {
+    RuptureRule::Lian.gap(input.volume, input.effective_radius(), input.contact_angle)
+}
+
+macro_rules! yade_law {
+    ($(#[$doc:meta])* $name:ident, $law_name:literal, $force:expr) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+        pub struct $name;
+
+        impl BridgeLaw for $name {
+            fn name(&self) -> &'static str {
+                $law_name
+            }
+
+            fn rupture_gap(&self, input: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
+                input.validate()?;
+                yade_rupture(input).map(Some)
+            }
+
+            fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
+                let f: fn(&BridgeInput) -> (f64, Option<f64>, Option<f64>) = $force;
+                closed_form_outcome(input, yade_rupture(input), 0.0, || f(input))
+            }
+        }
+    };
+}
+
+yade_law!(
+    /// Willett et al. (2000) numeric fit as YADE computes it ([`willett_numeric_force`]);
+    /// YADE's rupture rule ([`crate::rupture::willett`]). The best closed form (+-3 % of exact).
+    WillettNumeric,
+    "willett-numeric",
+    |i| {
+        let r = i.effective_radius();
+        (willett_numeric_force(r, i.gap, i.volume, i.contact_angle, i.surface_tension), None, None)
+    }
+);
+
+yade_law!(
+    /// Willett et al. (2000) analytic approximation as YADE computes it
+    /// ([`willett_analytic_force`]); YADE's rupture rule ([`crate::rupture::willett`]).
+    WillettAnalytic,
+    "willett-analytic",
+    |i| {
+        let r = i.effective_radius();
+        (willett_analytic_force(r, i.gap, i.volume, i.contact_angle, i.surface_tension), None, None)
+    }
+);
+
+yade_law!(
+    /// Rabinovich et al. (2005) as YADE computes it ([`rabinovich_force`], continuous at
+    /// s = 0); YADE's rupture rule ([`crate::rupture::willett`]). Reports Rabinovich's
+    /// half-filling angle alpha.
+    Rabinovich,
+    "rabinovich",
+    |i| {
+        let r = i.effective_radius();
+        let (_, alpha) = rabinovich_terms(r, i.gap, i.volume);
+        (rabinovich_force(r, i.gap, i.volume, i.contact_angle, i.surface_tension), Some(alpha), None)
+    }
+);
+
+yade_law!(
+    /// Lambert et al. (2008) as YADE computes it ([`lambert_force`]); YADE's rupture rule
+    /// ([`crate::rupture::willett`]).
+    Lambert,
+    "lambert",
+    |i| {
+        let r = i.effective_radius();
+        (lambert_force(r, i.gap, i.volume, i.contact_angle, i.surface_tension), None, None)
+    }
+);
+
+yade_law!(
+    /// Soulie et al. (2006) as YADE computes it ([`soulie_force`], with YADE's effective
+    /// radius for both spheres); YADE's rupture rule ([`crate::rupture::willett`]).
+    Soulie,
+    "soulie",
+    |i| {
+        let r = i.effective_radius();
+        (soulie_force(r, i.gap, i.volume, i.contact_angle, i.surface_tension), None, None)
+    }
+);
+
+yade_law!(
+    /// Weigert & Ripperger (1999) as YADE computes it ([`weigert`]); YADE's rupture rule
+    /// ([`crate::rupture::willett`]). Where YADE's value is NaN (asin argument above 1: large
+    /// volumes at small gaps) or negative (large contact angles and volumes), the answer is
+    /// [`NoBridgeReason::OutsideLawDomain`]. Reports beta and Pk as filling angle and suction.
+    Weigert,
+    "weigert",
+    |i| {
+        let r = i.effective_radius();
+        let w = weigert(r, i.gap, i.volume, i.contact_angle, i.surface_tension);
+        (w.force, Some(w.filling_angle), Some(w.suction))
+    }
+);
+
+/// LIGGGHTS `easo/capillary/viscous` capillary force as LIGGGHTS 3.8.0 computes it
+/// ([`easo_force`]), with the Lian rupture rule ([`crate::rupture::lian`]) and LIGGGHTS's
+/// minimum bond volume ([`LIGGGHTS_MIN_BOND_VOLUME`], in cgs). One contact angle, used
+/// as is (see the module's note on LIGGGHTS's `0.5 theta_i theta_j`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Easo;
+
+impl BridgeLaw for Easo {
+    fn name(&self) -> &'static str {
+        "easo"
+    }
+
+    fn rupture_gap(&self, input: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
+        input.validate()?;
+        liggghts_rupture(input).map(Some)
+    }
+
+    fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
+        closed_form_outcome(input, liggghts_rupture(input), LIGGGHTS_MIN_BOND_VOLUME, || {
+            let f = easo_force(
+                input.radius1,
+                input.radius2,
+                input.gap,
+                input.volume,
+                input.contact_angle,
+                input.surface_tension,
+            );
+            (f, None, None)
+        })
+    }
+}
+
+/// LIGGGHTS `washino/capillary/viscous` capillary force as LIGGGHTS 3.8.0 computes it
+/// ([`washino_force`]: Rabinovich with R_eff = R1 R2 / (R1 + R2)), with the Lian rupture
+/// rule ([`crate::rupture::lian`]) and LIGGGHTS's minimum bond volume. At s = 0 the touching
+/// value 2 pi R_eff gamma cos theta: the force jumps at contact, as in LIGGGHTS.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Washino;
+
+impl BridgeLaw for Washino {
+    fn name(&self) -> &'static str {
+        "washino"
+    }
+
+    fn rupture_gap(&self, input: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
+        input.validate()?;
+        liggghts_rupture(input).map(Some)
+    }
+
+    fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
+        closed_form_outcome(input, liggghts_rupture(input), LIGGGHTS_MIN_BOND_VOLUME, || {
+            let f = washino_force(
+                input.radius1,
+                input.radius2,
+                input.gap,
+                input.volume,
+                input.contact_angle,
+                input.surface_tension,
+            );
+            (f, None, None)
+        })
+    }
+}

@@ -43,6 +43,25 @@ impl BridgeInput {
         }
     }
 
+    /// A bridge between equal spheres of `radius` R [m] from dimensionless inputs: gap
+    /// s = `gap_star` R (the seed's 2h*) and volume V = `volume_star` (4/3) pi R^3 (the
+    /// seed's V*), contact angle [rad] and surface tension [N/m].
+    pub fn from_star(
+        radius: f64,
+        gap_star: f64,
+        volume_star: f64,
+        contact_angle: f64,
+        surface_tension: f64,
+    ) -> Self {
+        Self::equal(
+            radius,
+            gap_star * radius,
+            volume_star * particle_volume(radius),
+            contact_angle,
+            surface_tension,
+        )
+    }
+
     /// Effective radius R = 2 R1 R2 / (R1 + R2) [m] (equal to R for equal spheres), the
     /// radius the closed-form fits take for unequal spheres (physics.md section 1).
     pub fn effective_radius(&self) -> f64 {
@@ -250,5 +269,143 @@ impl FromStr for LawKind {
             .copied()
             .find(|k| k.name() == s)
             .ok_or_else(|| UnknownLaw(s.to_string()))
+    }
+}
+
+/// Volume of a sphere of `radius` R [m]: (4/3) pi R^3 [m^3], the seed's unit of V*.
+pub fn particle_volume(radius: f64) -> f64 {
+    4.0 / 3.0 * std::f64::consts::PI * radius * radius * radius
+}
+
+/// The seed's dimensionless force F* = F / (gamma d), d = 2R (pi at contact for a vanishing
+/// bridge at theta = 0): `force` [N], `surface_tension` gamma [N/m], `radius` R [m].
+pub fn force_star(force: f64, surface_tension: f64, radius: f64) -> f64 {
+    force / (surface_tension * 2.0 * radius)
+}
+
+/// Willett's and YADE's normalisation F / (2 pi R gamma) (1 at contact for a vanishing
+/// bridge at theta = 0): `force` [N], `surface_tension` gamma [N/m], `radius` R [m].
+pub fn force_willett(force: f64, surface_tension: f64, radius: f64) -> f64 {
+    force / (2.0 * std::f64::consts::PI * radius * surface_tension)
+}
+
+/// Any of the laws of [`LawKind`], chosen at run time; [`BridgeLaw`] by one `match` per call.
+#[derive(Debug, Clone)]
+pub enum AnyLaw {
+    /// [`crate::toroidal::Toroidal`] with the boundary force (`toroidal`).
+    Toroidal(crate::toroidal::Toroidal),
+    /// [`crate::toroidal::Toroidal`] with the gorge force (`toroidal-gorge`).
+    ToroidalGorge(crate::toroidal::Toroidal),
+    /// [`crate::exact::YoungLaplace`] (`young-laplace`).
+    YoungLaplace(crate::exact::YoungLaplace),
+    /// [`crate::tabulated::TabulatedExact`], the crate's shared table (`tabulated`).
+    Tabulated(&'static crate::tabulated::TabulatedExact),
+    /// [`crate::closed_form::WillettNumeric`].
+    WillettNumeric(crate::closed_form::WillettNumeric),
+    /// [`crate::closed_form::WillettAnalytic`].
+    WillettAnalytic(crate::closed_form::WillettAnalytic),
+    /// [`crate::closed_form::Rabinovich`].
+    Rabinovich(crate::closed_form::Rabinovich),
+    /// [`crate::closed_form::Lambert`].
+    Lambert(crate::closed_form::Lambert),
+    /// [`crate::closed_form::Soulie`].
+    Soulie(crate::closed_form::Soulie),
+    /// [`crate::closed_form::Weigert`].
+    Weigert(crate::closed_form::Weigert),
+    /// [`crate::closed_form::Easo`].
+    Easo(crate::closed_form::Easo),
+    /// [`crate::closed_form::Washino`].
+    Washino(crate::closed_form::Washino),
+}
+
+macro_rules! dispatch {
+    ($self:expr, $law:ident => $e:expr) => {
+        match $self {
+            AnyLaw::Toroidal($law) => $e,
+            AnyLaw::ToroidalGorge($law) => $e,
+            AnyLaw::YoungLaplace($law) => $e,
+            AnyLaw::Tabulated($law) => $e,
+            AnyLaw::WillettNumeric($law) => $e,
+            AnyLaw::WillettAnalytic($law) => $e,
+            AnyLaw::Rabinovich($law) => $e,
+            AnyLaw::Lambert($law) => $e,
+            AnyLaw::Soulie($law) => $e,
+            AnyLaw::Weigert($law) => $e,
+            AnyLaw::Easo($law) => $e,
+            AnyLaw::Washino($law) => $e,
+        }
+    };
+}
+
+impl AnyLaw {
+    /// The law named by `kind`, with its default settings (the tabulated law takes the
+    /// crate's shared table, [`crate::tabulated::TabulatedExact::shared`]).
+    pub fn new(kind: LawKind) -> Self {
+        use crate::closed_form as cf;
+        match kind {
+            LawKind::Toroidal => AnyLaw::Toroidal(crate::toroidal::Toroidal::boundary()),
+            LawKind::ToroidalGorge => AnyLaw::ToroidalGorge(crate::toroidal::Toroidal::gorge()),
+            LawKind::YoungLaplace => AnyLaw::YoungLaplace(crate::exact::YoungLaplace::default()),
+            LawKind::Tabulated => AnyLaw::Tabulated(crate::tabulated::TabulatedExact::shared()),
+            LawKind::WillettNumeric => AnyLaw::WillettNumeric(cf::WillettNumeric),
+            LawKind::WillettAnalytic => AnyLaw::WillettAnalytic(cf::WillettAnalytic),
+            LawKind::Rabinovich => AnyLaw::Rabinovich(cf::Rabinovich),
+            LawKind::Lambert => AnyLaw::Lambert(cf::Lambert),
+            LawKind::Soulie => AnyLaw::Soulie(cf::Soulie),
+            LawKind::Weigert => AnyLaw::Weigert(cf::Weigert),
+            LawKind::Easo => AnyLaw::Easo(cf::Easo),
+            LawKind::Washino => AnyLaw::Washino(cf::Washino),
+        }
+    }
+
+    /// Which law this is.
+    pub fn kind(&self) -> LawKind {
+        match self {
+            AnyLaw::Toroidal(_) => LawKind::Toroidal,
+            AnyLaw::ToroidalGorge(_) => LawKind::ToroidalGorge,
+            AnyLaw::YoungLaplace(_) => LawKind::YoungLaplace,
+            AnyLaw::Tabulated(_) => LawKind::Tabulated,
+            AnyLaw::WillettNumeric(_) => LawKind::WillettNumeric,
+            AnyLaw::WillettAnalytic(_) => LawKind::WillettAnalytic,
+            AnyLaw::Rabinovich(_) => LawKind::Rabinovich,
+            AnyLaw::Lambert(_) => LawKind::Lambert,
+            AnyLaw::Soulie(_) => LawKind::Soulie,
+            AnyLaw::Weigert(_) => LawKind::Weigert,
+            AnyLaw::Easo(_) => LawKind::Easo,
+            AnyLaw::Washino(_) => LawKind::Washino,
+        }
+    }
+
+    /// The law as a suction-controlled law, where it is one (toroidal and exact).
+    pub fn suction_law(&self) -> Option<&dyn SuctionLaw> {
+        match self {
+            AnyLaw::Toroidal(l) | AnyLaw::ToroidalGorge(l) => Some(l),
+            AnyLaw::YoungLaplace(l) => Some(l),
+            _ => None,
+        }
+    }
+}
+
+impl From<LawKind> for AnyLaw {
+    fn from(kind: LawKind) -> Self {
+        AnyLaw::new(kind)
+    }
+}
+
+impl BridgeLaw for AnyLaw {
+    fn name(&self) -> &'static str {
+        self.kind().name()
+    }
+
+    fn rupture_gap(&self, input: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
+        dispatch!(self, law => law.rupture_gap(input))
+    }
+
+    fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
+        dispatch!(self, law => law.evaluate(input))
+    }
+
+    fn evaluate_warm(&self, input: &BridgeInput, hint: &mut f64) -> Result<BridgeOutcome, CapillaryError> {
+        dispatch!(self, law => law.evaluate_warm(input, hint))
     }
 }

@@ -24,5 +24,6 @@ pub mod toroidal;
 
 pub use error::CapillaryError;
 pub use law::{
-    BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, LawKind, NoBridgeReason, SuctionBridge, SuctionLaw,
+    force_star, particle_volume, AnyLaw, BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, LawKind,
+    NoBridgeReason, SuctionBridge, SuctionLaw,
 };
