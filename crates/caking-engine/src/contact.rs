@@ -1,0 +1,297 @@
+//! Contact laws: a normal model composed with a tangential model (seed eq. 5).
+//!
+//! A law is `Composed<N, T>`: `N` a [`NormalModel`] ([`LinearSpringDashpot`] or [`Hertz`]),
+//! `T` a [`TangentialModel`] ([`Coulomb`] or the zero-sized [`Off`], whose history is `()`).
+//! The engine is generic over the composed law, so the choice is made once (when the scene
+//! is lowered) and the pair loop has no branch on it.
+//!
+//! Sign conventions: `normal` is the unit vector from particle i to particle j, `overlap`
+//! is R_i + R_j - |x_j - x_i| (positive when touching), `normal_speed` is the approach
+//! speed (v_i - v_j) . n (positive when approaching). Forces are returned as the force on
+//! particle i; particle j receives the opposite.
+
+use crate::error::{require_non_negative, require_positive, EngineError};
+use crate::vec3::Vec3;
+
+/// What a pair contributes, for one step.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PairGeometry {
+    /// Unit normal from i to j.
+    pub normal: Vec3,
+    /// Overlap delta_n = R_i + R_j - d [m] (positive when touching).
+    pub overlap: f64,
+    /// Relative velocity of i with respect to j at the contact point [m/s]:
+    /// v_i - v_j + (R_i w_i + R_j w_j) x n.
+    pub relative_velocity: Vec3,
+    /// Reduced mass m* = m_i m_j / (m_i + m_j) [kg] (m_i for a wall).
+    pub reduced_mass: f64,
+    /// Effective radius R* = R_i R_j / (R_i + R_j) [m] (R_i for a wall).
+    pub reduced_radius: f64,
+}
+
+/// A normal force model.
+pub trait NormalModel: Send + Sync + Clone {
+    /// Name in schedules (`linear`, `hertz`).
+    fn name(&self) -> &'static str;
+    /// Repulsive normal force magnitude along -n on i [N] (may be negative when the
+    /// dashpot pulls during unloading, as in the seed's eq. 5), and the tangent stiffness
+    /// dF/d(delta) [N/m] at this overlap, for an overlap > 0.
+    fn force(&self, overlap: f64, normal_speed: f64, reduced_mass: f64, reduced_radius: f64) -> (f64, f64);
+    /// Elastic energy stored at `overlap` [J].
+    fn energy(&self, overlap: f64, reduced_radius: f64) -> f64;
+    /// Duration of an undamped contact pi sqrt(m*/k) [s] with the stiffness it has at a
+    /// reference overlap (linear: exact; Hertz: at 1e-3 R*).
+    fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64;
+}
+
+/// Linear spring-dashpot F = K delta + C v_n with C = 2 zeta sqrt(K m*) (seed eq. 5; the
+/// seed takes zeta = 1, critical damping).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearSpringDashpot {
+    /// Normal stiffness K_n [N/m].
+    pub stiffness: f64,
+    /// Damping ratio zeta [-] (1 = critical, the seed's value).
+    pub damping_ratio: f64,
+}
+
+impl LinearSpringDashpot {
+    /// A validated model (stiffness > 0, damping ratio >= 0).
+    pub fn new(stiffness: f64, damping_ratio: f64) -> Result<Self, EngineError> {
+        Ok(Self {
+            stiffness: require_positive("contact.stiffness", stiffness)?,
+            damping_ratio: require_non_negative("contact.damping_ratio", damping_ratio)?,
+        })
+    }
+}
+
+impl NormalModel for LinearSpringDashpot {
+    fn name(&self) -> &'static str {
+        "linear"
+    }
+    #[inline]
+    fn force(&self, overlap: f64, normal_speed: f64, reduced_mass: f64, _r: f64) -> (f64, f64) {
+        let c = 2.0 * self.damping_ratio * (self.stiffness * reduced_mass).sqrt();
+        (self.stiffness * overlap + c * normal_speed, self.stiffness)
+    }
+    fn energy(&self, overlap: f64, _r: f64) -> f64 {
+        0.5 * self.stiffness * overlap * overlap
+    }
+    fn contact_time(&self, reduced_mass: f64, _r: f64) -> f64 {
+        std::f64::consts::PI * (reduced_mass / self.stiffness).sqrt()
+    }
+}
+
+/// Hertz normal force F = 4/3 E* sqrt(R*) delta^(3/2) + C v_n, with C = 2 zeta sqrt(k m*)
+/// and k = 2 E* sqrt(R* delta) the tangent stiffness (Johnson 1985, eq. 4.23; the damping
+/// form is the one LIGGGHTS' `hertz` uses up to its constant).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hertz {
+    /// Effective Young's modulus E* = E / (2 (1 - nu^2)) for equal materials [Pa].
+    pub effective_modulus: f64,
+    /// Damping ratio zeta [-].
+    pub damping_ratio: f64,
+}
+
+impl Hertz {
+    /// A validated model.
+    pub fn new(effective_modulus: f64, damping_ratio: f64) -> Result<Self, EngineError> {
+        Ok(Self {
+            effective_modulus: require_positive("contact.effective_modulus", effective_modulus)?,
+            damping_ratio: require_non_negative("contact.damping_ratio", damping_ratio)?,
+        })
+    }
+}
+
+impl NormalModel for Hertz {
+    fn name(&self) -> &'static str {
+        "hertz"
+    }
+    #[inline]
+    fn force(&self, overlap: f64, normal_speed: f64, reduced_mass: f64, reduced_radius: f64) -> (f64, f64) {
+        let root = (reduced_radius * overlap).sqrt();
+        let k = 2.0 * self.effective_modulus * root;
+        let c = 2.0 * self.damping_ratio * (k * reduced_mass).sqrt();
+        (
+            4.0 / 3.0 * self.effective_modulus * root * overlap + c * normal_speed,
+            k,
+        )
+    }
+    fn energy(&self, overlap: f64, reduced_radius: f64) -> f64 {
+        8.0 / 15.0 * self.effective_modulus * reduced_radius.sqrt() * overlap.powf(2.5)
+    }
+    fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64 {
+        let k = 2.0 * self.effective_modulus * (reduced_radius * 1e-3 * reduced_radius).sqrt();
+        std::f64::consts::PI * (reduced_mass / k).sqrt()
+    }
+}
+
+/// A tangential force model with its per-contact history.
+pub trait TangentialModel: Send + Sync + Clone {
+    /// Per-contact state (zero-sized for [`Off`]).
+    type History: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq;
+    /// Name in schedules.
+    fn name(&self) -> &'static str;
+    /// Tangential force on i [N] for tangential relative velocity `tangential_velocity`
+    /// [m/s], normal force magnitude `normal_force` [N], normal tangent stiffness
+    /// `normal_stiffness` [N/m]; updates the history.
+    fn force(
+        &self,
+        history: &mut Self::History,
+        normal: Vec3,
+        tangential_velocity: Vec3,
+        normal_force: f64,
+        normal_stiffness: f64,
+        reduced_mass: f64,
+        dt: f64,
+    ) -> Vec3;
+    /// Elastic energy in the tangential spring [J].
+    fn energy(&self, history: &Self::History, normal_stiffness: f64) -> f64;
+}
+
+/// No tangential force (frictionless); zero-sized, history `()`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Off;
+
+impl TangentialModel for Off {
+    type History = ();
+    fn name(&self) -> &'static str {
+        "off"
+    }
+    #[inline(always)]
+    fn force(&self, _: &mut (), _: Vec3, _: Vec3, _: f64, _: f64, _: f64, _: f64) -> Vec3 {
+        Vec3::ZERO
+    }
+    fn energy(&self, _: &(), _: f64) -> f64 {
+        0.0
+    }
+}
+
+/// Incremental tangential spring-dashpot with a Coulomb limit (seed eq. 5):
+/// delta_t += v_t dt, F_t = -(K_t delta_t + C_t v_t), |F_t| <= mu |F_n|, with
+/// K_t = `stiffness_ratio` K_n and C_t = 2 zeta_t sqrt(K_t m*).
+///
+/// The accumulated displacement is rotated with the contact frame each step (projected on
+/// the current tangent plane, its length kept, as LIGGGHTS' `tangential_history` does).
+/// While sliding the spring is reset to carry exactly the Coulomb force. The Coulomb
+/// limit uses the contact's own normal force (spring + dashpot, clamped at 0); capillary
+/// attraction, a separate stage, is not included.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coulomb {
+    /// Friction coefficient mu [-].
+    pub friction: f64,
+    /// K_t / K_n [-].
+    pub stiffness_ratio: f64,
+    /// Tangential damping ratio zeta_t [-] (the seed: 1).
+    pub damping_ratio: f64,
+}
+
+impl Coulomb {
+    /// A validated model.
+    pub fn new(friction: f64, stiffness_ratio: f64, damping_ratio: f64) -> Result<Self, EngineError> {
+        Ok(Self {
+            friction: require_non_negative("friction.coefficient", friction)?,
+            stiffness_ratio: require_positive("friction.stiffness_ratio", stiffness_ratio)?,
+            damping_ratio: require_non_negative("friction.damping_ratio", damping_ratio)?,
+        })
+    }
+}
+
+/// History of [`Coulomb`]: the accumulated tangential displacement [m].
+pub type TangentialDisplacement = Vec3;
+
+impl TangentialModel for Coulomb {
+    type History = TangentialDisplacement;
+    fn name(&self) -> &'static str {
+        "coulomb"
+    }
+    #[inline]
+    fn force(
+        &self,
+        history: &mut Vec3,
+        normal: Vec3,
+        tangential_velocity: Vec3,
+        normal_force: f64,
+        normal_stiffness: f64,
+        reduced_mass: f64,
+        dt: f64,
+    ) -> Vec3 {
+        // Rotate the stored displacement into the current tangent plane, keeping its length.
+        let old = history.norm2();
+        let mut d = *history - normal * normal.dot(*history);
+        let new = d.norm2();
+        if new > 0.0 {
+            d *= (old / new).sqrt();
+        }
+        d += tangential_velocity * dt;
+        let kt = self.stiffness_ratio * normal_stiffness;
+        let ct = 2.0 * self.damping_ratio * (kt * reduced_mass).sqrt();
+        let mut f = -(d * kt) - tangential_velocity * ct;
+        let limit = self.friction * normal_force.max(0.0);
+        let mag2 = f.norm2();
+        if mag2 > limit * limit {
+            f *= limit / mag2.sqrt();
+            d = -(f / kt);
+        }
+        *history = d;
+        f
+    }
+    fn energy(&self, history: &Vec3, normal_stiffness: f64) -> f64 {
+        0.5 * self.stiffness_ratio * normal_stiffness * history.norm2()
+    }
+}
+
+/// A full contact law: the engine's pair loop calls [`ContactLaw::pair`].
+pub trait ContactLaw: Send + Sync + Clone {
+    /// Per-contact state.
+    type History: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq;
+    /// `contact<normal, tangential>` for schedules.
+    fn describe(&self) -> String;
+    /// Force on i [N] (normal + tangential) and the tangential part [N] (for torques) of a
+    /// touching pair (`geometry.overlap > 0`); updates the history.
+    fn pair(&self, geometry: &PairGeometry, history: &mut Self::History, dt: f64) -> (Vec3, Vec3);
+    /// Normal force magnitude on a touching sphere-wall pair [N] (walls are frictionless).
+    fn wall(&self, overlap: f64, normal_speed: f64, mass: f64, radius: f64) -> f64;
+    /// Elastic energy of a touching pair [J].
+    fn energy(&self, geometry: &PairGeometry, history: &Self::History) -> f64;
+    /// Undamped contact time for this reduced mass and radius [s].
+    fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64;
+}
+
+/// A normal model composed with a tangential model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Composed<N, T> {
+    /// Normal part.
+    pub normal: N,
+    /// Tangential part.
+    pub tangential: T,
+}
+
+impl<N: NormalModel, T: TangentialModel> ContactLaw for Composed<N, T> {
+    type History = T::History;
+    fn describe(&self) -> String {
+        format!("contact<{}, {}>", self.normal.name(), self.tangential.name())
+    }
+    #[inline]
+    fn pair(&self, g: &PairGeometry, history: &mut T::History, dt: f64) -> (Vec3, Vec3) {
+        let vn = g.relative_velocity.dot(g.normal);
+        let (fn_mag, kn) = self.normal.force(g.overlap, vn, g.reduced_mass, g.reduced_radius);
+        let vt = g.relative_velocity - g.normal * vn;
+        let ft = self
+            .tangential
+            .force(history, g.normal, vt, fn_mag, kn, g.reduced_mass, dt);
+        (ft - g.normal * fn_mag, ft)
+    }
+    #[inline]
+    fn wall(&self, overlap: f64, normal_speed: f64, mass: f64, radius: f64) -> f64 {
+        self.normal.force(overlap, normal_speed, mass, radius).0
+    }
+    fn energy(&self, g: &PairGeometry, history: &T::History) -> f64 {
+        let (_, kn) = self
+            .normal
+            .force(g.overlap, 0.0, g.reduced_mass, g.reduced_radius);
+        self.normal.energy(g.overlap, g.reduced_radius) + self.tangential.energy(history, kn)
+    }
+    fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64 {
+        self.normal.contact_time(reduced_mass, reduced_radius)
+    }
+}

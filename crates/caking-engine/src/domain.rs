@@ -1,0 +1,80 @@
+//! The simulation box: bounds, periodic axes, minimum image and wrapping.
+
+use crate::error::{require_finite, EngineError};
+use crate::vec3::Vec3;
+
+/// An axis-aligned box [m], periodic in any subset of its axes.
+///
+/// Non-periodic axes are open: the bounds only size the cell grid (particles may leave
+/// them; walls confine them where a scene wants confinement).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Domain {
+    /// Lower corner [m].
+    pub min: Vec3,
+    /// Upper corner [m].
+    pub max: Vec3,
+    /// Periodicity per axis.
+    pub periodic: [bool; 3],
+}
+
+impl Domain {
+    /// A validated box: finite bounds with max > min on every axis.
+    pub fn new(min: Vec3, max: Vec3, periodic: [bool; 3]) -> Result<Self, EngineError> {
+        for a in 0..3 {
+            require_finite("domain.min", min[a])?;
+            require_finite("domain.max", max[a])?;
+            if max[a] <= min[a] {
+                return Err(EngineError::InvalidParameter {
+                    name: format!("domain.max[{a}]"),
+                    value: max[a],
+                    requirement: "greater than domain.min on the same axis",
+                });
+            }
+        }
+        Ok(Domain { min, max, periodic })
+    }
+
+    /// Edge lengths [m].
+    #[inline]
+    pub fn lengths(&self) -> Vec3 {
+        self.max - self.min
+    }
+
+    /// Box volume [m^3].
+    pub fn volume(&self) -> f64 {
+        let l = self.lengths();
+        l.x * l.y * l.z
+    }
+
+    /// Minimum-image form of a separation vector `d` [m] (periodic axes only).
+    #[inline]
+    pub fn min_image(&self, mut d: Vec3) -> Vec3 {
+        let l = self.lengths();
+        if self.periodic[0] {
+            d.x -= l.x * (d.x / l.x).round();
+        }
+        if self.periodic[1] {
+            d.y -= l.y * (d.y / l.y).round();
+        }
+        if self.periodic[2] {
+            d.z -= l.z * (d.z / l.z).round();
+        }
+        d
+    }
+
+    /// Position `p` wrapped into the box along periodic axes.
+    #[inline]
+    pub fn wrap(&self, mut p: Vec3) -> Vec3 {
+        let l = self.lengths();
+        if self.periodic[0] {
+            p.x -= l.x * ((p.x - self.min.x) / l.x).floor();
+        }
+        if self.periodic[1] {
+            p.y -= l.y * ((p.y - self.min.y) / l.y).floor();
+        }
+        if self.periodic[2] {
+            p.z -= l.z * ((p.z - self.min.z) / l.z).floor();
+        }
+        p
+    }
+}

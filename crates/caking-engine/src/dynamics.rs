@@ -1,0 +1,77 @@
+//! [`Dynamics`]: an object-safe view of any [`Simulation`], for callers (the scene crate,
+//! the CLI) that choose the stage types at run time. One virtual call per step or per
+//! query; the pair loops inside stay monomorphic.
+
+use crate::capillary::{Bridge, Wetting};
+use crate::contact::ContactLaw;
+use crate::error::EngineError;
+use crate::observe::Observables;
+use crate::particles::Particles;
+use crate::sim::{Simulation, TimeStepCheck, Wall};
+
+/// What a caller can do with a simulation whose types it does not know.
+pub trait Dynamics: Send {
+    /// Advances `n` steps.
+    fn run(&mut self, n: u64) -> Result<(), EngineError>;
+    /// The stage schedule.
+    fn schedule(&self) -> Vec<String>;
+    /// The time-step check.
+    fn time_step_check(&self) -> TimeStepCheck;
+    /// Measurements of the current state.
+    fn observe(&self) -> Observables;
+    /// VTK snapshot text.
+    fn vtu(&self) -> String;
+    /// Particle state.
+    fn particles(&self) -> &Particles;
+    /// Live bridges.
+    fn bridges(&self) -> &[Bridge];
+    /// Walls.
+    fn walls(&self) -> &[Wall];
+    /// Steps done.
+    fn step(&self) -> u64;
+    /// Time step [s].
+    fn dt(&self) -> f64;
+    /// Neighbour range and skin [m].
+    fn neighbour_range(&self) -> (f64, f64);
+    /// Number of candidate pairs in the Verlet list.
+    fn candidate_pairs(&self) -> usize;
+}
+
+impl<C: ContactLaw + 'static, W: Wetting + 'static> Dynamics for Simulation<C, W> {
+    fn run(&mut self, n: u64) -> Result<(), EngineError> {
+        Simulation::run(self, n)
+    }
+    fn schedule(&self) -> Vec<String> {
+        Simulation::schedule(self)
+    }
+    fn time_step_check(&self) -> TimeStepCheck {
+        Simulation::time_step_check(self)
+    }
+    fn observe(&self) -> Observables {
+        Simulation::observe(self)
+    }
+    fn vtu(&self) -> String {
+        Simulation::vtu(self)
+    }
+    fn particles(&self) -> &Particles {
+        &self.particles
+    }
+    fn bridges(&self) -> &[Bridge] {
+        self.wetting.bridges()
+    }
+    fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+    fn step(&self) -> u64 {
+        self.step
+    }
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+    fn neighbour_range(&self) -> (f64, f64) {
+        (self.neighbours.range, self.neighbours.skin)
+    }
+    fn candidate_pairs(&self) -> usize {
+        self.neighbours.pairs.len()
+    }
+}

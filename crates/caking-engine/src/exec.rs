@@ -1,0 +1,94 @@
+//! The one place where the engine runs work in parallel (rayon), deterministically.
+//!
+//! Every parallel loop writes only to its own output element (a pair's force, a particle's
+//! total), and every sum over pairs is taken per particle in a fixed order, so the result
+//! is the same bits whatever the number of threads.
+
+use rayon::prelude::*;
+
+use crate::error::EngineError;
+
+/// Below this many items a loop runs serially (rayon's overhead dominates).
+const SERIAL_BELOW: usize = 512;
+
+/// A thread pool of a fixed size.
+#[derive(Debug)]
+pub struct Exec {
+    pool: Option<rayon::ThreadPool>,
+    threads: usize,
+}
+
+impl Exec {
+    /// A pool of `threads` threads (1 = serial, no pool).
+    pub fn new(threads: usize) -> Result<Self, EngineError> {
+        if threads == 0 {
+            return Err(EngineError::InvalidParameter {
+                name: "threads".into(),
+                value: 0.0,
+                requirement: "at least 1",
+            });
+        }
+        let pool = if threads > 1 {
+            Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map_err(|e| EngineError::InvalidSetup(format!("thread pool: {e}")))?,
+            )
+        } else {
+            None
+        };
+        Ok(Exec { pool, threads })
+    }
+
+    /// Number of threads.
+    pub fn threads(&self) -> usize {
+        self.threads
+    }
+
+    /// Calls `f(index, &mut item)` for every item of `items`, in parallel when worthwhile.
+    pub fn for_each_mut<T: Send, F: Fn(usize, &mut T) + Sync + Send>(&self, items: &mut [T], f: F) {
+        match &self.pool {
+            Some(pool) if items.len() >= SERIAL_BELOW => pool.install(|| {
+                items
+                    .par_iter_mut()
+                    .with_min_len(256)
+                    .enumerate()
+                    .for_each(|(i, x)| f(i, x))
+            }),
+            _ => items.iter_mut().enumerate().for_each(|(i, x)| f(i, x)),
+        }
+    }
+
+    /// As [`Exec::for_each_mut`] over two slices of equal length zipped.
+    pub fn for_each_mut2<A: Send, B: Send, F: Fn(usize, &mut A, &mut B) + Sync + Send>(
+        &self,
+        a: &mut [A],
+        b: &mut [B],
+        f: F,
+    ) {
+        debug_assert_eq!(a.len(), b.len());
+        match &self.pool {
+            Some(pool) if a.len() >= SERIAL_BELOW => pool.install(|| {
+                a.par_iter_mut()
+                    .zip(b.par_iter_mut())
+                    .with_min_len(256)
+                    .enumerate()
+                    .for_each(|(i, (x, y))| f(i, x, y))
+            }),
+            _ => a
+                .iter_mut()
+                .zip(b.iter_mut())
+                .enumerate()
+                .for_each(|(i, (x, y))| f(i, x, y)),
+        }
+    }
+
+    /// `(0..n).map(f).collect()`, in parallel when worthwhile (order kept).
+    pub fn map<T: Send, F: Fn(usize) -> T + Sync + Send>(&self, n: usize, f: F) -> Vec<T> {
+        match &self.pool {
+            Some(pool) if n >= SERIAL_BELOW => pool.install(|| (0..n).into_par_iter().map(f).collect()),
+            _ => (0..n).map(f).collect(),
+        }
+    }
+}

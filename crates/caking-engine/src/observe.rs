@@ -1,0 +1,248 @@
+//! Measurements of a simulation state, and the files they go to (CSV series, VTK
+//! snapshots), written atomically (temporary file, then rename).
+
+use std::fmt::Write as _;
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+
+use crate::capillary::Wetting;
+use crate::contact::{ContactLaw, PairGeometry};
+use crate::error::EngineError;
+use crate::sim::Simulation;
+use crate::vec3::Vec3;
+
+/// The scalar and tensor measurements of one state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observables {
+    /// Step number.
+    pub step: u64,
+    /// Time [s].
+    pub time: f64,
+    /// Kinetic energy of the free particles (translation + rotation) [J].
+    pub kinetic_energy: f64,
+    /// Elastic energy stored in the contacts [J].
+    pub elastic_energy: f64,
+    /// Number of touching pairs.
+    pub contacts: usize,
+    /// Number of live bridges.
+    pub bridges: usize,
+    /// Liquid held in live bridges [m^3].
+    pub liquid_in_bridges: f64,
+    /// Liquid released by ruptured bridges [m^3].
+    pub liquid_released: f64,
+    /// Love-Weber stress tensor, tension positive [Pa]:
+    /// sigma_ab = -(1/V) sum_pairs f_a l_b, f the force on j from i (contact + bridge),
+    /// l = x_j - x_i (minimum image), V the box volume (Love 1927; Weber 1966).
+    pub stress: [[f64; 3]; 3],
+    /// Force of the particles on each wall [N].
+    pub wall_forces: Vec<Vec3>,
+}
+
+impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
+    /// Measures the current state (from the forces of the last step).
+    pub fn observe(&self) -> Observables {
+        let p = &self.particles;
+        let mut stress = [[0.0; 3]; 3];
+        let mut elastic = 0.0;
+        let mut contacts = 0;
+        let mut add = |f_on_j: Vec3, l: Vec3| {
+            for a in 0..3 {
+                for b in 0..3 {
+                    stress[a][b] -= f_on_j[a] * l[b];
+                }
+            }
+        };
+        for (k, &(i, j)) in self.neighbours.pairs.iter().enumerate() {
+            let pf = &self.pair_force[k];
+            if !pf.touching {
+                continue;
+            }
+            contacts += 1;
+            let (i, j) = (i as usize, j as usize);
+            let l = self.domain.min_image(p.position[j] - p.position[i]);
+            add(-pf.force, l);
+            let dist = l.norm();
+            let (ri, rj) = (p.radius[i], p.radius[j]);
+            let g = PairGeometry {
+                normal: l / dist,
+                overlap: ri + rj - dist,
+                relative_velocity: Vec3::ZERO,
+                reduced_mass: p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]),
+                reduced_radius: ri * rj / (ri + rj),
+            };
+            elastic += self.contact.energy(&g, &self.history[k]);
+        }
+        let bridges = self.wetting.bridges();
+        for (b, e) in bridges.iter().zip(self.wetting.evaluations()) {
+            let (i, j) = (b.i as usize, b.j as usize);
+            let l = self.domain.min_image(p.position[j] - p.position[i]);
+            add(-e.force, l);
+        }
+        let v = self.domain.volume();
+        for row in &mut stress {
+            for x in row.iter_mut() {
+                *x /= v;
+            }
+        }
+        Observables {
+            step: self.step,
+            time: self.time,
+            kinetic_energy: p.kinetic_energy(),
+            elastic_energy: elastic,
+            contacts,
+            bridges: bridges.len(),
+            liquid_in_bridges: bridges.iter().map(|b| b.volume).sum(),
+            liquid_released: self.wetting.released_liquid(),
+            stress,
+            wall_forces: self.wall_force.clone(),
+        }
+    }
+
+    /// A VTK XML UnstructuredGrid (.vtu, ASCII) of the particles (points with radius,
+    /// velocity, id) and of the bridge network (lines, with force and volume), for
+    /// ParaView. Bridges crossing a periodic boundary are drawn to the nearest image of
+    /// the second particle, so they may end outside the box.
+    pub fn vtu(&self) -> String {
+        let p = &self.particles;
+        let n = p.len();
+        let bridges = self.wetting.bridges();
+        let evals = self.wetting.evaluations();
+        let mut points: Vec<Vec3> = p.position.clone();
+        let mut lines = Vec::with_capacity(bridges.len());
+        for b in bridges {
+            let (i, j) = (b.i as usize, b.j as usize);
+            let d = self.domain.min_image(p.position[j] - p.position[i]);
+            let j_img = p.position[i] + d;
+            if (j_img - p.position[j]).norm2() > 0.0 {
+                points.push(j_img);
+                lines.push((i, points.len() - 1));
+            } else {
+                lines.push((i, j));
+            }
+        }
+        let np = points.len();
+        let nc = n + lines.len();
+        let mut s = String::with_capacity(200 * np);
+        s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n");
+        let _ = writeln!(s, "<Piece NumberOfPoints=\"{np}\" NumberOfCells=\"{nc}\">");
+        s.push_str("<PointData Scalars=\"radius\" Vectors=\"velocity\">\n<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n");
+        for k in 0..np {
+            let r = if k < n { p.radius[k] } else { 0.0 };
+            let _ = writeln!(s, "{r:e}");
+        }
+        s.push_str("</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+        for k in 0..np {
+            let v = if k < n { p.velocity[k] } else { Vec3::ZERO };
+            let _ = writeln!(s, "{:e} {:e} {:e}", v.x, v.y, v.z);
+        }
+        s.push_str("</DataArray>\n<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n");
+        for k in 0..np {
+            let id = if k < n { k as i64 } else { -1 };
+            let _ = writeln!(s, "{id}");
+        }
+        s.push_str("</DataArray>\n</PointData>\n<CellData>\n<DataArray type=\"Float64\" Name=\"bridge_force\" format=\"ascii\">\n");
+        for k in 0..nc {
+            let f = if k < n {
+                0.0
+            } else {
+                evals.get(k - n).map_or(0.0, |e| e.magnitude)
+            };
+            let _ = writeln!(s, "{f:e}");
+        }
+        s.push_str("</DataArray>\n<DataArray type=\"Float64\" Name=\"bridge_volume\" format=\"ascii\">\n");
+        for k in 0..nc {
+            let v = if k < n { 0.0 } else { bridges[k - n].volume };
+            let _ = writeln!(s, "{v:e}");
+        }
+        s.push_str("</DataArray>\n</CellData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
+        for x in &points {
+            let _ = writeln!(s, "{:e} {:e} {:e}", x.x, x.y, x.z);
+        }
+        s.push_str("</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
+        for k in 0..n {
+            let _ = writeln!(s, "{k}");
+        }
+        for (a, b) in &lines {
+            let _ = writeln!(s, "{a} {b}");
+        }
+        s.push_str("</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
+        let mut off = 0;
+        for _ in 0..n {
+            off += 1;
+            let _ = writeln!(s, "{off}");
+        }
+        for _ in &lines {
+            off += 2;
+            let _ = writeln!(s, "{off}");
+        }
+        // VTK cell types: 1 = vertex, 3 = line.
+        s.push_str("</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
+        for _ in 0..n {
+            s.push_str("1\n");
+        }
+        for _ in &lines {
+            s.push_str("3\n");
+        }
+        s.push_str("</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
+        s
+    }
+}
+
+/// The CSV header of [`csv_row`].
+pub fn csv_header(walls: usize) -> String {
+    let mut s = String::from(
+        "step,time,kinetic_energy,elastic_energy,contacts,bridges,liquid_in_bridges,liquid_released,\
+         stress_xx,stress_yy,stress_zz,stress_xy,stress_xz,stress_yz",
+    );
+    for w in 0..walls {
+        let _ = write!(s, ",wall{w}_fx,wall{w}_fy,wall{w}_fz");
+    }
+    s
+}
+
+/// One CSV row of observables (full precision).
+pub fn csv_row(o: &Observables) -> String {
+    let st = &o.stress;
+    let mut s = format!(
+        "{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+        o.step,
+        o.time,
+        o.kinetic_energy,
+        o.elastic_energy,
+        o.contacts,
+        o.bridges,
+        o.liquid_in_bridges,
+        o.liquid_released,
+        st[0][0],
+        st[1][1],
+        st[2][2],
+        st[0][1],
+        st[0][2],
+        st[1][2]
+    );
+    for f in &o.wall_forces {
+        let _ = write!(s, ",{:e},{:e},{:e}", f.x, f.y, f.z);
+    }
+    s
+}
+
+/// Writes `contents` to `path` atomically: a temporary file in the same folder, flushed,
+/// then renamed over the target (so a reader never sees a half-written file).
+pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), EngineError> {
+    let io = |e: std::io::Error| EngineError::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    };
+    let mut tmp = PathBuf::from(path);
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    tmp.set_file_name(format!(".{name}.tmp"));
+    {
+        let mut f = std::fs::File::create(&tmp).map_err(io)?;
+        f.write_all(contents).map_err(io)?;
+        f.sync_all().map_err(io)?;
+    }
+    std::fs::rename(&tmp, path).map_err(io)
+}

@@ -1,0 +1,443 @@
+//! The simulation: particles, boundaries and the stages of one step, in the engine's order.
+//!
+//! One step of velocity Verlet (Allen & Tildesley 1987, section 3.2.1):
+//! 1. half kick v += F/m dt/2 (free particles; kinematic ones take their group's velocity);
+//! 2. drift x += v dt (wrapped into periodic axes); walls move;
+//! 3. neighbours: rebuild the Verlet list when some particle moved more than skin/2;
+//! 4. forces: gravity, contact (pair loop), capillary (bridge loop), walls, summed per
+//!    particle in a fixed order; numerical damping if enabled;
+//! 5. half kick v += F/m dt/2.
+//!
+//! The simulation is generic over the contact law `C` and the capillary stage `W`
+//! ([`NoCapillary`] for a dry scene), so each stage is chosen once, not per pair.
+
+use crate::capillary::{NoCapillary, Wetting};
+use crate::contact::{ContactLaw, PairGeometry};
+use crate::domain::Domain;
+use crate::error::{require_non_negative, require_positive, EngineError};
+use crate::exec::Exec;
+use crate::neighbours::{carry_over, NeighbourList};
+use crate::particles::{Motion, Particles};
+use crate::vec3::Vec3;
+
+/// A planar wall: the half-space (x - point) . normal < 0 is solid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Wall {
+    /// A point of the plane [m].
+    pub point: Vec3,
+    /// Unit normal pointing into the domain.
+    pub normal: Vec3,
+    /// Prescribed velocity [m/s] (zero: fixed).
+    pub velocity: Vec3,
+}
+
+impl Wall {
+    /// A validated wall (the normal is normalised).
+    pub fn new(point: Vec3, normal: Vec3, velocity: Vec3) -> Result<Self, EngineError> {
+        let n = normal.norm();
+        if !(n.is_finite() && n > 0.0) || !point.is_finite() || !velocity.is_finite() {
+            return Err(EngineError::InvalidSetup(format!(
+                "wall: point {point:?}, normal {normal:?} and velocity {velocity:?} must be finite, normal non-zero"
+            )));
+        }
+        Ok(Wall {
+            point,
+            normal: normal / n,
+            velocity,
+        })
+    }
+}
+
+/// Numerical (non-physical) damping for relaxation: Cundall's local damping
+/// F_i -= alpha |F_i| sgn(v_i), per component (Cundall & Strack 1979; YADE's
+/// `NewtonIntegrator.damping`). It breaks force balance: use it only to relax a state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NumericalDamping {
+    /// alpha in [0, 1).
+    pub coefficient: f64,
+}
+
+/// How the time step compares with the critical one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TimeStepCheck {
+    /// Scene time step [s].
+    pub dt: f64,
+    /// Critical time step pi sqrt(m*/K) for the lightest pair [s].
+    pub critical: f64,
+    /// Whether dt exceeds the warning fraction.
+    pub warning: bool,
+}
+
+/// Above this fraction of the critical step (fewer than ~15 steps per contact) a warning is
+/// given.
+pub const DT_WARNING_FRACTION: f64 = 0.2;
+/// Velocity Verlet of an undamped spring is unstable for omega dt > 2, i.e.
+/// dt > (2/pi) pi sqrt(m/K): an error.
+pub const DT_HARD_FRACTION: f64 = 2.0 / std::f64::consts::PI;
+
+/// Settings of a simulation other than particles and stages.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settings {
+    /// Time step [s].
+    pub dt: f64,
+    /// Verlet skin [m]; `None`: 0.1 R_max.
+    pub skin: Option<f64>,
+    /// Gravity [m/s^2], if any.
+    pub gravity: Option<Vec3>,
+    /// Numerical damping, if any.
+    pub damping: Option<NumericalDamping>,
+    /// Walls.
+    pub walls: Vec<Wall>,
+    /// Worker threads.
+    pub threads: usize,
+}
+
+/// Per-pair output of the contact stage for one step.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PairForce {
+    /// Force on i [N] (j gets the opposite).
+    pub force: Vec3,
+    /// Torque on i [N m].
+    pub torque_i: Vec3,
+    /// Torque on j [N m].
+    pub torque_j: Vec3,
+    /// Whether the pair touched.
+    pub touching: bool,
+}
+
+/// A running simulation.
+#[derive(Debug)]
+pub struct Simulation<C: ContactLaw, W: Wetting = NoCapillary> {
+    /// Particle state.
+    pub particles: Particles,
+    /// Box.
+    pub domain: Domain,
+    /// Contact law.
+    pub contact: C,
+    /// Capillary stage.
+    pub wetting: W,
+    /// Walls.
+    pub walls: Vec<Wall>,
+    /// Force of the particles on each wall, last step [N].
+    pub wall_force: Vec<Vec3>,
+    /// Gravity [m/s^2].
+    pub gravity: Option<Vec3>,
+    /// Numerical damping.
+    pub damping: Option<NumericalDamping>,
+    /// Time step [s].
+    pub dt: f64,
+    /// Steps done.
+    pub step: u64,
+    /// Simulated time [s].
+    pub time: f64,
+    /// Pair search.
+    pub neighbours: NeighbourList,
+    /// Contact histories, parallel to `neighbours.pairs`.
+    pub history: Vec<C::History>,
+    /// Contact forces of the last step, parallel to `neighbours.pairs`.
+    pub pair_force: Vec<PairForce>,
+    exec: Exec,
+    time_step: TimeStepCheck,
+}
+
+impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
+    /// Builds and initialises a simulation: checks dt, builds the neighbour list with the
+    /// range the stages report, forms the initial bridges and computes the first forces.
+    pub fn new(
+        particles: Particles,
+        domain: Domain,
+        contact: C,
+        wetting: W,
+        settings: Settings,
+    ) -> Result<Self, EngineError> {
+        let dt = require_positive("dt", settings.dt)?;
+        if let Some(d) = settings.damping {
+            if !(0.0..1.0).contains(&d.coefficient) {
+                return Err(EngineError::InvalidParameter {
+                    name: "damping.coefficient".into(),
+                    value: d.coefficient,
+                    requirement: "in [0, 1)",
+                });
+            }
+        }
+        if let Some(g) = settings.gravity {
+            if !g.is_finite() {
+                return Err(EngineError::InvalidSetup(format!("gravity {g:?} must be finite")));
+            }
+        }
+        let r_max = particles.max_radius();
+        let skin = match settings.skin {
+            Some(s) => require_non_negative("skin", s)?,
+            None => 0.1 * r_max,
+        };
+        let range = wetting.range(r_max);
+        let reach = 2.0 * r_max + range + skin;
+        let len = domain.lengths();
+        for a in 0..3 {
+            if domain.periodic[a] && len[a] < 2.0 * reach {
+                return Err(EngineError::InvalidParameter {
+                    name: format!("domain length along axis {a}"),
+                    value: len[a],
+                    requirement: "at least twice the pair reach (2 R_max + range + skin) on a periodic axis",
+                });
+            }
+        }
+        let m_min = particles.min_mass();
+        let r_min = particles.radius.iter().copied().fold(f64::INFINITY, f64::min);
+        let critical = contact.contact_time(0.5 * m_min, 0.5 * r_min);
+        if dt > DT_HARD_FRACTION * critical {
+            return Err(EngineError::TimeStepTooLarge {
+                dt,
+                critical,
+                limit: DT_HARD_FRACTION,
+            });
+        }
+        let time_step = TimeStepCheck {
+            dt,
+            critical,
+            warning: dt > DT_WARNING_FRACTION * critical,
+        };
+        let exec = Exec::new(settings.threads)?;
+        let mut neighbours = NeighbourList::new(range, skin);
+        neighbours.build(&exec, &domain, &particles.position, &particles.radius);
+        let n_walls = settings.walls.len();
+        let mut sim = Simulation {
+            history: vec![C::History::default(); neighbours.pairs.len()],
+            pair_force: vec![PairForce::default(); neighbours.pairs.len()],
+            particles,
+            domain,
+            contact,
+            wetting,
+            walls: settings.walls,
+            wall_force: vec![Vec3::ZERO; n_walls],
+            gravity: settings.gravity,
+            damping: settings.damping,
+            dt,
+            step: 0,
+            time: 0.0,
+            neighbours,
+            exec,
+            time_step,
+        };
+        sim.wetting
+            .initialise(&sim.domain, &sim.particles, &sim.neighbours)?;
+        sim.compute_forces()?;
+        Ok(sim)
+    }
+
+    /// The time-step check made at construction.
+    pub fn time_step_check(&self) -> TimeStepCheck {
+        self.time_step
+    }
+
+    /// Number of worker threads.
+    pub fn threads(&self) -> usize {
+        self.exec.threads()
+    }
+
+    /// The resolved stage schedule, in execution order.
+    pub fn schedule(&self) -> Vec<String> {
+        let mut s = vec![format!(
+            "neighbours(cell, range {:.3e} m + skin {:.3e} m)",
+            self.neighbours.range, self.neighbours.skin
+        )];
+        if self.gravity.is_some() {
+            s.push("gravity".into());
+        }
+        s.push(self.contact.describe());
+        if let Some(w) = self.wetting.describe() {
+            s.push(w);
+        }
+        if !self.walls.is_empty() {
+            s.push(format!("walls({})", self.walls.len()));
+        }
+        if self.damping.is_some() {
+            s.push("numerical-damping".into());
+        }
+        s.push("integrate(verlet)".into());
+        s
+    }
+
+    /// Advances `n` steps; stops with [`EngineError::NonFinite`] if the state blows up
+    /// (checked every step on the forces, which every non-finite state reaches).
+    pub fn run(&mut self, n: u64) -> Result<(), EngineError> {
+        for _ in 0..n {
+            self.advance()?;
+        }
+        Ok(())
+    }
+
+    /// One velocity-Verlet step.
+    pub fn advance(&mut self) -> Result<(), EngineError> {
+        let dt = self.dt;
+        self.kick(0.5 * dt);
+        let p = &mut self.particles;
+        for i in 0..p.len() {
+            p.position[i] = self.domain.wrap(p.position[i] + p.velocity[i] * dt);
+        }
+        for w in &mut self.walls {
+            w.point += w.velocity * dt;
+        }
+        self.step += 1;
+        self.time += dt;
+        self.compute_forces()?;
+        self.kick(0.5 * dt);
+        Ok(())
+    }
+
+    fn kick(&mut self, h: f64) {
+        let p = &mut self.particles;
+        for i in 0..p.len() {
+            match p.motion[i] {
+                Motion::Free => {
+                    p.velocity[i] += p.force[i] * (p.inv_mass[i] * h);
+                    p.angular_velocity[i] += p.torque[i] * (p.inv_inertia[i] * h);
+                }
+                Motion::Kinematic { group } => {
+                    p.velocity[i] = p.group_velocity[group];
+                    p.angular_velocity[i] = Vec3::ZERO;
+                }
+            }
+        }
+    }
+
+    /// Recomputes every force and torque of the current state.
+    pub fn compute_forces(&mut self) -> Result<(), EngineError> {
+        if self
+            .neighbours
+            .needs_rebuild(&self.domain, &self.particles.position)
+        {
+            let old_pairs = std::mem::take(&mut self.neighbours.pairs);
+            self.neighbours.build(
+                &self.exec,
+                &self.domain,
+                &self.particles.position,
+                &self.particles.radius,
+            );
+            self.history = carry_over(&old_pairs, &self.history, &self.neighbours.pairs);
+            self.pair_force
+                .resize(self.neighbours.pairs.len(), PairForce::default());
+        }
+        // Contact stage: one pass over candidate pairs, each writing its own output.
+        {
+            let particles = &self.particles;
+            let domain = &self.domain;
+            let law = &self.contact;
+            let pairs = &self.neighbours.pairs;
+            let dt = self.dt;
+            self.exec
+                .for_each_mut2(&mut self.pair_force, &mut self.history, |k, out, hist| {
+                    let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
+                    let d = domain.min_image(particles.position[j] - particles.position[i]);
+                    let (ri, rj) = (particles.radius[i], particles.radius[j]);
+                    let dist2 = d.norm2();
+                    let sum = ri + rj;
+                    if dist2 >= sum * sum {
+                        *out = PairForce::default();
+                        *hist = C::History::default();
+                        return;
+                    }
+                    let dist = dist2.sqrt();
+                    let normal = d / dist;
+                    let (mi, mj) = (particles.mass[i], particles.mass[j]);
+                    let g = PairGeometry {
+                        normal,
+                        overlap: sum - dist,
+                        relative_velocity: particles.velocity[i] - particles.velocity[j]
+                            + (particles.angular_velocity[i] * ri + particles.angular_velocity[j] * rj)
+                                .cross(normal),
+                        reduced_mass: mi * mj / (mi + mj),
+                        reduced_radius: ri * rj / sum,
+                    };
+                    let (force, tangential) = law.pair(&g, hist, dt);
+                    *out = PairForce {
+                        force,
+                        torque_i: (normal * ri).cross(tangential),
+                        torque_j: (normal * rj).cross(tangential),
+                        touching: true,
+                    };
+                });
+        }
+        // Capillary stage.
+        self.wetting
+            .compute(&self.exec, &self.domain, &self.particles, &self.neighbours)?;
+        self.gather();
+        // Wall reactions: summed per wall in particle order (deterministic).
+        for (w, wall) in self.walls.iter().enumerate() {
+            let mut total = Vec3::ZERO;
+            let p = &self.particles;
+            for i in 0..p.len() {
+                let overlap = p.radius[i] - (p.position[i] - wall.point).dot(wall.normal);
+                if overlap > 0.0 {
+                    let vn = -(p.velocity[i] - wall.velocity).dot(wall.normal);
+                    total += wall.normal * self.contact.wall(overlap, vn, p.mass[i], p.radius[i]);
+                }
+            }
+            self.wall_force[w] = -total;
+        }
+        if self.particles.force.iter().any(|f| !f.is_finite())
+            || self.particles.position.iter().any(|x| !x.is_finite())
+        {
+            let ids: Vec<usize> = (0..self.particles.len())
+                .filter(|&i| !(self.particles.force[i].is_finite() && self.particles.position[i].is_finite()))
+                .take(16)
+                .collect();
+            return Err(EngineError::NonFinite { step: self.step, ids });
+        }
+        Ok(())
+    }
+
+    fn gather(&mut self) {
+        let pair_force = &self.pair_force;
+        let adjacency = &self.neighbours.adjacency;
+        let wetting = &self.wetting;
+        let gravity = self.gravity;
+        let damping = self.damping;
+        let walls = &self.walls;
+        let contact = &self.contact;
+        let mut force = std::mem::take(&mut self.particles.force);
+        let mut torque = std::mem::take(&mut self.particles.torque);
+        let (mass, position, velocity, radius) = (
+            &self.particles.mass,
+            &self.particles.position,
+            &self.particles.velocity,
+            &self.particles.radius,
+        );
+        self.exec.for_each_mut2(&mut force, &mut torque, |i, f, t| {
+            let mut fi = Vec3::ZERO;
+            let mut ti = Vec3::ZERO;
+            for &e in adjacency.of(i) {
+                let pf = &pair_force[(e >> 1) as usize];
+                if e & 1 == 0 {
+                    fi += pf.force;
+                    ti += pf.torque_i;
+                } else {
+                    fi -= pf.force;
+                    ti += pf.torque_j;
+                }
+            }
+            wetting.add_forces(i, &mut fi);
+            for wall in walls {
+                let h = (position[i] - wall.point).dot(wall.normal);
+                let overlap = radius[i] - h;
+                if overlap > 0.0 {
+                    let vn = -(velocity[i] - wall.velocity).dot(wall.normal);
+                    fi += wall.normal * contact.wall(overlap, vn, mass[i], radius[i]);
+                }
+            }
+            if let Some(g) = gravity {
+                fi += g * mass[i];
+            }
+            if let Some(d) = damping {
+                let v = velocity[i];
+                fi.x -= d.coefficient * fi.x.abs() * v.x.signum();
+                fi.y -= d.coefficient * fi.y.abs() * v.y.signum();
+                fi.z -= d.coefficient * fi.z.abs() * v.z.signum();
+            }
+            *f = fi;
+            *t = ti;
+        });
+        self.particles.force = force;
+        self.particles.torque = torque;
+    }
+}

@@ -1,0 +1,557 @@
+//! Verification of the engine against analytic answers (one test binary for the crate).
+//!
+//! Reference values are closed forms (damped oscillator, Coulomb threshold, force balance,
+//! kinematics), never outputs of the code under test.
+
+use std::f64::consts::PI;
+
+use caking_capillary::{BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, CapillaryError, NoBridgeReason};
+use caking_engine::contact::{PairGeometry, TangentialModel};
+use caking_engine::{
+    CapillaryParams, CapillaryStage, Composed, ContactLaw, Coulomb, Domain, EngineError, Formation,
+    LinearSpringDashpot, NoCapillary, Off, Particles, Settings, Simulation, Sphere, Vec3, VolumeRule,
+    Wetting,
+};
+use rstest::rstest;
+
+const R: f64 = 1e-3;
+const RHO: f64 = 1000.0;
+const K: f64 = 1000.0;
+
+fn mass(r: f64) -> f64 {
+    4.0 / 3.0 * PI * r * r * r * RHO
+}
+
+fn open_box(half: f64) -> Domain {
+    Domain::new(
+        Vec3::new(-half, -half, -half),
+        Vec3::new(half, half, half),
+        [false; 3],
+    )
+    .unwrap()
+}
+
+fn settings(dt: f64) -> Settings {
+    Settings {
+        dt,
+        skin: None,
+        gravity: None,
+        damping: None,
+        walls: vec![],
+        threads: 1,
+    }
+}
+
+fn linear(zeta: f64) -> Composed<LinearSpringDashpot, Off> {
+    Composed {
+        normal: LinearSpringDashpot::new(K, zeta).unwrap(),
+        tangential: Off,
+    }
+}
+
+/// A law of our own for the tests: F = f0 (1 - gap / rupture) for gap <= rupture, rupture
+/// gap fixed; the force at every gap is known in closed form.
+#[derive(Debug, Clone, Copy)]
+struct LinearLaw {
+    f0: f64,
+    rupture: f64,
+}
+
+impl LinearLaw {
+    fn force(&self, gap: f64) -> f64 {
+        self.f0 * (1.0 - gap / self.rupture)
+    }
+}
+
+impl BridgeLaw for LinearLaw {
+    fn name(&self) -> &'static str {
+        "test-linear"
+    }
+    fn rupture_gap(&self, _: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
+        Ok(Some(self.rupture))
+    }
+    fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
+        if input.gap > self.rupture {
+            return Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture));
+        }
+        Ok(BridgeOutcome::Bridge(BridgeForce {
+            force: self.force(input.gap),
+            filling_angle: None,
+            suction: None,
+        }))
+    }
+}
+
+fn wet(law: LinearLaw, formation: Formation) -> CapillaryStage<LinearLaw> {
+    CapillaryStage::new(
+        law,
+        CapillaryParams {
+            surface_tension: 0.072,
+            contact_angle: 0.0,
+            formation,
+            volume: VolumeRule::PerBridge(1e-12),
+        },
+    )
+    .unwrap()
+}
+
+/// Head-on collision of two equal spheres: restitution and contact time of the linear
+/// spring-dashpot, e = exp(-zeta pi / sqrt(1 - zeta^2)), t_c = pi / (w0 sqrt(1 - zeta^2)),
+/// w0 = sqrt(K / m*) (damped oscillator, e.g. Schaefer, Dippel & Wolf 1996, eq. 10).
+#[rstest]
+#[case(0.0)]
+#[case(0.1)]
+#[case(0.3)]
+#[case(0.7)]
+fn normal_collision_restitution_and_contact_time(#[case] zeta: f64) {
+    let v0 = 0.01;
+    let m_star = 0.5 * mass(R);
+    let w0 = (K / m_star).sqrt();
+    let t_contact = PI / (w0 * (1.0 - zeta * zeta).sqrt());
+    let dt = t_contact / 4000.0;
+    let spheres = [
+        Sphere {
+            velocity: Vec3::new(v0, 0.0, 0.0),
+            ..Sphere::at_rest(Vec3::new(-R - 1e-6, 0.0, 0.0), R, RHO)
+        },
+        Sphere {
+            velocity: Vec3::new(-v0, 0.0, 0.0),
+            ..Sphere::at_rest(Vec3::new(R + 1e-6, 0.0, 0.0), R, RHO)
+        },
+    ];
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        linear(zeta),
+        NoCapillary,
+        settings(dt),
+    )
+    .unwrap();
+    let mut first = None;
+    let mut last = None;
+    for _ in 0..20_000 {
+        sim.advance().unwrap();
+        if sim.pair_force.iter().any(|p| p.touching) {
+            first.get_or_insert(sim.time);
+            last = Some(sim.time);
+        }
+    }
+    let measured_tc = last.unwrap() - first.unwrap() + dt;
+    // Contact start and end are seen at whole steps: +-1 step of 4000 per contact.
+    assert!(
+        (measured_tc - t_contact).abs() < 2.0 * dt,
+        "t_c {measured_tc} vs {t_contact}"
+    );
+    let e = (sim.particles.velocity[1].x - sim.particles.velocity[0].x) / (2.0 * v0);
+    let expected = (-zeta * PI / (1.0 - zeta * zeta).sqrt()).exp();
+    // The dashpot force jumps to zero when the contact opens within a step: an impulse
+    // error of order C v dt ~ zeta w0 dt ~ 1e-3 of the momentum.
+    assert!((e - expected).abs() < 2e-3, "e {e} vs {expected}");
+}
+
+/// Stick-slip: with a constant normal overlap and a constant tangential velocity the
+/// tangential force grows as K_t v t until it reaches mu F_n, then stays there (seed eq. 5,
+/// tangential damping off so the threshold is exact).
+#[test]
+fn stick_slip_threshold() {
+    let mu = 0.4;
+    let ratio = 0.5;
+    let law = Composed {
+        normal: LinearSpringDashpot::new(K, 0.0).unwrap(),
+        tangential: Coulomb::new(mu, ratio, 0.0).unwrap(),
+    };
+    let overlap = 1e-6;
+    let vt = 1e-4;
+    let dt = 1e-6;
+    let g = PairGeometry {
+        normal: Vec3::new(1.0, 0.0, 0.0),
+        overlap,
+        relative_velocity: Vec3::new(0.0, vt, 0.0),
+        reduced_mass: 0.5 * mass(R),
+        reduced_radius: 0.5 * R,
+    };
+    let mut history = Vec3::ZERO;
+    let fn_mag = K * overlap;
+    let slip_step = (mu * fn_mag / (ratio * K * vt * dt)).ceil() as usize;
+    for step in 1..=2 * slip_step {
+        let (_, ft) = law.pair(&g, &mut history, dt);
+        let expected = (ratio * K * vt * dt * step as f64).min(mu * fn_mag);
+        // Sums of step increments: rounding only.
+        assert!(
+            (-ft.y - expected).abs() <= 1e-9 * expected,
+            "step {step}: {} vs {expected}",
+            -ft.y
+        );
+        assert!(ft.x == 0.0 && ft.z == 0.0);
+    }
+}
+
+/// The tangential history turns with the contact frame and keeps its length.
+#[test]
+fn tangential_history_is_rotated_with_the_contact_frame() {
+    let law = Coulomb::new(10.0, 1.0, 0.0).unwrap();
+    let mut history = Vec3::new(0.0, 3e-7, 4e-7);
+    // New normal tilted in the x-y plane: the history must lose its normal component.
+    let n = Vec3::new(0.6, 0.8, 0.0);
+    let f = law.force(&mut history, n, Vec3::ZERO, 1.0, K, 1e-6, 1e-6);
+    assert!(
+        history.dot(n).abs() < 1e-22,
+        "normal part left: {}",
+        history.dot(n)
+    );
+    // Length kept (rounding only).
+    assert!((history.norm() - 5e-7).abs() < 1e-20);
+    assert!((f.norm() - K * 5e-7).abs() < 1e-12);
+}
+
+/// A bridged pair at rest: the contact spring balances the bridge force, overlap F/K.
+#[test]
+fn bridged_pair_rests_where_spring_balances_bridge() {
+    let law = LinearLaw {
+        f0: 1e-4,
+        rupture: 0.3 * R,
+    };
+    let spheres = [
+        Sphere::at_rest(Vec3::new(-R - 1e-5, 0.0, 0.0), R, RHO),
+        Sphere::at_rest(Vec3::new(R + 1e-5, 0.0, 0.0), R, RHO),
+    ];
+    let m_star = 0.5 * mass(R);
+    let dt = PI * (m_star / K).sqrt() / 50.0;
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        linear(1.0),
+        wet(law, Formation::Condensation { cutoff_ratio: 0.3 }),
+        settings(dt),
+    )
+    .unwrap();
+    assert_eq!(sim.wetting.bridges().len(), 1);
+    sim.run(50_000).unwrap();
+    let d = sim.particles.position[1].x - sim.particles.position[0].x;
+    let overlap = 2.0 * R - d;
+    // At gap 0 (overlapping) the law is evaluated at gap 0: F = f0. Balance: K delta = f0.
+    let expected = law.f0 / K;
+    // Critically damped: after 1000 contact times the residual is far below 1e-9.
+    assert!(
+        (overlap - expected).abs() < 1e-9 * expected,
+        "overlap {overlap} vs {expected}"
+    );
+    assert!(sim.particles.velocity[0].norm() < 1e-12);
+}
+
+/// Pull-off at a prescribed speed: at every step the bridge force is the law's force at
+/// the (known) gap, the particles feel it, and the bridge ruptures at the rupture gap.
+#[test]
+fn pull_off_force_follows_the_law_at_every_gap() {
+    let law = LinearLaw {
+        f0: 1e-4,
+        rupture: 0.1 * R,
+    };
+    let v = 1e-3;
+    let gap0 = 0.01 * R;
+    let spheres = [
+        Sphere::at_rest(Vec3::new(-R - 0.5 * gap0, 0.0, 0.0), R, RHO),
+        Sphere::at_rest(Vec3::new(R + 0.5 * gap0, 0.0, 0.0), R, RHO),
+    ];
+    let mut particles = Particles::new(&spheres).unwrap();
+    let left = particles.add_group(Vec3::new(-v, 0.0, 0.0));
+    let right = particles.add_group(Vec3::new(v, 0.0, 0.0));
+    particles.set_kinematic(0, left).unwrap();
+    particles.set_kinematic(1, right).unwrap();
+    let dt = 1e-5;
+    let mut sim = Simulation::new(
+        particles,
+        open_box(0.1),
+        linear(1.0),
+        wet(law, Formation::Condensation { cutoff_ratio: 0.3 }),
+        settings(dt),
+    )
+    .unwrap();
+    let mut ruptured_at = None;
+    for step in 1..=6000u64 {
+        sim.advance().unwrap();
+        let gap = gap0 + 2.0 * v * dt * step as f64;
+        let evals = sim.wetting.evaluations();
+        if evals.is_empty() {
+            ruptured_at.get_or_insert(gap);
+            continue;
+        }
+        // Positions are sums of v dt increments: rounding ~1e-16 m on a 1e-5 m gap.
+        assert!(
+            (evals[0].gap - gap).abs() < 1e-15,
+            "gap {} vs {gap}",
+            evals[0].gap
+        );
+        let f = law.force(evals[0].gap);
+        assert!((evals[0].magnitude - f).abs() <= 1e-12 * law.f0);
+        // The particle on the left is pulled to the right (+x) by the bridge.
+        assert!((sim.particles.force[0].x - f).abs() <= 1e-12 * law.f0);
+        assert!((sim.particles.force[1].x + f).abs() <= 1e-12 * law.f0);
+    }
+    let at = ruptured_at.expect("bridge never ruptured");
+    // The first gap past the rupture gap, to within one step of separation (2 v dt).
+    assert!(
+        at > law.rupture && at <= law.rupture + 2.0 * v * dt + 1e-15,
+        "ruptured at {at}"
+    );
+    assert_eq!(sim.wetting.released_liquid(), 1e-12);
+}
+
+/// Energy conservation with damping off: 8 spheres in a periodic box colliding for 1e6
+/// steps; kinetic + elastic energy stays within the velocity-Verlet error.
+#[test]
+fn energy_is_conserved_without_damping_over_a_million_steps() {
+    let l = 6.0 * R;
+    let domain = Domain::new(Vec3::ZERO, Vec3::new(l, l, l), [true; 3]).unwrap();
+    let mut spheres = Vec::new();
+    // A 2x2x2 lattice with pseudo-random velocities (fixed numbers, no RNG needed).
+    let vel = [
+        [0.011, -0.004, 0.007],
+        [-0.009, 0.012, -0.003],
+        [0.005, 0.006, -0.010],
+        [-0.007, -0.008, 0.004],
+        [0.010, 0.002, 0.009],
+        [-0.003, -0.011, -0.006],
+        [0.008, -0.005, 0.012],
+        [-0.012, 0.009, -0.002],
+    ];
+    for (k, v) in vel.iter().enumerate() {
+        let c = Vec3::new((k & 1) as f64, ((k >> 1) & 1) as f64, ((k >> 2) & 1) as f64) * (0.5 * l)
+            + Vec3::new(0.25 * l, 0.25 * l, 0.25 * l);
+        spheres.push(Sphere {
+            velocity: Vec3::from_array(*v),
+            ..Sphere::at_rest(c, R, RHO)
+        });
+    }
+    let m_star = 0.5 * mass(R);
+    let dt = PI * (m_star / K).sqrt() / 50.0;
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        domain,
+        linear(0.0),
+        NoCapillary,
+        settings(dt),
+    )
+    .unwrap();
+    let e0 = sim.observe().kinetic_energy;
+    let mut max_dev: f64 = 0.0;
+    let mut collisions = 0u64;
+    let mut touching_before = false;
+    for step in 0..1_000_000u32 {
+        sim.advance().unwrap();
+        let touching = sim.pair_force.iter().any(|p| p.touching);
+        if touching && !touching_before {
+            collisions += 1;
+        }
+        touching_before = touching;
+        if touching || step % 1000 == 0 {
+            let o = sim.observe();
+            max_dev = max_dev.max(((o.kinetic_energy + o.elastic_energy) - e0).abs() / e0);
+        }
+    }
+    assert_eq!(sim.step, 1_000_000);
+    // 50 steps per contact: the shadow-energy oscillation of velocity Verlet is of order
+    // (w dt)^2 / 8 ~ 5e-4 of the energy in a contact; no drift is allowed beyond that.
+    assert!(max_dev < 2e-3, "relative energy deviation {max_dev}");
+    // The test must have exercised contacts and periodic crossings.
+    assert!(collisions > 20, "only {collisions} collisions");
+}
+
+/// Periodic wrapping: a particle crossing a periodic face comes back at the other side,
+/// and two particles touching across the face repel each other along the short way.
+#[test]
+fn periodic_wrapping_and_minimum_image() {
+    let l = 10.0 * R;
+    let domain = Domain::new(Vec3::ZERO, Vec3::new(l, l, l), [true, false, false]).unwrap();
+    let v = 0.02;
+    let spheres = [
+        Sphere {
+            velocity: Vec3::new(v, 0.0, 0.0),
+            ..Sphere::at_rest(Vec3::new(0.5 * l, 0.5 * l, 0.5 * l), R, RHO)
+        },
+        Sphere::at_rest(Vec3::new(0.2 * R, 0.2 * l, 0.5 * l), R, RHO),
+        Sphere::at_rest(Vec3::new(l - 1.7 * R, 0.2 * l, 0.5 * l), R, RHO),
+    ];
+    let dt = 1e-6;
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        domain,
+        linear(0.0),
+        NoCapillary,
+        settings(dt),
+    )
+    .unwrap();
+    // Particles 1 and 2 overlap by 0.1 R across x = 0: 1 is pushed to +x, 2 to -x.
+    assert!(sim.particles.force[1].x > 0.0 && sim.particles.force[2].x < 0.0);
+    // Overlap 0.1 R -> force K * 0.1 R on each.
+    assert!((sim.particles.force[1].x - K * 0.1 * R).abs() < 1e-9 * K * R);
+    let steps = (l / (v * dt)).round() as u64;
+    sim.run(steps).unwrap();
+    let x = sim.particles.position[0].x;
+    assert!(x >= 0.0 && x < l);
+    // One period later particle 0 is back where it started (rounding of 5e5 increments).
+    assert!((x - 0.5 * l).abs() < 1e-9 * l, "x = {x}");
+}
+
+/// Zero cost: the disabled parts are zero-sized.
+#[test]
+fn off_parts_are_zero_sized() {
+    assert_eq!(std::mem::size_of::<Off>(), 0);
+    assert_eq!(std::mem::size_of::<<Off as TangentialModel>::History>(), 0);
+    assert_eq!(
+        std::mem::size_of::<<Composed<LinearSpringDashpot, Off> as ContactLaw>::History>(),
+        0
+    );
+    assert_eq!(std::mem::size_of::<NoCapillary>(), 0);
+}
+
+/// A dry scene's schedule has no capillary stage; a wet one has it.
+#[test]
+fn dry_schedule_has_no_capillary_stage() {
+    let spheres = [
+        Sphere::at_rest(Vec3::ZERO, R, RHO),
+        Sphere::at_rest(Vec3::new(2.1 * R, 0.0, 0.0), R, RHO),
+    ];
+    let dry = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        linear(1.0),
+        NoCapillary,
+        settings(1e-6),
+    )
+    .unwrap();
+    assert!(
+        dry.schedule().iter().all(|s| !s.contains("capillary")),
+        "{:?}",
+        dry.schedule()
+    );
+    assert_eq!(dry.neighbours.range, 0.0);
+    let law = LinearLaw {
+        f0: 1e-5,
+        rupture: 0.2 * R,
+    };
+    let wet_sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        linear(1.0),
+        wet(law, Formation::Condensation { cutoff_ratio: 0.3 }),
+        settings(1e-6),
+    )
+    .unwrap();
+    assert!(wet_sim
+        .schedule()
+        .iter()
+        .any(|s| s == "capillary<test-linear, condensation>"));
+    // The search covers the condensation cut-off 0.3 R.
+    assert_eq!(wet_sim.neighbours.range, 0.3 * R);
+    // Gap 0.1 R <= 0.3 R: one bridge.
+    assert_eq!(wet_sim.wetting.bridges().len(), 1);
+}
+
+/// On-contact formation: no bridge until the spheres touch, then one that survives
+/// separation.
+#[test]
+fn on_contact_bridge_forms_at_touch_and_survives_separation() {
+    let law = LinearLaw {
+        f0: 1e-7,
+        rupture: 0.5 * R,
+    };
+    let v = 0.01;
+    let spheres = [
+        Sphere {
+            velocity: Vec3::new(v, 0.0, 0.0),
+            ..Sphere::at_rest(Vec3::new(-R - 1e-5, 0.0, 0.0), R, RHO)
+        },
+        Sphere {
+            velocity: Vec3::new(-v, 0.0, 0.0),
+            ..Sphere::at_rest(Vec3::new(R + 1e-5, 0.0, 0.0), R, RHO)
+        },
+    ];
+    let dt = 1e-6;
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        linear(0.0),
+        wet(law, Formation::OnContact),
+        settings(dt),
+    )
+    .unwrap();
+    assert_eq!(sim.wetting.bridges().len(), 0);
+    sim.run(600).unwrap(); // the gap 2e-5 m closes after 1000 steps
+    assert_eq!(sim.wetting.bridges().len(), 0);
+    sim.run(1000).unwrap();
+    assert_eq!(sim.wetting.bridges().len(), 1);
+}
+
+/// dt past the hard limit is an error naming the numbers; past the warning fraction a
+/// warning flag.
+#[test]
+fn time_step_is_checked_against_the_critical_step() {
+    let spheres = [
+        Sphere::at_rest(Vec3::ZERO, R, RHO),
+        Sphere::at_rest(Vec3::new(3.0 * R, 0.0, 0.0), R, RHO),
+    ];
+    let tc = PI * (0.5 * mass(R) / K).sqrt();
+    let make = |dt| {
+        Simulation::new(
+            Particles::new(&spheres).unwrap(),
+            open_box(0.1),
+            linear(1.0),
+            NoCapillary,
+            settings(dt),
+        )
+    };
+    match make(0.7 * tc) {
+        Err(EngineError::TimeStepTooLarge { critical, .. }) => assert!((critical - tc).abs() < 1e-12 * tc),
+        other => panic!("expected TimeStepTooLarge, got {other:?}"),
+    }
+    assert!(make(0.3 * tc).unwrap().time_step_check().warning);
+    assert!(!make(0.1 * tc).unwrap().time_step_check().warning);
+}
+
+/// A law that returns NaN makes the run stop with the particle ids, not carry on.
+#[test]
+fn non_finite_state_stops_the_run_with_particle_ids() {
+    #[derive(Clone, Copy)]
+    struct NanLaw;
+    impl BridgeLaw for NanLaw {
+        fn name(&self) -> &'static str {
+            "nan"
+        }
+        fn rupture_gap(&self, _: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
+            Ok(None)
+        }
+        fn evaluate(&self, _: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
+            Ok(BridgeOutcome::Bridge(BridgeForce {
+                force: f64::NAN,
+                filling_angle: None,
+                suction: None,
+            }))
+        }
+    }
+    let spheres = [
+        Sphere::at_rest(Vec3::ZERO, R, RHO),
+        Sphere::at_rest(Vec3::new(5.0 * R, 0.0, 0.0), R, RHO),
+        Sphere::at_rest(Vec3::new(7.1 * R, 0.0, 0.0), R, RHO),
+    ];
+    let stage = CapillaryStage::new(
+        NanLaw,
+        CapillaryParams {
+            surface_tension: 0.072,
+            contact_angle: 0.0,
+            formation: Formation::Condensation { cutoff_ratio: 0.3 },
+            volume: VolumeRule::PerBridge(1e-12),
+        },
+    )
+    .unwrap();
+    match Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        linear(1.0),
+        stage,
+        settings(1e-6),
+    ) {
+        Err(EngineError::NonFinite { ids, .. }) => assert_eq!(ids, vec![1, 2]),
+        other => panic!("expected NonFinite, got {:?}", other.map(|_| ())),
+    }
+}
