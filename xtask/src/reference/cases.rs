@@ -1,0 +1,370 @@
+//! The reference cases: their parameters, gap schedules and tolerances, and how each one's
+//! peer input is filled from its committed template.
+//!
+//! Every number a peer receives is printed with Rust's shortest round-trip formatting, so the
+//! peer parses exactly the double the xtask holds.
+
+use serde_json::{json, Value};
+
+/// Particle radius of the pair cases [m]: the seed's REV radius (physics.md section 1).
+pub const RADIUS: f64 = 2.285e-6;
+/// Surface tension of water at 25 C [N/m] (physics.md section 5).
+pub const SURFACE_TENSION: f64 = 0.07197;
+
+/// Relative tolerance of `--check` (regenerated against committed data, every numeric
+/// field, scaled by the column's largest magnitude where a value crosses zero): the pair
+/// and collision scenes run on one thread and are deterministic for a given package and
+/// input, so a rerun reproduces the data bitwise on the same machine; 1e-10 leaves room for
+/// a different libm on another machine while catching any change of model or input.
+pub const CHECK_TOLERANCE: f64 = 1e-10;
+
+/// Which peer program runs a case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Tool {
+    /// YADE 2023.02a, double precision (`yade`).
+    Yade,
+    /// YADE 2023.02a, 150-bit MPFR build (`yade-mpfr150`, shipped in the same package).
+    YadeMpfr150,
+    /// LIGGGHTS-PUBLIC 3.8.0 (`liggghts`).
+    Liggghts,
+}
+
+impl Tool {
+    /// Directory name under `reference-data/`.
+    pub fn dir(self) -> &'static str {
+        match self {
+            Tool::Yade | Tool::YadeMpfr150 => "yade",
+            Tool::Liggghts => "liggghts",
+        }
+    }
+
+    /// The executable.
+    pub fn program(self) -> &'static str {
+        match self {
+            Tool::Yade => "yade",
+            Tool::YadeMpfr150 => "yade-mpfr150",
+            Tool::Liggghts => "liggghts",
+        }
+    }
+
+    /// The Debian package that ships the executable.
+    pub fn package(self) -> &'static str {
+        match self {
+            Tool::Yade | Tool::YadeMpfr150 => "yade",
+            Tool::Liggghts => "liggghts",
+        }
+    }
+}
+
+/// How the raw peer output becomes the committed CSV.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// YADE capillary pull-off (raw.csv already in SI).
+    YadePairs,
+    /// YADE collision (raw.csv already in SI).
+    YadeCollision,
+    /// LIGGGHTS capillary pull-off, one run per liquid content (cgs dump files).
+    LiggghtsPairs {
+        /// The `cohesion` model name.
+        cohesion: &'static str,
+    },
+    /// LIGGGHTS collision (cgs dump file).
+    LiggghtsCollision,
+}
+
+/// One reference case.
+#[derive(Debug, Clone)]
+pub struct Case {
+    /// Peer program.
+    pub tool: Tool,
+    /// Case name: the directory `reference-data/<tool>/<name>/`.
+    pub name: &'static str,
+    /// Directory (under `reference-data/<tool>/`) holding the template the case uses.
+    pub template_dir: &'static str,
+    /// Template file name.
+    pub template: &'static str,
+    /// What the case is, for the manifest.
+    pub description: &'static str,
+    /// Relative tolerance of `--check` on every numeric field (regenerated against
+    /// committed data).
+    pub check_tolerance: f64,
+    /// The converter.
+    pub kind: Kind,
+}
+
+impl Case {
+    /// `tool/name`.
+    pub fn id(&self) -> String {
+        format!("{}/{}", self.tool.dir(), self.name)
+    }
+}
+
+/// YADE's six ViscElCap `CapillarType` strings (an unknown string silently gives zero force).
+pub const YADE_LAWS: [&str; 6] = [
+    "Willett_numeric",
+    "Willett_analytic",
+    "Weigert",
+    "Rabinovich",
+    "Lambert",
+    "Soulie",
+];
+/// Bridge volume over particle volume of the pair curves (issue 6).
+pub const V_STARS: [f64; 4] = [1e-5, 1e-3, 1e-2, 5e-2];
+/// Contact angles of the YADE pair curves [deg] (YADE takes degrees).
+pub const THETAS_DEG: [f64; 2] = [0.0, 20.0];
+/// LIGGGHTS easo liquid contents (volume fractions of the particle): the bridge gets
+/// (1 - sqrt(3)/2) = 0.134 of it for equal spheres, so V/V_p = 1.0e-5 .. 5.0e-2.
+pub const EASO_CONTENTS: [f64; 4] = [7.5e-5, 7.5e-3, 7.5e-2, 0.375];
+/// LIGGGHTS washino liquid contents: the bridge gets 0.05 (Vi + Vj) = 0.1 of one particle's
+/// content, so V/V_p = 1e-5 .. 5e-2.
+pub const WASHINO_CONTENTS: [f64; 4] = [1e-4, 1e-2, 0.1, 0.5];
+
+/// Collision parameters (SI): REV radius and mass (physics.md section 6), K = 100 N/m.
+pub mod collision {
+    /// Radius [m].
+    pub const RADIUS: f64 = super::RADIUS;
+    /// Density [kg/m^3] (m = 7.496e-14 kg at the REV radius).
+    pub const DENSITY: f64 = 1500.0;
+    /// Pair normal stiffness K [N/m].
+    pub const KN: f64 = 100.0;
+    /// Target restitution coefficient, sets the damping C.
+    pub const RESTITUTION: f64 = 0.5;
+    /// Approach speed of each sphere [m/s] (relative speed 2 v0).
+    pub const V0: f64 = 0.05;
+    /// Time step [s]: about 1/600 of the contact time.
+    pub const DT: f64 = 1e-10;
+    /// Steps written (contact lasts about 620).
+    pub const STEPS: usize = 1000;
+
+    /// Particle mass [kg], 4/3 pi R^3 rho.
+    pub fn mass() -> f64 {
+        4.0 / 3.0 * std::f64::consts::PI * RADIUS.powi(3) * DENSITY
+    }
+
+    /// Pair damping C [N s/m] giving restitution e for a linear spring-dashpot:
+    /// zeta = -ln e / sqrt(pi^2 + ln^2 e), C = 2 zeta sqrt(K m_eff), m_eff = m/2.
+    pub fn damping() -> f64 {
+        let ln_e = RESTITUTION.ln();
+        let zeta = -ln_e / (std::f64::consts::PI.powi(2) + ln_e * ln_e).sqrt();
+        2.0 * zeta * (KN * mass() / 2.0).sqrt()
+    }
+}
+
+/// All cases, in the order they run.
+pub fn all() -> Vec<Case> {
+    vec![
+        Case {
+            tool: Tool::Yade,
+            name: "capillary_pairs",
+            template_dir: "capillary_pairs",
+            template: "template.py",
+            description: "YADE ViscElCap pair force against gap, six laws x V/Vp {1e-5,1e-3,1e-2,5e-2} x theta {0,20} deg, equal spheres R = 2.285 um, gamma = 0.07197 N/m, bridge formed on contact, pulled apart at prescribed positions through rupture",
+            check_tolerance: CHECK_TOLERANCE,
+            kind: Kind::YadePairs,
+        },
+        Case {
+            tool: Tool::YadeMpfr150,
+            name: "capillary_hard",
+            template_dir: "capillary_pairs",
+            template: "template.py",
+            description: "yade-mpfr150 (150-bit) pair forces at hard points: gaps 1e-12..1e-3 R, just below rupture, tiny volumes; inputs passed exactly as doubles; 45 digits plus nearest double and remainder in ulps",
+            check_tolerance: CHECK_TOLERANCE,
+            kind: Kind::YadePairs,
+        },
+        Case {
+            tool: Tool::Liggghts,
+            name: "easo_pairs",
+            template_dir: "easo_pairs",
+            template: "template.in",
+            description: "LIGGGHTS easo/capillary/viscous pair force against gap (cgs run, converted to SI), theta 0, liquid content {7.5e-5,7.5e-3,7.5e-2,0.375}, zero viscosity, bridge formed on contact, pulled apart at prescribed positions through rupture",
+            check_tolerance: CHECK_TOLERANCE,
+            kind: Kind::LiggghtsPairs { cohesion: "easo/capillary/viscous" },
+        },
+        Case {
+            tool: Tool::Liggghts,
+            name: "washino_pairs",
+            template_dir: "easo_pairs",
+            template: "template.in",
+            description: "LIGGGHTS washino/capillary/viscous pair force against gap (cgs run, converted to SI), theta 0, liquid content {1e-4,1e-2,0.1,0.5}, zero viscosity, pulled apart at prescribed positions through rupture",
+            check_tolerance: CHECK_TOLERANCE,
+            kind: Kind::LiggghtsPairs { cohesion: "washino/capillary/viscous" },
+        },
+        Case {
+            tool: Tool::Yade,
+            name: "collision_viscel",
+            template_dir: "collision_viscel",
+            template: "template.py",
+            description: "YADE ViscElMat head-on collision of two equal spheres, K = 100 N/m, C for e = 0.5, v0 = +-0.05 m/s, dt = 1e-10 s: overlap and velocities against time",
+            check_tolerance: CHECK_TOLERANCE,
+            kind: Kind::YadeCollision,
+        },
+        Case {
+            tool: Tool::Liggghts,
+            name: "collision_hooke",
+            template_dir: "collision_hooke",
+            template: "template.in",
+            description: "LIGGGHTS hooke/stiffness (absolute_damping, limitForce) head-on collision, same K, C, m, v0, dt as yade/collision_viscel (cgs run, converted to SI): overlap and velocities against time",
+            check_tolerance: CHECK_TOLERANCE,
+            kind: Kind::LiggghtsCollision,
+        },
+    ]
+}
+
+/// Gap schedule of the double-precision curves, as fractions of YADE's own rupture distance
+/// s_c: 39 log-spaced points from 1e-5 s_c, then 0.5 .. 0.999 s_c, then one point at
+/// 1.001 s_c that must find the bridge broken.
+pub fn pair_fractions() -> Vec<f64> {
+    let mut f: Vec<f64> = (0..39)
+        .map(|k| 1e-5 * 10f64.powf(5.0 * k as f64 / 39.0))
+        .collect();
+    f.extend([0.5, 0.9, 0.99, 0.999, 1.001]);
+    f.sort_by(|a, b| a.partial_cmp(b).expect("finite"));
+    f.dedup();
+    f
+}
+
+/// The JSON parameters of a YADE case.
+pub fn yade_params(case: &Case) -> Value {
+    match case.kind {
+        Kind::YadePairs if case.tool == Tool::Yade => {
+            let gaps: Vec<Value> = pair_fractions().into_iter().map(|f| json!(["C", f])).collect();
+            let mut curves = Vec::new();
+            for law in YADE_LAWS {
+                for v in V_STARS {
+                    for th in THETAS_DEG {
+                        curves.push(json!({"law": law, "v_star": v, "theta_deg": th, "gaps": gaps}));
+                    }
+                }
+            }
+            json!({"precision": "double", "radius": RADIUS, "surface_tension": SURFACE_TENSION, "curves": curves})
+        }
+        Kind::YadePairs => {
+            // Hard points: tiny gaps (absolute, in units of R), mid gaps, just below rupture
+            // (fractions of s_c), and one point past it; tiny and ordinary volumes.
+            let mut gaps: Vec<Value> = [1e-12, 1e-9, 1e-6, 1e-3]
+                .iter()
+                .map(|g| json!(["R", g]))
+                .collect();
+            gaps.extend(
+                [0.5, 1.0 - 1e-6, 1.0 - 1e-9, 1.001]
+                    .iter()
+                    .map(|f| json!(["C", f])),
+            );
+            let mut curves = Vec::new();
+            for law in YADE_LAWS {
+                for v in [1e-9, 1e-7, 1e-5, 1e-2] {
+                    for th in THETAS_DEG {
+                        curves.push(json!({"law": law, "v_star": v, "theta_deg": th, "gaps": gaps}));
+                    }
+                }
+            }
+            json!({"precision": "mpfr150", "radius": RADIUS, "surface_tension": SURFACE_TENSION, "curves": curves})
+        }
+        Kind::YadeCollision => {
+            use collision::*;
+            json!({"radius": RADIUS, "density": DENSITY, "kn": KN, "cn": damping(), "v0": V0, "dt": DT, "steps": STEPS})
+        }
+        _ => unreachable!("not a YADE case"),
+    }
+}
+
+/// Fills `@NAME@` placeholders; fails if any remains.
+pub fn fill(template: &str, pairs: &[(&str, String)]) -> anyhow::Result<String> {
+    let mut out = template.to_string();
+    for (k, v) in pairs {
+        let key = format!("@{k}@");
+        anyhow::ensure!(out.contains(&key), "template lacks placeholder {key}");
+        out = out.replace(&key, v);
+    }
+    if let Some(pos) = out.find('@') {
+        let rest = &out[pos..];
+        if let Some(end) = rest[1..].find('@') {
+            let name = &rest[1..end + 1];
+            if !name.is_empty()
+                && name
+                    .chars()
+                    .all(|c| c.is_ascii_uppercase() || c == '_' || c.is_ascii_digit())
+            {
+                anyhow::bail!("placeholder @{name}@ left unfilled");
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// LIGGGHTS's bridge volume for two equal spheres of radius `r` [cm] and liquid content
+/// `x`, times 1000, evaluated in the same order of operations as LIGGGHTS 3.8.0
+/// (`cohesion_model_easo_capillary_viscous.h`, `..._washino_...`), so that the SI data
+/// carries the exact volume the peer used.
+pub fn liggghts_bond_volume_1000(cohesion: &str, r: f64, x: f64) -> f64 {
+    let vol_l1000 = 1333.333333 * std::f64::consts::PI * r * r * r * x;
+    if cohesion.starts_with("easo") {
+        let radsum = r + r;
+        let vol_bond = 0.5 * vol_l1000 * (1. - (1. - r * r / (radsum * radsum)).sqrt());
+        vol_bond + vol_bond
+    } else {
+        (vol_l1000 + vol_l1000) * 0.05
+    }
+}
+
+/// LIGGGHTS's rupture distance (theta = 0) [cm]: (1 + theta/2) cbrt(1000 V) 0.1.
+pub fn liggghts_dist_max(vol_bond_1000: f64) -> f64 {
+    vol_bond_1000.cbrt() * 0.1
+}
+
+/// Filled LIGGGHTS pair inputs: one per liquid content, `(file name, text)`.
+pub fn liggghts_pair_inputs(cohesion: &str, template: &str) -> anyhow::Result<Vec<(String, String)>> {
+    let contents: &[f64] = if cohesion.starts_with("easo") {
+        &EASO_CONTENTS
+    } else {
+        &WASHINO_CONTENTS
+    };
+    let r = RADIUS * 100.0; // cm
+    let d = 2.0 * r;
+    let mut out = Vec::new();
+    for (k, &x) in contents.iter().enumerate() {
+        let dist_max = liggghts_dist_max(liggghts_bond_volume_1000(cohesion, r, x));
+        let mut steps = String::new();
+        for f in pair_fractions() {
+            let pos = d + f * dist_max;
+            steps.push_str(&format!("set             atom 2 x {pos:e}\nrun             1\n"));
+        }
+        let text = fill(
+            template,
+            &[
+                ("SKIN", format!("{:e}", d)),
+                ("SURFACE_TENSION", format!("{:e}", SURFACE_TENSION * 1000.0)),
+                ("LIQUID_CONTENT", format!("{x:e}")),
+                // Past every rupture distance of these volumes, so that LIGGGHTS's own
+                // volume-based distance governs.
+                ("MAX_SEPARATION_RATIO", "2.0".to_string()),
+                ("COHESION", cohesion.to_string()),
+                ("X0", format!("{:e}", d * (1.0 - 1e-3))),
+                ("DIAMETER", format!("{d:e}")),
+                ("STEPS", steps),
+            ],
+        )?;
+        out.push((format!("input_{k}.in"), text));
+    }
+    Ok(out)
+}
+
+/// Filled LIGGGHTS collision input.
+pub fn liggghts_collision_input(template: &str) -> anyhow::Result<String> {
+    use collision::*;
+    let r = RADIUS * 100.0;
+    fill(
+        template,
+        &[
+            ("SKIN", format!("{r:e}")),
+            ("KN", format!("{:e}", KN * 1e3)),            // N/m -> dyn/cm
+            ("GAMMAN", format!("{:e}", damping() * 1e3)), // N s/m -> dyn s/cm
+            ("DT", format!("{DT:e}")),
+            ("X2", format!("{:e}", 2.0 * r)),
+            ("DIAMETER", format!("{:e}", 2.0 * r)),
+            ("DENSITY", format!("{:e}", DENSITY * 1e-3)), // kg/m^3 -> g/cm^3
+            ("V0", format!("{:e}", V0 * 100.0)),          // m/s -> cm/s
+            ("STEPS", format!("{STEPS}")),
+        ],
+    )
+}
