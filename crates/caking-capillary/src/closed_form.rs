@@ -237,9 +237,10 @@ pub fn lambert_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, sur
 pub fn soulie_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> f64 {
     let r = radius;
     let v_star = volume / (r * r * r);
+    let ln_v = v_star.ln();
     let a = -1.1 * v_star.powf(-0.53);
-    let b = (-0.148 * v_star.ln() - 0.96) * contact_angle * contact_angle - 0.0082 * v_star.ln() + 0.48;
-    let c = 0.0018 * v_star.ln() + 0.078;
+    let b = (-0.148 * ln_v - 0.96) * contact_angle * contact_angle - 0.0082 * ln_v + 0.48;
+    let c = 0.0018 * ln_v + 0.078;
     PI * surface_tension * (r * r).sqrt() * (c + (a * gap / r + b).exp())
 }
 
@@ -259,9 +260,10 @@ pub fn easo_force(
     let r_big = if radius1 >= radius2 { radius1 } else { radius2 };
     let r_inv = 1.0 / r_big;
     let v_scaled = volume * r_inv * r_inv * r_inv;
+    let ln_v = v_scaled.ln();
     let a = -1.1 * v_scaled.powf(-0.53);
-    let b = (-0.148 * v_scaled.ln() - 0.96) * contact_angle * contact_angle - 0.0082 * v_scaled.ln() + 0.48;
-    let c = 0.0018 * v_scaled.ln() + 0.078;
+    let b = (-0.148 * ln_v - 0.96) * contact_angle * contact_angle - 0.0082 * ln_v + 0.48;
+    let c = 0.0018 * ln_v + 0.078;
     PI * surface_tension * (radius1 * radius2).sqrt() * ((a * gap / r_big + b).exp() + c)
 }
 

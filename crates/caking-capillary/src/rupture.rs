@@ -21,10 +21,12 @@ pub fn lian(volume: f64, contact_angle: f64) -> f64 {
 ///
 /// YADE's `Law2_ScGeom_ViscElCapPhys_Basic::critDist` applies this rule to every
 /// `CapillarType`; within -1.3..+0.5 % of the exact rupture gap at theta = 0 (physics.md).
-/// Written with `powf` as YADE writes `pow`, so that it matches YADE to rounding.
+/// (YADE writes `pow(V*, 1/3.0)` and `pow(V*, 2.0/3.0)`; `cbrt` and its square agree with
+/// them to a few ulps, far inside the 1e-9 of a YADE comparison, at a fraction of the cost.)
 pub fn willett(volume: f64, radius: f64, contact_angle: f64) -> f64 {
     let v_star = volume / (radius * radius * radius);
-    let s_star = (1.0 + 0.5 * contact_angle) * (v_star.powf(1.0 / 3.0) + 0.1 * v_star.powf(2.0 / 3.0));
+    let v13 = v_star.cbrt();
+    let s_star = (1.0 + 0.5 * contact_angle) * (v13 + 0.1 * v13 * v13);
     s_star * radius
 }
 

@@ -190,6 +190,22 @@ pub fn window_gap_limit(radius: f64, filling_angle: f64, contact_angle: f64) -> 
 /// maximum of H(psi) (see [`window_gap_limit`]), found as the root of dH/dpsi on
 /// (0, pi/2 - theta). 30 deg at theta = 0. Independent of the radius.
 pub fn window_peak_angle(contact_angle: f64) -> f64 {
+    // The engine asks again and again for the same contact angle: remember the last one
+    // per thread (a pure function of theta, so the cache cannot change an answer).
+    thread_local! {
+        static LAST: std::cell::Cell<(u64, f64)> = const { std::cell::Cell::new((u64::MAX, f64::NAN)) };
+    }
+    let key = contact_angle.to_bits();
+    let (last_key, last_psi) = LAST.with(|c| c.get());
+    if last_key == key {
+        return last_psi;
+    }
+    let psi = compute_window_peak_angle(contact_angle);
+    LAST.with(|c| c.set((key, psi)));
+    psi
+}
+
+fn compute_window_peak_angle(contact_angle: f64) -> f64 {
     let theta = contact_angle;
     let hi = FRAC_PI_2 - theta;
     // dH/dpsi = cos(theta)/(2 - sin theta) > 0 at psi = 0 and -(cos theta + sin psi) < 0 at
@@ -402,7 +418,9 @@ fn warm_secant(hs: f64, vs: f64, theta: f64, hint: f64) -> Option<f64> {
         f0 = f1;
         x1 = x2;
         f1 = f(x1);
-        if step <= 8.0 * f64::EPSILON * x1 || f1 == 0.0 {
+        // Converged when the step is at rounding level, or the residual is (V^(1/4) to a
+        // few ulps of the target: the next step would be below the rounding of psi).
+        if step <= 8.0 * f64::EPSILON * x1 || f1.abs() <= 2.0 * f64::EPSILON * target {
             // Converged: accept only a root inside the window (where the root is unique).
             return (reduced_window_half_gap(x1, theta) >= hs).then_some(x1);
         }
