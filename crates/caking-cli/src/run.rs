@@ -1,21 +1,202 @@
-//! `caking run` and `caking check`: scene files (being written).
+//! `caking run` and `caking check`: load a scene file, print its resolved schedule, run it
+//! with CSV series and VTK snapshots.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::anyhow;
+use caking_engine::observe::{csv_header, csv_row, write_atomic};
+use caking_engine::{Dynamics, Motion};
+use caking_scene::{Scene, SceneError};
 
 use crate::CliError;
 
 /// Arguments of `caking run`.
 #[derive(Debug, clap::Args)]
-pub struct RunArgs {}
+pub struct RunArgs {
+    /// The scene file (TOML).
+    pub scene: PathBuf,
+    /// Worker threads (overrides the scene's `simulation.threads`).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Output folder (default: `out/<scene name>`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// No progress bar and no summary.
+    #[arg(long)]
+    pub quiet: bool,
+}
 
 /// Arguments of `caking check`.
 #[derive(Debug, clap::Args)]
-pub struct CheckArgs {}
+pub struct CheckArgs {
+    /// The scene file (TOML).
+    pub scene: PathBuf,
+}
 
-/// Runs `caking run`.
-pub fn run_main(_args: RunArgs) -> Result<(), CliError> {
-    Err(crate::usage!("caking run is not available yet"))
+fn scene_error(e: SceneError) -> CliError {
+    CliError::Usage(anyhow!("{e}"))
+}
+
+fn load(path: &PathBuf, threads: Option<usize>) -> Result<(Scene, Box<dyn Dynamics>), CliError> {
+    let scene = caking_scene::load(path).map_err(scene_error)?;
+    if threads == Some(0) {
+        return Err(crate::usage!("--threads must be at least 1"));
+    }
+    let sim = scene.build(threads).map_err(scene_error)?;
+    Ok((scene, sim))
+}
+
+/// The schedule line `a -> b -> ... -> observe(csv, vtk)`.
+fn schedule_line(scene: &Scene, sim: &dyn Dynamics) -> String {
+    let mut s = sim.schedule();
+    s.push(format!("observe({})", scene.observers().join(", ")));
+    s.join(" -> ")
+}
+
+fn warn_dt(sim: &dyn Dynamics) {
+    let c = sim.time_step_check();
+    if c.warning {
+        eprintln!(
+            "warning: dt = {:.3e} s is {:.2} of the critical time step {:.3e} s (more than {}): contacts are \
+             resolved with few steps",
+            c.dt,
+            c.dt / c.critical,
+            c.critical,
+            caking_engine::sim::DT_WARNING_FRACTION
+        );
+    }
 }
 
 /// Runs `caking check`.
-pub fn check_main(_args: CheckArgs) -> Result<(), CliError> {
-    Err(crate::usage!("caking check is not available yet"))
+pub fn check_main(args: CheckArgs) -> Result<(), CliError> {
+    let (scene, sim) = load(&args.scene, None)?;
+    let c = sim.time_step_check();
+    let (range, skin) = sim.neighbour_range();
+    let p = sim.particles();
+    let kinematic = p
+        .motion
+        .iter()
+        .filter(|m| matches!(m, Motion::Kinematic { .. }))
+        .count();
+    let r_max = p.max_radius();
+    println!("scene: {}", args.scene.display());
+    println!("schedule: {}", schedule_line(&scene, sim.as_ref()));
+    println!("dt: {:.4e} s", c.dt);
+    println!(
+        "critical dt: {:.4e} s (dt = {:.3} of it)",
+        c.critical,
+        c.dt / c.critical
+    );
+    println!(
+        "neighbour range: {:.4e} m ({:.3} R_max) + skin {:.4e} m ({:.3} R_max)",
+        range,
+        range / r_max,
+        skin,
+        skin / r_max
+    );
+    println!(
+        "particles: {} ({} free, {} kinematic)",
+        p.len(),
+        p.len() - kinematic,
+        kinematic
+    );
+    println!("candidate pairs: {}", sim.candidate_pairs());
+    let o = sim.observe();
+    println!("contacts: {}", o.contacts);
+    println!("bridges: {} (liquid {:.4e} m^3)", o.bridges, o.liquid_in_bridges);
+    println!("walls: {}", sim.walls().len());
+    println!(
+        "steps: {} ({:.4e} s simulated)",
+        scene.steps,
+        scene.steps as f64 * c.dt
+    );
+    warn_dt(sim.as_ref());
+    Ok(())
+}
+
+/// Runs `caking run`.
+pub fn run_main(args: RunArgs) -> Result<(), CliError> {
+    let (scene, mut sim) = load(&args.scene, args.threads)?;
+    let stem = args
+        .scene
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scene".into());
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&stem));
+    std::fs::create_dir_all(&out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
+    if !args.quiet {
+        println!("schedule: {}", schedule_line(&scene, sim.as_ref()));
+    }
+    warn_dt(sim.as_ref());
+    let csv_path = out.join("series.csv");
+    let mut csv = csv_header(sim.walls().len());
+    csv.push('\n');
+    csv.push_str(&csv_row(&sim.observe()));
+    csv.push('\n');
+    write_atomic(&csv_path, csv.as_bytes()).map_err(|e| anyhow!("{e}"))?;
+    let write_vtk = |sim: &dyn Dynamics| -> Result<(), CliError> {
+        let path = out.join(format!("snapshot_{:09}.vtu", sim.step()));
+        write_atomic(&path, sim.vtu().as_bytes()).map_err(|e| CliError::Failure(anyhow!("{e}")))
+    };
+    if scene.vtk_every > 0 {
+        write_vtk(sim.as_ref())?;
+    }
+    let bar = if args.quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        let b = indicatif::ProgressBar::new(scene.steps);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {per_sec} eta {eta} {msg}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    };
+    let start = Instant::now();
+    let mut done = 0u64;
+    while done < scene.steps {
+        let mut next = (done / scene.csv_every + 1) * scene.csv_every;
+        if scene.vtk_every > 0 {
+            next = next.min((done / scene.vtk_every + 1) * scene.vtk_every);
+        }
+        let n = next.min(scene.steps) - done;
+        if let Err(e) = sim.run(n) {
+            bar.abandon();
+            // The series written so far stays complete (each write is atomic).
+            return Err(CliError::Failure(anyhow!(
+                "run stopped at step {}: {e}",
+                sim.step()
+            )));
+        }
+        done += n;
+        bar.set_position(done);
+        if done % scene.csv_every == 0 || done == scene.steps {
+            let o = sim.observe();
+            bar.set_message(format!("KE {:.2e} J, bridges {}", o.kinetic_energy, o.bridges));
+            csv.push_str(&csv_row(&o));
+            csv.push('\n');
+            write_atomic(&csv_path, csv.as_bytes()).map_err(|e| anyhow!("{e}"))?;
+        }
+        if scene.vtk_every > 0 && done % scene.vtk_every == 0 {
+            write_vtk(sim.as_ref())?;
+        }
+    }
+    bar.finish_and_clear();
+    let secs = start.elapsed().as_secs_f64();
+    if !args.quiet {
+        let n = sim.particles().len() as f64;
+        println!(
+            "done: {} steps of {} particles in {:.2} s ({:.3e} particle-steps/s, {} thread(s)); output in {}",
+            scene.steps,
+            n,
+            secs,
+            n * scene.steps as f64 / secs.max(1e-9),
+            args.threads.unwrap_or(scene.settings.threads),
+            out.display()
+        );
+    }
+    Ok(())
 }

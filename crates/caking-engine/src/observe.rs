@@ -91,7 +91,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             elastic_energy: elastic,
             contacts,
             bridges: bridges.len(),
-            liquid_in_bridges: bridges.iter().map(|b| b.volume).sum(),
+            liquid_in_bridges: bridges.iter().fold(0.0, |s, b| s + b.volume),
             liquid_released: self.wetting.released_liquid(),
             stress,
             wall_forces: self.wall_force.clone(),

@@ -136,6 +136,11 @@ pub struct Simulation<C: ContactLaw, W: Wetting = NoCapillary> {
     pub history: Vec<C::History>,
     /// Contact forces of the last step, parallel to `neighbours.pairs`.
     pub pair_force: Vec<PairForce>,
+    /// Velocities the velocity-dependent forces see: v(t + dt) predicted as
+    /// v(t + dt/2) + F(t) dt / (2 m) [m/s].
+    eval_velocity: Vec<Vec3>,
+    /// Angular velocities predicted the same way [rad/s].
+    eval_angular: Vec<Vec3>,
     exec: Exec,
     time_step: TimeStepCheck,
 }
@@ -150,11 +155,11 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         wetting: W,
         settings: Settings,
     ) -> Result<Self, EngineError> {
-        let dt = require_positive("dt", settings.dt)?;
+        let dt = require_positive("simulation.dt", settings.dt)?;
         if let Some(d) = settings.damping {
             if !(0.0..1.0).contains(&d.coefficient) {
                 return Err(EngineError::InvalidParameter {
-                    name: "damping.coefficient".into(),
+                    name: "numerical_damping.coefficient".into(),
                     value: d.coefficient,
                     requirement: "in [0, 1)",
                 });
@@ -167,7 +172,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         }
         let r_max = particles.max_radius();
         let skin = match settings.skin {
-            Some(s) => require_non_negative("skin", s)?,
+            Some(s) => require_non_negative("simulation.skin", s)?,
             None => 0.1 * r_max,
         };
         let range = wetting.range(r_max);
@@ -204,6 +209,8 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         let mut sim = Simulation {
             history: vec![C::History::default(); neighbours.pairs.len()],
             pair_force: vec![PairForce::default(); neighbours.pairs.len()],
+            eval_velocity: particles.velocity.clone(),
+            eval_angular: particles.angular_velocity.clone(),
             particles,
             domain,
             contact,
@@ -280,9 +287,29 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         }
         self.step += 1;
         self.time += dt;
+        self.predict_velocities(0.5 * dt);
         self.compute_forces()?;
         self.kick(0.5 * dt);
         Ok(())
+    }
+
+    /// Predicts v(t + dt) = v(t + dt/2) + F(t) h / m for the dashpots (a first-order
+    /// predictor: with the half-step velocity alone the damping lags by dt/2, an O(dt)
+    /// error in the restitution; with it the error is O(dt^2)).
+    fn predict_velocities(&mut self, h: f64) {
+        let p = &self.particles;
+        for i in 0..p.len() {
+            match p.motion[i] {
+                Motion::Free => {
+                    self.eval_velocity[i] = p.velocity[i] + p.force[i] * (p.inv_mass[i] * h);
+                    self.eval_angular[i] = p.angular_velocity[i] + p.torque[i] * (p.inv_inertia[i] * h);
+                }
+                Motion::Kinematic { .. } => {
+                    self.eval_velocity[i] = p.velocity[i];
+                    self.eval_angular[i] = p.angular_velocity[i];
+                }
+            }
+        }
     }
 
     fn kick(&mut self, h: f64) {
@@ -325,6 +352,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             let law = &self.contact;
             let pairs = &self.neighbours.pairs;
             let dt = self.dt;
+            let (vel, ang) = (&self.eval_velocity, &self.eval_angular);
             self.exec
                 .for_each_mut2(&mut self.pair_force, &mut self.history, |k, out, hist| {
                     let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
@@ -343,9 +371,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                     let g = PairGeometry {
                         normal,
                         overlap: sum - dist,
-                        relative_velocity: particles.velocity[i] - particles.velocity[j]
-                            + (particles.angular_velocity[i] * ri + particles.angular_velocity[j] * rj)
-                                .cross(normal),
+                        relative_velocity: vel[i] - vel[j] + (ang[i] * ri + ang[j] * rj).cross(normal),
                         reduced_mass: mi * mj / (mi + mj),
                         reduced_radius: ri * rj / sum,
                     };
@@ -369,7 +395,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             for i in 0..p.len() {
                 let overlap = p.radius[i] - (p.position[i] - wall.point).dot(wall.normal);
                 if overlap > 0.0 {
-                    let vn = -(p.velocity[i] - wall.velocity).dot(wall.normal);
+                    let vn = -(self.eval_velocity[i] - wall.velocity).dot(wall.normal);
                     total += wall.normal * self.contact.wall(overlap, vn, p.mass[i], p.radius[i]);
                 }
             }

@@ -99,16 +99,21 @@ fn wet(law: LinearLaw, formation: Formation) -> CapillaryStage<LinearLaw> {
 /// spring-dashpot, e = exp(-zeta pi / sqrt(1 - zeta^2)), t_c = pi / (w0 sqrt(1 - zeta^2)),
 /// w0 = sqrt(K / m*) (damped oscillator, e.g. Schaefer, Dippel & Wolf 1996, eq. 10).
 #[rstest]
-#[case(0.0)]
-#[case(0.1)]
-#[case(0.3)]
-#[case(0.7)]
-fn normal_collision_restitution_and_contact_time(#[case] zeta: f64) {
+// Absolute tolerances on e. At 4000 steps per contact: (w0 dt)^2 ~ 6e-7, so 1e-5.
+#[case(0.0, 4000.0, 1e-5)]
+#[case(0.1, 4000.0, 1e-5)]
+#[case(0.3, 4000.0, 1e-5)]
+#[case(0.7, 4000.0, 1e-5)]
+// 32 steps per contact (the shipped pair scene): w0 dt ~ 0.1, the dashpot's error with the
+// velocity predictor is O((w0 dt)^2) ~ 1e-2 of the incoming speed.
+#[case(0.3, 32.0, 1e-2)]
+#[case(0.7, 32.0, 1e-2)]
+fn normal_collision_restitution_and_contact_time(#[case] zeta: f64, #[case] steps: f64, #[case] tol: f64) {
     let v0 = 0.01;
     let m_star = 0.5 * mass(R);
     let w0 = (K / m_star).sqrt();
     let t_contact = PI / (w0 * (1.0 - zeta * zeta).sqrt());
-    let dt = t_contact / 4000.0;
+    let dt = t_contact / steps;
     let spheres = [
         Sphere {
             velocity: Vec3::new(v0, 0.0, 0.0),
@@ -129,7 +134,7 @@ fn normal_collision_restitution_and_contact_time(#[case] zeta: f64) {
     .unwrap();
     let mut first = None;
     let mut last = None;
-    for _ in 0..20_000 {
+    for _ in 0..(5.0 * steps) as usize {
         sim.advance().unwrap();
         if sim.pair_force.iter().any(|p| p.touching) {
             first.get_or_insert(sim.time);
@@ -144,9 +149,7 @@ fn normal_collision_restitution_and_contact_time(#[case] zeta: f64) {
     );
     let e = (sim.particles.velocity[1].x - sim.particles.velocity[0].x) / (2.0 * v0);
     let expected = (-zeta * PI / (1.0 - zeta * zeta).sqrt()).exp();
-    // The dashpot force jumps to zero when the contact opens within a step: an impulse
-    // error of order C v dt ~ zeta w0 dt ~ 1e-3 of the momentum.
-    assert!((e - expected).abs() < 2e-3, "e {e} vs {expected}");
+    assert!((e - expected).abs() < tol, "e {e} vs {expected}");
 }
 
 /// Stick-slip: with a constant normal overlap and a constant tangential velocity the

@@ -1,1 +1,116 @@
-//! Scene files (being written).
+//! Scene files: a TOML description of a DEM run, validated and lowered to the engine.
+//!
+//! A scene names the effects it needs by optional tables (`[friction]`, `[capillary]`,
+//! `[gravity]`, `[numerical_damping]`, `[[wall]]`, `[[group]]`); absent tables give no
+//! stage. [`load`] parses (every table rejects unknown keys, errors name file, line and
+//! key), [`Scene::build`] makes the one exhaustive choice of concrete engine types and
+//! returns a [`caking_engine::Dynamics`].
+//!
+//! Shipped examples live in the repository's `scenes/` folder.
+
+pub mod file;
+mod lower;
+mod particles_csv;
+
+use std::path::{Path, PathBuf};
+
+pub use lower::{ContactChoice, Scene, WetChoice};
+pub use particles_csv::{read_particles_csv, ParticleFile};
+
+/// Why a scene cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    /// The file cannot be read.
+    #[error("{path}: cannot read: {message}")]
+    Read {
+        /// File.
+        path: String,
+        /// What happened.
+        message: String,
+    },
+    /// TOML syntax or structure (unknown key, wrong type, missing key).
+    #[error("{path}:{line}:{column}: {message}")]
+    Parse {
+        /// File.
+        path: String,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// The parser's message (names the key).
+        message: String,
+    },
+    /// A value is not acceptable.
+    #[error("{path}{}: {key}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Invalid {
+        /// File.
+        path: String,
+        /// Line of the key, where found.
+        line: Option<usize>,
+        /// The key, as `table.key`.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The engine refused the lowered setup.
+    #[error("{path}: {source}")]
+    Engine {
+        /// File.
+        path: String,
+        /// The engine's error.
+        source: caking_engine::EngineError,
+    },
+}
+
+/// 1-based line and column of byte offset `offset` in `text`.
+pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
+    (line, column)
+}
+
+/// The line where `key` is set inside `[table]` (or `[[table]]`), if it can be found.
+/// `table` is dotted for sub-tables (`particles.lattice`); an empty table means the top.
+pub fn locate_key(text: &str, table: &str, key: &str) -> Option<usize> {
+    let mut current = String::new();
+    for (k, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if line.starts_with('[') {
+            current = line.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+            continue;
+        }
+        if current == table {
+            if let Some((lhs, _)) = line.split_once('=') {
+                if lhs.trim() == key {
+                    return Some(k + 1);
+                }
+            }
+        }
+    }
+    None
+}
+
+/// Reads and parses a scene file (no validation of values yet: see [`Scene::from_file`]).
+pub fn parse(path: &Path, text: &str) -> Result<file::SceneFile, SceneError> {
+    toml::from_str(text).map_err(|e| {
+        let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
+        SceneError::Parse {
+            path: path.display().to_string(),
+            line,
+            column,
+            message: e.message().to_string(),
+        }
+    })
+}
+
+/// Loads, parses, validates and lowers the scene at `path`.
+pub fn load(path: &Path) -> Result<Scene, SceneError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::Read {
+        path: path.display().to_string(),
+        message: e.to_string(),
+    })?;
+    let parsed = parse(path, &text)?;
+    let dir: PathBuf = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    Scene::lower(path, &text, &dir, parsed)
+}

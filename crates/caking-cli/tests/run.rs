@@ -1,0 +1,139 @@
+//! `caking check` and `caking run` on the shipped scenes and on broken scene files.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn caking() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_caking"))
+}
+
+fn scenes_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
+}
+
+fn shipped_scenes() -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(scenes_dir())
+        .expect("scenes/ exists")
+        .map(|e| e.expect("readable").path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn check_works_on_every_shipped_scene() {
+    let scenes = shipped_scenes();
+    // pair collision, bridged pair pull, dry REV, the seed's wet REV.
+    assert!(scenes.len() >= 4, "{scenes:?}");
+    for s in scenes {
+        let out = caking().arg("check").arg(&s).output().expect("runs");
+        let stdout = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{}: {}",
+            s.display(),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(stdout.contains("schedule: neighbours(cell"), "{stdout}");
+        assert!(stdout.contains("critical dt:"), "{stdout}");
+        assert!(stdout.contains("bridges:"), "{stdout}");
+    }
+}
+
+#[test]
+fn wet_rev_check_shows_capillary_stage_and_bridges() {
+    let out = caking()
+        .arg("check")
+        .arg(scenes_dir().join("seed-rev-wet.toml"))
+        .output()
+        .expect("runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("-> capillary<toroidal, condensation> ->"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("particles: 10000"), "{stdout}");
+    let dry = caking()
+        .arg("check")
+        .arg(scenes_dir().join("dry-rev.toml"))
+        .output()
+        .expect("runs");
+    assert!(!String::from_utf8_lossy(&dry.stdout).contains("capillary"));
+}
+
+fn temp_scene(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("caking-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p
+}
+
+const PAIR: &str = "[simulation]\ndt = 2e-9\nsteps = 10\n\n[domain]\nmin = [-1e-5, -1e-5, -1e-5]\nmax = [1e-5, 1e-5, 1e-5]\n\n[particles]\ndensity = 1500.0\nspheres = [ { position = [-2.3e-6, 0.0, 0.0], radius = 2.285e-6 }, { position = [2.3e-6, 0.0, 0.0], radius = 2.285e-6 } ]\n\n[contact]\nmodel = \"linear\"\nstiffness = 100.0\n";
+
+#[test]
+fn misspelled_key_fails_with_its_line() {
+    // `stifness` on line 14.
+    let text = PAIR.replace("stiffness = 100.0", "stifness = 100.0");
+    assert_eq!(text.lines().position(|l| l.starts_with("stifness")), Some(13));
+    let p = temp_scene("typo.toml", &text);
+    let out = caking().arg("check").arg(&p).output().expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("typo.toml:14:"), "{stderr}");
+    assert!(stderr.contains("stifness"), "{stderr}");
+}
+
+#[test]
+fn bad_value_fails_naming_key_and_line() {
+    let text = PAIR.replace("stiffness = 100.0", "stiffness = -5.0");
+    let p = temp_scene("negative.toml", &text);
+    let out = caking().arg("check").arg(&p).output().expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("negative.toml:14: contact.stiffness"), "{stderr}");
+}
+
+#[test]
+fn too_large_time_step_is_an_error_at_dt() {
+    let text = PAIR.replace("dt = 2e-9", "dt = 5e-8");
+    let p = temp_scene("bigdt.toml", &text);
+    let out = caking().arg("check").arg(&p).output().expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("bigdt.toml:2: simulation.dt"), "{stderr}");
+}
+
+#[test]
+fn run_writes_a_complete_series() {
+    let dir = std::env::temp_dir().join(format!("caking-cli-run-{}", std::process::id()));
+    let out = caking()
+        .args(["run", "--quiet", "--out"])
+        .arg(&dir)
+        .arg(scenes_dir().join("pair-collision.toml"))
+        .output()
+        .expect("runs");
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(dir.join("series.csv")).expect("series written");
+    let rows: Vec<&str> = csv.lines().collect();
+    // Header, step 0, then every 20 steps to 1500.
+    assert_eq!(rows.len(), 2 + 1500 / 20);
+    assert!(rows.last().is_some_and(|r| r.starts_with("1500,")));
+    // Restitution 0.372 (damping ratio 0.3): kinetic energy ratio e^2 = 0.138.
+    let ke = |r: &str| {
+        r.split(',')
+            .nth(2)
+            .and_then(|x| x.parse::<f64>().ok())
+            .expect("ke")
+    };
+    let ratio = ke(rows[rows.len() - 1]) / ke(rows[1]);
+    let e = (-0.3 * std::f64::consts::PI / (1.0f64 - 0.09).sqrt()).exp();
+    // 32 steps per contact: the engine's tests bound the error of e by 1e-2 absolute at
+    // this resolution (5e-3 relative measured), so 3 % on e^2.
+    assert!(
+        (ratio - e * e).abs() < 0.03 * e * e,
+        "KE ratio {ratio} vs {}",
+        e * e
+    );
+}

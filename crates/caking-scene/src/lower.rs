@@ -1,0 +1,478 @@
+//! Validation of a parsed scene and lowering to engine types; [`Scene::build`] makes the
+//! one exhaustive choice of concrete stage types.
+
+use std::path::{Path, PathBuf};
+
+use caking_capillary::law::AnyLaw;
+use caking_capillary::LawKind;
+use caking_engine::{
+    CapillaryParams, CapillaryStage, Composed, ContactLaw, Coulomb, Domain, Dynamics, EngineError, Formation,
+    Hertz, LinearSpringDashpot, NoCapillary, NumericalDamping, Off, Particles, Settings, Simulation, Sphere,
+    Vec3, VolumeRule, Wall,
+};
+use rand::{Rng, SeedableRng};
+
+use crate::file::SceneFile;
+use crate::{locate_key, read_particles_csv, SceneError};
+
+/// The normal contact model chosen by `[contact] model`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ContactChoice {
+    /// `linear`.
+    Linear(LinearSpringDashpot),
+    /// `hertz`.
+    Hertz(Hertz),
+}
+
+/// The capillary stage chosen by `[capillary]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WetChoice {
+    /// The law.
+    pub law: LawKind,
+    /// The stage's parameters.
+    pub params: CapillaryParams,
+}
+
+/// A kinematic group.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Group {
+    /// Name.
+    pub name: String,
+    /// Velocity [m/s].
+    pub velocity: Vec3,
+    /// Member ids.
+    pub members: Vec<usize>,
+}
+
+/// A validated scene, ready to build.
+#[derive(Debug, Clone)]
+pub struct Scene {
+    /// The scene file.
+    pub path: PathBuf,
+    text: String,
+    /// Spheres.
+    pub spheres: Vec<Sphere>,
+    /// Box.
+    pub domain: Domain,
+    /// Engine settings.
+    pub settings: Settings,
+    /// Steps to run.
+    pub steps: u64,
+    /// Normal model.
+    pub contact: ContactChoice,
+    /// Friction, if any.
+    pub friction: Option<Coulomb>,
+    /// Capillary stage, if any.
+    pub wet: Option<WetChoice>,
+    /// Kinematic groups.
+    pub groups: Vec<Group>,
+    /// Steps between CSV rows.
+    pub csv_every: u64,
+    /// Steps between VTK snapshots (0: none).
+    pub vtk_every: u64,
+}
+
+fn v3(a: [f64; 3]) -> Vec3 {
+    Vec3::from_array(a)
+}
+
+impl Scene {
+    fn invalid(&self, table: &str, key: &str, message: impl Into<String>) -> SceneError {
+        invalid_in(&self.path, &self.text, table, key, message)
+    }
+
+    /// Validates a parsed file and lowers it; `dir` resolves relative file names.
+    pub fn lower(path: &Path, text: &str, dir: &Path, f: SceneFile) -> Result<Scene, SceneError> {
+        let bad = |table: &str, key: &str, message: String| invalid_in(path, text, table, key, message);
+        let positive = |table: &str, key: &str, v: f64| -> Result<f64, SceneError> {
+            if v.is_finite() && v > 0.0 {
+                Ok(v)
+            } else {
+                Err(bad(table, key, format!("must be finite and > 0, got {v}")))
+            }
+        };
+        let density = positive("particles", "density", f.particles.density)?;
+        // Particles and, where they define one, the box.
+        let sources = [
+            f.particles.spheres.is_some(),
+            f.particles.file.is_some(),
+            f.particles.lattice.is_some(),
+        ];
+        if sources.iter().filter(|&&s| s).count() != 1 {
+            return Err(bad(
+                "particles",
+                "spheres",
+                "give exactly one of `spheres`, `file` or `[particles.lattice]`".into(),
+            ));
+        }
+        let mut file_box: (Option<[f64; 3]>, Option<[f64; 3]>, Option<[bool; 3]>) = (None, None, None);
+        let spheres: Vec<Sphere> = if let Some(list) = &f.particles.spheres {
+            list.iter()
+                .map(|s| Sphere {
+                    velocity: v3(s.velocity.unwrap_or([0.0; 3])),
+                    ..Sphere::at_rest(v3(s.position), s.radius, density)
+                })
+                .collect()
+        } else if let Some(name) = &f.particles.file {
+            let p = dir.join(name);
+            let pf = read_particles_csv(&p).map_err(|m| bad("particles", "file", m))?;
+            file_box = (pf.box_min, pf.box_max, pf.periodic);
+            pf.positions
+                .iter()
+                .zip(&pf.radii)
+                .map(|(&x, &r)| Sphere::at_rest(v3(x), r, density))
+                .collect()
+        } else {
+            let l = f.particles.lattice.as_ref().expect("one source is present");
+            let r = positive("particles.lattice", "radius", l.radius)?;
+            let solid = 1.0 - l.porosity;
+            if !(solid > 0.0 && solid <= std::f64::consts::PI / 6.0) {
+                return Err(bad(
+                    "particles.lattice",
+                    "porosity",
+                    format!(
+                        "must be in [1 - pi/6, 1) = [0.4764, 1) for a cubic lattice, got {}",
+                        l.porosity
+                    ),
+                ));
+            }
+            if l.count.iter().any(|&c| c == 0) {
+                return Err(bad(
+                    "particles.lattice",
+                    "count",
+                    "every count must be >= 1".into(),
+                ));
+            }
+            let a = r * (4.0 * std::f64::consts::PI / (3.0 * solid)).cbrt();
+            let jitter = l.jitter.unwrap_or(0.9);
+            if !(0.0..=1.0).contains(&jitter) {
+                return Err(bad(
+                    "particles.lattice",
+                    "jitter",
+                    format!("must be in [0, 1], got {jitter}"),
+                ));
+            }
+            let amp = 0.5 * jitter * (a - 2.0 * r);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(l.seed.unwrap_or(12345));
+            let mut out = Vec::with_capacity(l.count.iter().product());
+            for k in 0..l.count[2] {
+                for j in 0..l.count[1] {
+                    for i in 0..l.count[0] {
+                        let mut c = Vec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * a;
+                        if amp > 0.0 {
+                            c += Vec3::new(
+                                rng.gen_range(-amp..=amp),
+                                rng.gen_range(-amp..=amp),
+                                rng.gen_range(-amp..=amp),
+                            );
+                        }
+                        out.push(Sphere::at_rest(c, r, density));
+                    }
+                }
+            }
+            let n = l.count.map(|c| c as f64 * a);
+            file_box = (Some([0.0; 3]), Some(n), Some([true; 3]));
+            out
+        };
+        let min = f
+            .domain
+            .min
+            .or(file_box.0)
+            .ok_or_else(|| bad("domain", "min", "missing: give [domain] min".into()))?;
+        let max = f
+            .domain
+            .max
+            .or(file_box.1)
+            .ok_or_else(|| bad("domain", "max", "missing: give [domain] max".into()))?;
+        let periodic = f.domain.periodic.or(file_box.2).unwrap_or([false; 3]);
+        let domain = Domain::new(v3(min), v3(max), periodic).map_err(|e| engine_error(path, text, e))?;
+        // Contact.
+        let zeta = f.contact.damping_ratio.unwrap_or(1.0);
+        let contact = match f.contact.model.as_str() {
+            "linear" => {
+                let k = f
+                    .contact
+                    .stiffness
+                    .ok_or_else(|| bad("contact", "stiffness", "missing for model = \"linear\"".into()))?;
+                ContactChoice::Linear(
+                    LinearSpringDashpot::new(k, zeta).map_err(|e| engine_error(path, text, e))?,
+                )
+            }
+            "hertz" => {
+                let e = f.contact.effective_modulus.ok_or_else(|| {
+                    bad(
+                        "contact",
+                        "effective_modulus",
+                        "missing for model = \"hertz\"".into(),
+                    )
+                })?;
+                ContactChoice::Hertz(Hertz::new(e, zeta).map_err(|e| engine_error(path, text, e))?)
+            }
+            other => {
+                return Err(bad(
+                    "contact",
+                    "model",
+                    format!("unknown model '{other}'; known: linear, hertz"),
+                ))
+            }
+        };
+        let friction = match &f.friction {
+            None => None,
+            Some(t) => Some(
+                Coulomb::new(
+                    t.coefficient,
+                    t.stiffness_ratio.unwrap_or(1.0),
+                    t.damping_ratio.unwrap_or(1.0),
+                )
+                .map_err(|e| engine_error(path, text, e))?,
+            ),
+        };
+        let wet = match &f.capillary {
+            None => None,
+            Some(c) => {
+                let law: LawKind = c
+                    .law
+                    .parse()
+                    .map_err(|e: caking_capillary::law::UnknownLaw| bad("capillary", "law", e.to_string()))?;
+                let formation = match c.formation.as_deref().unwrap_or("condensation") {
+                    "condensation" => Formation::Condensation {
+                        cutoff_ratio: c.cutoff_ratio.unwrap_or(0.3),
+                    },
+                    "on-contact" => {
+                        if c.cutoff_ratio.is_some() {
+                            return Err(bad(
+                                "capillary",
+                                "cutoff_ratio",
+                                "only for formation = \"condensation\"".into(),
+                            ));
+                        }
+                        Formation::OnContact
+                    }
+                    other => {
+                        return Err(bad(
+                            "capillary",
+                            "formation",
+                            format!("unknown formation '{other}'; known: condensation, on-contact"),
+                        ))
+                    }
+                };
+                let volume = match (c.volume, c.saturation) {
+                    (Some(v), None) => VolumeRule::PerBridge(v),
+                    (None, Some(s)) => VolumeRule::Saturation(s),
+                    _ => {
+                        return Err(bad(
+                            "capillary",
+                            "volume",
+                            "give exactly one of `volume` or `saturation`".into(),
+                        ))
+                    }
+                };
+                let theta = c.contact_angle_deg.unwrap_or(0.0);
+                if !(0.0..90.0).contains(&theta) {
+                    return Err(bad(
+                        "capillary",
+                        "contact_angle_deg",
+                        format!("must be in [0, 90), got {theta}"),
+                    ));
+                }
+                let params = CapillaryParams {
+                    surface_tension: c.surface_tension.unwrap_or(0.072),
+                    contact_angle: theta.to_radians(),
+                    formation,
+                    volume,
+                };
+                params.validate().map_err(|e| engine_error(path, text, e))?;
+                Some(WetChoice { law, params })
+            }
+        };
+        let walls = f
+            .walls
+            .iter()
+            .map(|w| Wall::new(v3(w.point), v3(w.normal), v3(w.velocity.unwrap_or([0.0; 3]))))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| engine_error(path, text, e))?;
+        let mut groups = Vec::new();
+        for g in &f.groups {
+            let members: Vec<usize> = if let Some(ids) = &g.ids {
+                if let Some(&bad_id) = ids.iter().find(|&&i| i >= spheres.len()) {
+                    return Err(bad(
+                        "group",
+                        "ids",
+                        format!("group '{}': no particle {bad_id}", g.name),
+                    ));
+                }
+                ids.clone()
+            } else {
+                let axis = match g.axis.as_deref() {
+                    Some("x") => 0,
+                    Some("y") => 1,
+                    Some("z") => 2,
+                    other => {
+                        return Err(bad(
+                            "group",
+                            "axis",
+                            format!("group '{}': axis must be x, y or z, got {other:?}", g.name),
+                        ))
+                    }
+                };
+                let (lo, hi) = (g.min.unwrap_or(f64::NEG_INFINITY), g.max.unwrap_or(f64::INFINITY));
+                (0..spheres.len())
+                    .filter(|&i| (lo..=hi).contains(&spheres[i].position[axis]))
+                    .collect()
+            };
+            groups.push(Group {
+                name: g.name.clone(),
+                velocity: v3(g.velocity),
+                members,
+            });
+        }
+        let steps = f.simulation.steps;
+        let out = f.output.clone();
+        let csv_every = out
+            .as_ref()
+            .and_then(|o| o.csv_every)
+            .unwrap_or((steps / 100).max(1));
+        if csv_every == 0 {
+            return Err(bad("output", "csv_every", "must be >= 1".into()));
+        }
+        Ok(Scene {
+            path: path.to_path_buf(),
+            text: text.to_string(),
+            spheres,
+            domain,
+            settings: Settings {
+                dt: f.simulation.dt,
+                skin: f.simulation.skin,
+                gravity: f.gravity.map(|g| v3(g.acceleration)),
+                damping: f.numerical_damping.map(|d| NumericalDamping {
+                    coefficient: d.coefficient,
+                }),
+                walls,
+                threads: f.simulation.threads.unwrap_or(1),
+            },
+            steps,
+            contact,
+            friction,
+            wet,
+            groups,
+            csv_every,
+            vtk_every: out.and_then(|o| o.vtk_every).unwrap_or(0),
+        })
+    }
+
+    /// The observers a run writes, for the schedule line.
+    pub fn observers(&self) -> Vec<&'static str> {
+        let mut v = vec!["csv"];
+        if self.vtk_every > 0 {
+            v.push("vtk");
+        }
+        v
+    }
+
+    /// Builds the simulation with `threads` (overriding the scene's) worker threads.
+    pub fn build(&self, threads: Option<usize>) -> Result<Box<dyn Dynamics>, SceneError> {
+        let mut settings = self.settings.clone();
+        if let Some(t) = threads {
+            settings.threads = t;
+        }
+        let mut particles = Particles::new(&self.spheres).map_err(|e| self.engine(e))?;
+        for g in &self.groups {
+            let k = particles.add_group(g.velocity);
+            for &id in &g.members {
+                particles.set_kinematic(id, k).map_err(|e| self.engine(e))?;
+            }
+        }
+        match (self.contact, self.friction) {
+            (ContactChoice::Linear(n), None) => self.finish(
+                particles,
+                settings,
+                Composed {
+                    normal: n,
+                    tangential: Off,
+                },
+            ),
+            (ContactChoice::Linear(n), Some(t)) => self.finish(
+                particles,
+                settings,
+                Composed {
+                    normal: n,
+                    tangential: t,
+                },
+            ),
+            (ContactChoice::Hertz(n), None) => self.finish(
+                particles,
+                settings,
+                Composed {
+                    normal: n,
+                    tangential: Off,
+                },
+            ),
+            (ContactChoice::Hertz(n), Some(t)) => self.finish(
+                particles,
+                settings,
+                Composed {
+                    normal: n,
+                    tangential: t,
+                },
+            ),
+        }
+    }
+
+    fn finish<C: ContactLaw + 'static>(
+        &self,
+        particles: Particles,
+        settings: Settings,
+        contact: C,
+    ) -> Result<Box<dyn Dynamics>, SceneError> {
+        let sim: Box<dyn Dynamics> = match &self.wet {
+            None => Box::new(
+                Simulation::new(particles, self.domain, contact, NoCapillary, settings)
+                    .map_err(|e| self.engine(e))?,
+            ),
+            Some(w) => {
+                let stage = CapillaryStage::new(AnyLaw::new(w.law), w.params).map_err(|e| self.engine(e))?;
+                Box::new(
+                    Simulation::new(particles, self.domain, contact, stage, settings)
+                        .map_err(|e| self.engine(e))?,
+                )
+            }
+        };
+        Ok(sim)
+    }
+
+    fn engine(&self, e: EngineError) -> SceneError {
+        engine_error(&self.path, &self.text, e)
+    }
+
+    /// An error about `table.key` of this scene, with the key's line where found.
+    pub fn error_at(&self, table: &str, key: &str, message: impl Into<String>) -> SceneError {
+        self.invalid(table, key, message)
+    }
+}
+
+fn invalid_in(path: &Path, text: &str, table: &str, key: &str, message: impl Into<String>) -> SceneError {
+    SceneError::Invalid {
+        path: path.display().to_string(),
+        line: locate_key(text, table, key),
+        key: format!("{table}.{key}"),
+        message: message.into(),
+    }
+}
+
+/// Maps an engine error to a scene error at the key it names, where it names one.
+fn engine_error(path: &Path, text: &str, e: EngineError) -> SceneError {
+    let key = match &e {
+        EngineError::InvalidParameter { name, .. } => {
+            name.split_once('.').map(|(t, k)| (t.to_string(), k.to_string()))
+        }
+        EngineError::TimeStepTooLarge { .. } => Some(("simulation".into(), "dt".into())),
+        _ => None,
+    };
+    match key {
+        Some((table, k)) => invalid_in(path, text, &table, &k, e.to_string()),
+        None => SceneError::Engine {
+            path: path.display().to_string(),
+            source: e,
+        },
+    }
+}
