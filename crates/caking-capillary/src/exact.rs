@@ -22,24 +22,29 @@
 //! - Volume: V / R^3 = 2 * integral(pi y^2 dx) - 2 pi a^2 (3 - a) / 3, a = 1 - cos psi
 //!   (the two wetted spherical caps).
 //!
-//! The integrator is an adaptive Dormand-Prince 5(4) Runge-Kutta scheme; the contact is located
-//! by Newton iteration on the length of the last step. The variational equations (derivatives
-//! of the state with respect to y0 and u*) are integrated alongside, so every shot also returns
-//! the exact Jacobian of (half gap, volume) with respect to (y0, u*), which the Newton solves
-//! use.
+//! The meridian is integrated BACKWARDS, from the contact line (parameters: filling angle psi
+//! and suction u*; there y = sin psi and phi = pi/2 - psi - theta) to the mid-plane (phi = 0,
+//! where y = y0): this chart covers the whole solution family smoothly, whereas shooting from
+//! the neck in (y0, u*) breaks down for theta > 0 where the contact point stops being a
+//! transversal crossing. The integrator is an adaptive Dormand-Prince 5(4) Runge-Kutta scheme;
+//! the mid-plane is located by Newton iteration on the length of the last step. The
+//! variational equations (derivatives of the state with respect to psi and u*) are integrated
+//! alongside, so every shot also returns the exact Jacobian of (half gap, volume) with respect
+//! to (psi, u*), which the Newton solves use.
 //!
 //! # Branches and rupture
 //!
-//! At a fixed volume the solutions form a curve in (y0, u*); along it the gap first grows as
-//! the neck thins (the stable, physical branch), reaches a maximum (the rupture gap, a fold)
-//! and then shrinks again (the unstable branch). Near rupture two solutions share a gap and a
-//! cold Newton solve can land on the unstable one (physics.md: V/R^3 = 0.01, s = 0.2 R gives
-//! F/(2 pi R gamma) = 0.039 there, against 0.0925 on the physical branch). The physical
-//! solution is found by CONTINUATION from contact: the volume curve is followed from the
-//! contact solution (s = 0) towards thinner necks, each point warm-started from the previous
-//! one, until the target gap is bracketed; the fold is where dh/dy0 along the curve changes
-//! sign, located by a bracketed root. A solution is on the physical branch exactly when
-//! dh/dy0 < 0 along the volume curve ([`Shot::gap_slope`]).
+//! At a fixed volume the solutions form a curve in (psi, u*); along it the gap first grows
+//! (the stable, physical branch), reaches a maximum (the rupture gap, a fold where the
+//! Jacobian d(h, V)/d(psi, u*) is singular) and then shrinks again (the unstable branch).
+//! Near rupture two solutions share a gap and a cold Newton solve can land on the unstable
+//! one (physics.md: V/R^3 = 0.01, s = 0.2 R gives F/(2 pi R gamma) = 0.039 there, against
+//! 0.0925 on the physical branch). The physical solution is found by CONTINUATION from
+//! contact: pseudo-arclength continuation follows the volume curve from the contact solution
+//! (s = 0) in the direction of growing gap, each point warm-started from the previous one,
+//! until the target gap is bracketed (then a warm Newton solve, checked to stay inside the
+//! bracket, or regula falsi along it); the fold is where the gap stops growing along the
+//! curve, located by a bracketed root.
 //!
 //! # Unequal spheres
 //!
@@ -74,52 +79,50 @@ pub struct ExactBridge {
     pub neck_radius: f64,
     /// Suction Dp = p_gas - p_liquid [Pa] (positive for a concave bridge).
     pub suction: f64,
-    /// Capillary force [N], attraction positive: F = 2 pi gamma y0 + pi y0^2 Dp.
+    /// Capillary force [N], attraction positive:
+    /// F = 2 pi gamma R sin psi sin(psi + theta) + pi R^2 Dp sin^2 psi.
     pub force: f64,
     /// Liquid volume [m^3].
     pub volume: f64,
     /// Surface-to-surface gap s [m].
     pub gap: f64,
-    /// Whether the solution lies on the physical (stable) branch of its volume curve: the
-    /// gap grows as the neck thins (dh/dy0 < 0 at fixed volume).
-    pub physical_branch: bool,
 }
 
-/// The result of one shot: the meridian integrated from the neck to the contact line, in
-/// units of R (lengths), R^3 (volume), gamma / R (suction) and gamma R (force).
+/// The result of one shot: the meridian integrated from the contact line (filling angle psi,
+/// suction u*) back to the mid-plane, in units of R (lengths), R^3 (volume), gamma / R
+/// (suction) and gamma R (force).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Shot {
-    /// Neck radius y0 / R.
-    pub neck_radius: f64,
+    /// Filling angle psi [rad].
+    pub filling_angle: f64,
     /// Dimensionless suction u* = Dp R / gamma.
     pub suction: f64,
     /// Contact angle theta [rad].
     pub contact_angle: f64,
-    /// Filling angle psi [rad].
-    pub filling_angle: f64,
+    /// Neck radius y0 / R (radius of the bridge at the mid-plane).
+    pub neck_radius: f64,
     /// Half gap h / R = x_c + cos psi - 1 (the full gap is s = 2 h).
     pub half_gap: f64,
     /// Volume V / R^3.
     pub volume: f64,
-    /// Force F / (gamma R) from the neck: 2 pi y0 + pi y0^2 u*.
+    /// Force F / (gamma R) at the contact line: 2 pi sin psi sin(psi + theta) + pi u* sin^2 psi.
     pub force: f64,
-    /// Force F / (gamma R) from the contact line: 2 pi sin psi sin(psi + theta) +
-    /// pi u* sin^2 psi (equal to [`Shot::force`] up to the integration error).
-    pub force_contact_line: f64,
-    /// d(half gap)/d(y0, u*).
+    /// Force F / (gamma R) at the neck: 2 pi y0 + pi y0^2 u* (equal to [`Shot::force`] up to
+    /// the integration error: a self-consistency check).
+    pub force_neck: f64,
+    /// d(half gap)/d(psi, u*).
     pub d_half_gap: [f64; 2],
-    /// d(volume)/d(y0, u*).
+    /// d(volume)/d(psi, u*).
     pub d_volume: [f64; 2],
-    /// Arc length of the half meridian, neck to contact, / R.
+    /// Arc length of the half meridian, contact to mid-plane, / R.
     pub arc_length: f64,
 }
 
 impl Shot {
-    /// Slope dh/dy0 of the half gap along the curve of constant volume,
-    /// h_y0 - h_u V_y0 / V_u: negative on the physical branch, zero at rupture (the fold),
-    /// positive on the unstable branch.
-    pub fn gap_slope(&self) -> f64 {
-        self.d_half_gap[0] - self.d_half_gap[1] * self.d_volume[0] / self.d_volume[1]
+    /// Jacobian determinant d(h, V)/d(psi, u*): zero at rupture (the fold of the curve of
+    /// constant volume).
+    pub fn jacobian_det(&self) -> f64 {
+        self.d_half_gap[0] * self.d_volume[1] - self.d_half_gap[1] * self.d_volume[0]
     }
 
     /// F / (2 pi R gamma), the usual normalisation (Willett, YADE).
@@ -136,7 +139,6 @@ impl Shot {
             force: self.force * surface_tension * radius,
             volume: self.volume * radius.powi(3),
             gap: 2.0 * self.half_gap * radius,
-            physical_branch: self.gap_slope() < 0.0,
         }
     }
 }
@@ -145,7 +147,8 @@ impl Shot {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ExactSolver {
     /// Relative tolerance of the adaptive Runge-Kutta integration (per step, on x, y, phi and
-    /// the volume integral). The default 1e-11 converges the force to about 1e-9 relative.
+    /// the volume integral). The default 1e-11 converges the force to better than 1e-8
+    /// relative (tests/exact.rs checks this by refinement).
     pub rtol: f64,
 }
 
@@ -160,8 +163,10 @@ type State = [f64; N];
 
 /// Largest number of Runge-Kutta steps of one shot before it is declared a failure.
 const MAX_STEPS: usize = 20_000;
+/// Newton tolerance on the scaled residuals ((h - h_t) / sqrt(V), (V - V_t) / V_t).
+const NEWTON_TOL: f64 = 1e-12;
 
-// Dormand-Prince 5(4) tableau.
+// Dormand-Prince 5(4) tableau (Hairer, Norsett & Wanner, Solving ODEs I, table 5.2).
 const A21: f64 = 1.0 / 5.0;
 const A31: f64 = 3.0 / 40.0;
 const A32: f64 = 9.0 / 40.0;
@@ -189,25 +194,26 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
-/// Right-hand side: meridian (x, y, phi, q = integral pi y^2 dx) and its derivatives with
-/// respect to y0 (indices 4..8) and u* (indices 8..12).
+/// Right-hand side in the backward arc length tau (from the contact line towards the
+/// mid-plane): meridian (x, y, phi, q = integral pi y^2 dx) and its derivatives with respect
+/// to psi (indices 4..8) and u* (indices 8..12).
 #[inline]
 fn rhs(z: &State, u: f64) -> State {
     let (s, c) = z[2].sin_cos();
-    let iy = 1.0 / z[1];
     let y = z[1];
+    let iy = 1.0 / y;
     let mut d = [0.0; N];
-    d[0] = c;
-    d[1] = s;
-    d[2] = u + c * iy;
-    d[3] = PI * y * y * c;
+    d[0] = -c;
+    d[1] = -s;
+    d[2] = -(u + c * iy);
+    d[3] = -PI * y * y * c;
     for k in 0..2 {
         let o = 4 + 4 * k;
         let (yy, pp) = (z[o + 1], z[o + 2]);
-        d[o] = -s * pp;
-        d[o + 1] = c * pp;
-        d[o + 2] = if k == 1 { 1.0 } else { 0.0 } - s * iy * pp - c * iy * iy * yy;
-        d[o + 3] = PI * (2.0 * y * c * yy - y * y * s * pp);
+        d[o] = s * pp;
+        d[o + 1] = -c * pp;
+        d[o + 2] = -((if k == 1 { 1.0 } else { 0.0 }) - s * iy * pp - c * iy * iy * yy);
+        d[o + 3] = -PI * (2.0 * y * c * yy - y * y * s * pp);
     }
     d
 }
@@ -232,10 +238,7 @@ fn dp_step(z: &State, k1: &State, h: f64, u: f64) -> (State, State, State) {
     let k3 = rhs(&axpy(z, h, &[(A31, k1), (A32, &k2)]), u);
     let k4 = rhs(&axpy(z, h, &[(A41, k1), (A42, &k2), (A43, &k3)]), u);
     let k5 = rhs(&axpy(z, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]), u);
-    let k6 = rhs(
-        &axpy(z, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
-        u,
-    );
+    let k6 = rhs(&axpy(z, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]), u);
     let znew = axpy(z, h, &[(B1, k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
     let k7 = rhs(&znew, u);
     let mut err = [0.0; N];
@@ -245,15 +248,38 @@ fn dp_step(z: &State, k1: &State, h: f64, u: f64) -> (State, State, State) {
     (znew, k7, err)
 }
 
-/// Contact condition g = phi + asin(y) + theta - pi/2 (zero where the meridian meets the
-/// sphere at the contact angle) and its arc-length derivative.
-#[inline]
-fn contact_fn(z: &State, dz: &State, theta: f64) -> (f64, f64) {
-    let y = z[1];
-    let c = (1.0 - y * y).max(0.0).sqrt();
-    let g = z[2] + y.asin() + theta - FRAC_PI_2;
-    let gd = dz[2] + dz[1] / c;
-    (g, gd)
+/// Newton iteration on the length of the last step for the mid-plane condition phi = 0,
+/// bracketed by [0, h] (phi has sign `sign0` at 0 and the other sign at h).
+fn locate_midplane(z: &State, k: &State, h: f64, u: f64, sign0: f64) -> (State, State, f64) {
+    let mut lo = 0.0;
+    let mut hi = h;
+    let mut sigma = if k[2] != 0.0 { -z[2] / k[2] } else { 0.5 * h };
+    if !(sigma > 0.0 && sigma < h) {
+        sigma = 0.5 * h;
+    }
+    let mut best = None;
+    for _ in 0..60 {
+        let (zs, ks, _) = dp_step(z, k, sigma, u);
+        let g = zs[2];
+        best = Some((zs, ks, sigma));
+        if g == 0.0 || g.abs() < 1e-15 || hi - lo <= 1e-16 * h {
+            break;
+        }
+        if g.signum() == sign0 {
+            lo = sigma;
+        } else {
+            hi = sigma;
+        }
+        let mut next = if ks[2] != 0.0 { sigma - g / ks[2] } else { f64::NAN };
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        sigma = next;
+    }
+    best.unwrap_or_else(|| {
+        let (zs, ks, _) = dp_step(z, k, sigma, u);
+        (zs, ks, sigma)
+    })
 }
 
 fn shot_failure(detail: String) -> CapillaryError {
@@ -267,7 +293,7 @@ fn solve_failure(solver: &'static str, detail: String) -> CapillaryError {
     CapillaryError::NoConvergence { solver, detail }
 }
 
-/// One point of the profile, for [`ExactSolver::profile_points`].
+/// Where [`ExactSolver::shoot_inner`] records profile points, if anywhere.
 type ProfileSink<'a> = Option<&'a mut Vec<[f64; 2]>>;
 
 impl ExactSolver {
@@ -284,61 +310,61 @@ impl ExactSolver {
         Ok(Self { rtol })
     }
 
-    /// Integrates the meridian from the neck (radius `neck_radius` = y0 / R, suction
-    /// `suction` = u* = Dp R / gamma) to the contact line for contact angle `contact_angle`
-    /// [rad], in units of R and gamma (see the module docs for the equations).
+    /// Integrates the meridian from the contact line (filling angle `filling_angle` [rad],
+    /// where y = sin psi and phi = pi/2 - psi - theta) back to the mid-plane (phi = 0) at
+    /// suction `suction` = u* = Dp R / gamma and contact angle `contact_angle` [rad], in units
+    /// of R and gamma (see the module docs for the equations).
     ///
-    /// Errors when the profile never meets a sphere (it reaches the axis, y > R, or turns
-    /// back) or the integration does not finish.
-    pub fn shoot(&self, neck_radius: f64, suction: f64, contact_angle: f64) -> Result<Shot, CapillaryError> {
-        self.shoot_inner(neck_radius, suction, contact_angle, None, 0.0)
+    /// Errors when the profile never reaches a mid-plane (it reaches the axis or turns over)
+    /// or the integration does not finish.
+    pub fn shoot(&self, filling_angle: f64, suction: f64, contact_angle: f64) -> Result<Shot, CapillaryError> {
+        self.shoot_inner(filling_angle, suction, contact_angle, None, 0.0)
     }
 
     fn shoot_inner(
         &self,
-        y0: f64,
+        psi: f64,
         u: f64,
         theta: f64,
         mut sink: ProfileSink<'_>,
         max_step: f64,
     ) -> Result<Shot, CapillaryError> {
-        if !(y0 > 0.0 && y0 < 1.0) || !u.is_finite() || !theta.is_finite() {
+        if !(psi > 0.0 && psi < FRAC_PI_2) || !u.is_finite() || !theta.is_finite() {
             return Err(shot_failure(format!(
-                "neck radius y0 = {y0} must be in (0, 1) R, suction u* = {u} and theta = {theta} finite"
+                "filling angle psi = {psi} must be in (0, pi/2), suction u* = {u} and theta = {theta} finite"
             )));
         }
         let rtol = self.rtol;
+        let (sp, cp) = psi.sin_cos();
         let mut z: State = [0.0; N];
-        z[1] = y0;
-        z[5] = 1.0; // dy/dy0 at the neck
+        z[1] = sp;
+        z[2] = FRAC_PI_2 - psi - theta;
+        z[5] = cp; // dy/dpsi
+        z[6] = -1.0; // dphi/dpsi
         let mut k = rhs(&z, u);
-        let (g0, _) = contact_fn(&z, &k, theta);
-        let sign0 = g0.signum();
-        // Absolute error floors: lengths scale with y0, the volume integral with y0^4 at most.
-        let atol = [
-            rtol * y0 * 1e-2,
-            rtol * y0 * 1e-2,
-            rtol * 1e-2,
-            rtol * PI * y0.powi(4) * 1e-3,
-        ];
-        let curv = (u + 1.0 / y0).abs();
-        let mut h = 0.05 * y0.min(1.0 / curv.max(1e-300));
+        let sign0 = z[2].signum();
+        let l = sp;
+        // Absolute error floors: lengths scale with sin psi, the volume integral with its fourth
+        // power at most.
+        let atol = [rtol * l * 1e-2, rtol * l * 1e-2, rtol * 1e-2, rtol * PI * l.powi(4) * 1e-3];
+        let curv = k[2].abs();
+        let mut h = 0.05 * l.min(1.0 / curv.max(1e-300));
         if max_step > 0.0 {
             h = h.min(max_step);
         }
-        let mut s = 0.0;
         if let Some(v) = sink.as_deref_mut() {
-            v.push([0.0, y0]);
+            v.push([z[0], z[1]]);
         }
-        if g0 == 0.0 {
-            return Ok(self.finish(y0, u, theta, &z, &k, 0.0));
+        if z[2] == 0.0 {
+            return Ok(self.finish(psi, u, theta, &z, &k, 0.0));
         }
+        let mut arc = 0.0;
         let mut steps = 0;
         loop {
             steps += 1;
             if steps > MAX_STEPS {
                 return Err(shot_failure(format!(
-                    "no contact after {MAX_STEPS} steps (y0 = {y0}, u* = {u}, theta = {theta})"
+                    "no mid-plane after {MAX_STEPS} steps (psi = {psi}, u* = {u}, theta = {theta})"
                 )));
             }
             let (zn, kn, err) = dp_step(&z, &k, h, u);
@@ -348,11 +374,10 @@ impl ExactSolver {
                 en = en.max((err[i] / sc).abs());
             }
             if !en.is_finite() || zn[1] <= 0.0 {
-                // Reached the axis or produced garbage: retry shorter, give up when tiny.
                 h *= 0.25;
-                if h < 1e-14 * y0 {
+                if h < 1e-14 * l {
                     return Err(shot_failure(format!(
-                        "profile reaches the axis (y0 = {y0}, u* = {u}, theta = {theta})"
+                        "profile reaches the axis (psi = {psi}, u* = {u}, theta = {theta})"
                     )));
                 }
                 continue;
@@ -361,27 +386,20 @@ impl ExactSolver {
                 h *= (0.9 * en.powf(-0.2)).max(0.2);
                 continue;
             }
-            // Accepted step. Check for the contact within it.
-            let crosses_top = zn[1] >= 1.0;
-            let (gn, _) = if crosses_top {
-                (sign0, 0.0)
-            } else {
-                contact_fn(&zn, &kn, theta)
-            };
-            if crosses_top || gn.signum() != sign0 || gn == 0.0 {
-                let (ze, ke, se) = self.locate_contact(&z, &k, h, u, theta, sign0)?;
-                s += se;
+            if zn[2].signum() != sign0 || zn[2] == 0.0 {
+                let (ze, ke, se) = locate_midplane(&z, &k, h, u, sign0);
+                arc += se;
                 if let Some(v) = sink.as_deref_mut() {
                     v.push([ze[0], ze[1]]);
                 }
-                return Ok(self.finish(y0, u, theta, &ze, &ke, s));
+                return Ok(self.finish(psi, u, theta, &ze, &ke, arc));
             }
             if zn[2].abs() >= FRAC_PI_2 {
                 return Err(shot_failure(format!(
-                    "profile turns back before meeting the sphere (y0 = {y0}, u* = {u}, theta = {theta})"
+                    "profile turns over before the mid-plane (psi = {psi}, u* = {u}, theta = {theta})"
                 )));
             }
-            s += h;
+            arc += h;
             z = zn;
             k = kn;
             if let Some(v) = sink.as_deref_mut() {
@@ -394,135 +412,68 @@ impl ExactSolver {
         }
     }
 
-    /// Newton iteration on the length of the last step for the contact condition g = 0.
-    fn locate_contact(
-        &self,
-        z: &State,
-        k: &State,
-        h: f64,
-        u: f64,
-        theta: f64,
-        sign0: f64,
-    ) -> Result<(State, State, f64), CapillaryError> {
-        // Bracket [lo, hi] on the step length: g has sign0 at lo, the other sign at hi (or
-        // y >= 1 there).
-        let (g_lo0, gd_lo0) = contact_fn(z, k, theta);
-        let mut lo = 0.0;
-        let mut hi = h;
-        let mut sigma = if gd_lo0 != 0.0 {
-            (-g_lo0 / gd_lo0).clamp(0.0, h)
-        } else {
-            0.5 * h
-        };
-        if sigma <= 0.0 || sigma >= h {
-            sigma = 0.5 * h;
-        }
-        for _ in 0..80 {
-            let (zs, ks, _) = dp_step(z, k, sigma, u);
-            if zs[1] >= 1.0 || zs[1] <= 0.0 {
-                hi = sigma;
-                sigma = 0.5 * (lo + hi);
-                continue;
-            }
-            let (g, gd) = contact_fn(&zs, &ks, theta);
-            if g == 0.0 || (hi - lo) <= 1e-15 * h.max(sigma) {
-                return Ok((zs, ks, sigma));
-            }
-            if g.signum() == sign0 {
-                lo = sigma;
-            } else {
-                hi = sigma;
-            }
-            let mut next = if gd != 0.0 { sigma - g / gd } else { f64::NAN };
-            if !(next > lo && next < hi) {
-                next = 0.5 * (lo + hi);
-            }
-            if (next - sigma).abs() <= 1e-15 * h && g.abs() < 1e-13 {
-                let (zs, ks, _) = dp_step(z, k, next, u);
-                return Ok((zs, ks, next));
-            }
-            sigma = next;
-        }
-        let y = z[1];
-        if y < 1.0 {
-            // Converged by bracket width only.
-            let (zs, ks, _) = dp_step(z, k, 0.5 * (lo + hi), u);
-            if zs[1] < 1.0 {
-                return Ok((zs, ks, 0.5 * (lo + hi)));
-            }
-        }
-        Err(shot_failure(format!(
-            "profile reaches y = R before meeting the sphere (u* = {u}, theta = {theta})"
-        )))
-    }
-
-    /// Geometry, force and Jacobian at the contact point `ze` (derivative `ke`).
-    fn finish(&self, y0: f64, u: f64, theta: f64, ze: &State, ke: &State, arc: f64) -> Shot {
-        let x = ze[0];
-        let y = ze[1];
-        let q = ze[3];
-        let c = (1.0 - y * y).max(0.0).sqrt();
-        let psi = y.atan2(c);
+    /// Geometry, force and Jacobian at the mid-plane point `ze` (derivative `ke`).
+    fn finish(&self, psi: f64, u: f64, theta: f64, ze: &State, ke: &State, arc: f64) -> Shot {
+        let (sp, cp) = psi.sin_cos();
         // a = 1 - cos psi written without cancellation.
-        let a = y * y / (1.0 + c);
-        let half_gap = x - a;
+        let a = sp * sp / (1.0 + cp);
+        let x = ze[0];
+        let y0 = ze[1];
+        let q = ze[3];
+        let half_gap = -x - a;
         let cap = PI * a * a * (3.0 - a) / 3.0;
-        let volume = 2.0 * (q - cap);
-        let force = 2.0 * PI * y0 + PI * y0 * y0 * u;
-        let force_contact_line = 2.0 * PI * y * (psi + theta).sin() + PI * u * y * y;
-        // Total derivatives: the contact point moves with the parameters.
-        let (_, gd) = contact_fn(ze, ke, theta);
+        let volume = 2.0 * (-q - cap);
+        let force = 2.0 * PI * sp * (psi + theta).sin() + PI * u * sp * sp;
+        let force_neck = 2.0 * PI * y0 + PI * y0 * y0 * u;
+        // Total derivatives: the mid-plane point moves with the parameters.
+        let dphi = ke[2];
         let mut d_half_gap = [0.0; 2];
         let mut d_volume = [0.0; 2];
         for kk in 0..2 {
             let o = 4 + 4 * kk;
-            let gp = ze[o + 2] + ze[o + 1] / c;
-            let ds = -gp / gd;
-            let dx = ze[o] + ke[0] * ds;
-            let dy = ze[o + 1] + ke[1] * ds;
-            let dq = ze[o + 3] + ke[3] * ds;
-            d_half_gap[kk] = dx - (y / c) * dy;
-            d_volume[kk] = 2.0 * (dq - PI * a * (2.0 - a) * (y / c) * dy);
+            let dtau = if dphi != 0.0 { -ze[o + 2] / dphi } else { 0.0 };
+            let dx = ze[o] + ke[0] * dtau;
+            let dq = ze[o + 3] + ke[3] * dtau;
+            let (dcap, da) = if kk == 0 { (PI * a * (2.0 - a) * sp, sp) } else { (0.0, 0.0) };
+            d_half_gap[kk] = -dx - da;
+            d_volume[kk] = 2.0 * (-dq - dcap);
         }
         Shot {
-            neck_radius: y0,
+            filling_angle: psi,
             suction: u,
             contact_angle: theta,
-            filling_angle: psi,
+            neck_radius: y0,
             half_gap,
             volume,
             force,
-            force_contact_line,
+            force_neck,
             d_half_gap,
             d_volume,
             arc_length: arc,
         }
     }
 
-    /// Points (x, y) / R of the half meridian from the neck (x = 0, the mid-plane) to the
+    /// Points (x, y) / R of the half meridian from the mid-plane (x = 0, the neck) to the
     /// contact line, at least `points` of them, for plotting. The sphere's centre is at
     /// x = 1 + h.
     pub fn profile_points(&self, shot: &Shot, points: usize) -> Result<Vec<[f64; 2]>, CapillaryError> {
         let n = points.clamp(2, 100_000);
         let max_step = shot.arc_length.max(1e-300) / (n as f64 - 1.0);
         let mut out = Vec::with_capacity(n + 8);
-        self.shoot_inner(
-            shot.neck_radius,
-            shot.suction,
-            shot.contact_angle,
-            Some(&mut out),
-            max_step,
-        )?;
-        Ok(out)
+        self.shoot_inner(shot.filling_angle, shot.suction, shot.contact_angle, Some(&mut out), max_step)?;
+        let x_mid = out.last().map(|p| p[0]).unwrap_or(0.0);
+        out.reverse();
+        Ok(out.into_iter().map(|[x, y]| [x - x_mid, y]).collect())
     }
 
     /// Raw 2-D Newton solve, in units of R: the bridge of volume `volume` (V / R^3) at gap
     /// `gap` (s / R) and contact angle `contact_angle` [rad], started from `guess` =
-    /// (y0 / R, u*). Damped by a backtracking line search on the scaled residual
+    /// (psi [rad], u*). Damped by a backtracking line search on the scaled residual
     /// ((h - s/2) / sqrt(V), (V - V_target) / V_target).
     ///
-    /// Either branch can result: check [`Shot::gap_slope`] (negative = physical). This is
-    /// what a cold solve does; [`ExactSolver::volume_controlled`] follows the physical branch.
+    /// Near rupture either branch can result (physics.md section 3):
+    /// [`ExactSolver::volume_controlled`] and [`ExactSolver::curve_star`] follow the
+    /// physical branch by continuation instead.
     pub fn solve_newton(
         &self,
         volume: f64,
@@ -539,7 +490,7 @@ impl ExactSolver {
         let mut cur = self.shoot(p[0], p[1], theta)?;
         let mut r = resid(&cur);
         for _ in 0..60 {
-            if r.amax() < 1e-12 {
+            if r.amax() < NEWTON_TOL {
                 return Ok(cur);
             }
             let j = Matrix2::new(
@@ -549,15 +500,12 @@ impl ExactSolver {
                 cur.d_volume[1] / v,
             );
             let Some(ji) = j.try_inverse() else {
-                return Err(solve_failure(
-                    "young-laplace newton",
-                    format!("singular Jacobian at y0 = {}, u* = {}", p[0], p[1]),
-                ));
+                break;
             };
             let dp = -(ji * r);
             let mut alpha = 1.0;
-            // Keep the neck radius positive and below R.
-            while p[0] + alpha * dp[0] <= 0.3 * p[0] || p[0] + alpha * dp[0] >= 1.0 {
+            // Keep the filling angle inside (0, pi/2).
+            while p[0] + alpha * dp[0] <= 0.3 * p[0] || p[0] + alpha * dp[0] >= FRAC_PI_2 {
                 alpha *= 0.5;
             }
             let norm = r.norm();
@@ -566,7 +514,7 @@ impl ExactSolver {
                 let q = p + alpha * dp;
                 if let Ok(sh) = self.shoot(q[0], q[1], theta) {
                     let rn = resid(&sh);
-                    if rn.norm() < (1.0 - 1e-4 * alpha) * norm || rn.amax() < 1e-12 {
+                    if rn.norm() < (1.0 - 1e-4 * alpha) * norm || rn.amax() < NEWTON_TOL {
                         p = q;
                         cur = sh;
                         r = rn;
@@ -580,13 +528,13 @@ impl ExactSolver {
                 break;
             }
         }
-        if r.amax() < 1e-12 {
+        if r.amax() < NEWTON_TOL {
             return Ok(cur);
         }
         Err(solve_failure(
             "young-laplace newton",
             format!(
-                "residual {:.3e} at y0 = {}, u* = {} (V/R^3 = {v}, s/R = {gap}, theta = {theta})",
+                "residual {:.3e} at psi = {}, u* = {} (V/R^3 = {v}, s/R = {gap}, theta = {theta})",
                 r.amax(),
                 p[0],
                 p[1]
@@ -594,115 +542,25 @@ impl ExactSolver {
         ))
     }
 
-    /// The point of the volume curve with neck radius `y0`: solves V(y0, u*) = `v` for u* by
-    /// safeguarded Newton from `u_guess`.
-    fn on_volume(&self, y0: f64, v: f64, theta: f64, u_guess: f64) -> Result<Shot, CapillaryError> {
-        let mut u = u_guess;
-        let mut cur = None;
-        // Find a starting point that shoots.
-        for _ in 0..60 {
-            match self.shoot(y0, u, theta) {
-                Ok(sh) => {
-                    cur = Some(sh);
-                    break;
-                }
-                Err(_) => u = u + (1.0 / y0).max(u.abs()) * 0.5,
-            }
-        }
-        let Some(mut cur) = cur else {
-            return Err(solve_failure(
-                "young-laplace volume curve",
-                format!("no profile at y0 = {y0} (V/R^3 = {v})"),
-            ));
-        };
-        // Bracket in u: V decreases with u* at fixed neck.
-        let mut lo = f64::NEG_INFINITY; // V(lo) > v
-        let mut hi = f64::INFINITY; // V(hi) < v
-        for _ in 0..100 {
-            let r = (cur.volume - v) / v;
-            if r.abs() < 1e-13 {
-                return Ok(cur);
-            }
-            if r > 0.0 {
-                lo = lo.max(u);
-            } else {
-                hi = hi.min(u);
-            }
-            let dv = cur.d_volume[1];
-            let mut un = if dv != 0.0 {
-                u - (cur.volume - v) / dv
-            } else {
-                f64::NAN
-            };
-            if !(un > lo && un < hi) || !un.is_finite() {
-                un = if lo.is_finite() && hi.is_finite() {
-                    0.5 * (lo + hi)
-                } else if r > 0.0 {
-                    u + (1.0 / y0).max(u.abs()).max(1.0)
-                } else {
-                    u - (1.0 / y0).max(u.abs()).max(1.0) * 0.5
-                };
-            }
-            if (un - u).abs() <= 1e-15 * (u.abs() + 1.0 / y0) {
-                return Ok(cur);
-            }
-            let mut step = un - u;
-            let mut next = None;
-            for _ in 0..40 {
-                match self.shoot(y0, u + step, theta) {
-                    Ok(sh) => {
-                        next = Some(sh);
-                        break;
-                    }
-                    Err(_) => {
-                        if step < 0.0 {
-                            lo = lo.max(u + step);
-                        }
-                        step *= 0.5;
-                    }
-                }
-            }
-            let Some(sh) = next else { break };
-            u += step;
-            cur = sh;
-        }
-        Err(solve_failure(
-            "young-laplace volume curve",
-            format!(
-                "V(y0 = {y0}, u*) = {v} not solved (last u* = {u}, V = {})",
-                cur.volume
-            ),
-        ))
-    }
-
     /// The contact (s = 0) solution for volume `volume` (V / R^3) and contact angle
-    /// `contact_angle` [rad], in units of R: a cold 2-D Newton solve from the toroidal
-    /// approximation, checked to lie on the physical branch.
+    /// `contact_angle` [rad], in units of R: a 2-D Newton solve from the toroidal
+    /// approximation (unique at contact).
     pub fn contact_solution(&self, volume: f64, contact_angle: f64) -> Result<Shot, CapillaryError> {
         let v = require_positive("volume", volume)?;
         let theta = require_finite("contact_angle", contact_angle)?;
-        let (y0g, ug) = toroidal_guess(v, theta);
+        let (psi_g, u_g) = toroidal_guess(v, theta);
         let mut last_err = None;
-        for scale in [1.0, 1.1, 0.9, 1.25, 0.8, 1.5] {
-            let y0 = (y0g * scale).min(0.999);
-            match self.solve_newton(v, 0.0, theta, (y0, ug)) {
-                Ok(sh) if sh.gap_slope() < 0.0 => return Ok(sh),
-                Ok(_) => {}
+        for scale in [1.0, 1.1, 0.9, 1.25, 0.8] {
+            let psi = (psi_g * scale).min(FRAC_PI_2 - theta - 1e-6).max(1e-9);
+            match self.solve_newton(v, 0.0, theta, (psi, u_g / (scale * scale))) {
+                Ok(sh) => return Ok(sh),
                 Err(e) => last_err = Some(e),
-            }
-            // Second chance: solve on the volume curve for this neck, then Newton.
-            if let Ok(pt) = self.on_volume(y0, v, theta, ug) {
-                if let Ok(sh) = self.solve_newton(v, 0.0, theta, (pt.neck_radius, pt.suction)) {
-                    if sh.gap_slope() < 0.0 {
-                        return Ok(sh);
-                    }
-                }
             }
         }
         Err(last_err.unwrap_or_else(|| {
             solve_failure(
                 "young-laplace contact",
-                format!("no physical contact solution for V/R^3 = {v}, theta = {theta}"),
+                format!("no contact solution for V/R^3 = {v}, theta = {theta}"),
             )
         }))
     }
@@ -737,39 +595,33 @@ impl ExactSolver {
     }
 
     /// Suction-controlled bridge in units of R: suction `suction` (u* = Dp R / gamma), gap
-    /// `gap` (s / R), contact angle [rad]. Returns the stable solution (the larger neck: at
-    /// fixed suction the gap first grows and then shrinks as the neck thins, the physical
-    /// root is the one where it falls with the neck radius), `None` where the gap exceeds the
-    /// largest gap that this suction allows.
-    pub fn suction_star(
-        &self,
-        suction: f64,
-        gap: f64,
-        contact_angle: f64,
-    ) -> Result<Option<Shot>, CapillaryError> {
+    /// `gap` (s / R), contact angle [rad]. Returns the stable solution: at fixed suction the
+    /// gap first grows and then shrinks as the filling angle falls from its largest value;
+    /// the physical root is the one on the large-filling-angle side, where the gap falls with
+    /// the filling angle. `None` where the gap exceeds the largest gap this suction allows.
+    pub fn suction_star(&self, suction: f64, gap: f64, contact_angle: f64) -> Result<Option<Shot>, CapillaryError> {
         let u = require_finite("suction", suction)?;
         let h_t = 0.5 * require_non_negative("gap", gap)?;
         let theta = require_finite("contact_angle", contact_angle)?;
-        // March the neck radius down from just below cos theta (where h < 0) until h >= h_t.
-        let y_top = (theta.cos() * (1.0 - 1e-6)).min(0.999_999);
+        // March the filling angle down from where the contact line meets the mid-plane
+        // (psi + theta = pi/2, h < 0) until h >= h_t.
+        let psi_top = (FRAC_PI_2 - theta) * (1.0 - 1e-9);
         let mut prev: Option<Shot> = None;
-        let mut y0 = y_top;
-        while y0 > 1e-7 {
-            match self.shoot(y0, u, theta) {
+        let mut psi = psi_top;
+        while psi > 1e-7 {
+            match self.shoot(psi, u, theta) {
                 Ok(sh) => {
                     if sh.half_gap >= h_t {
-                        if let Some(p) = prev {
-                            return self.suction_bisect(u, theta, h_t, sh, p).map(Some);
-                        }
-                        // Already above at the top: the root is closer to cos theta.
-                        return Ok(Some(sh));
+                        return match prev {
+                            Some(p) => self.suction_root(u, theta, h_t, sh, p).map(Some),
+                            None => Ok(Some(sh)),
+                        };
                     }
-                    // Past the gap maximum without reaching h_t: locate the maximum
-                    // between this neck and the previous one (bisection on dh/dy0).
                     if let Some(p) = prev {
+                        // Past the gap maximum (h now grows with psi) without reaching h_t:
+                        // locate the maximum by bisection on dh/dpsi.
                         if sh.d_half_gap[0] > 0.0 {
-                            let (mut lo, mut hi) = (sh.neck_radius, y0 / 0.93 / 0.93);
-                            hi = hi.min(y_top);
+                            let (mut lo, mut hi) = (sh.filling_angle, (p.filling_angle / 0.93).min(psi_top));
                             let mut top = p;
                             for _ in 0..60 {
                                 let mid = 0.5 * (lo + hi);
@@ -787,7 +639,7 @@ impl ExactSolver {
                                 }
                             }
                             if top.half_gap >= h_t {
-                                return self.suction_bisect(u, theta, h_t, top, p).map(Some);
+                                return self.suction_root(u, theta, h_t, top, p).map(Some);
                             }
                             return Ok(None);
                         }
@@ -796,27 +648,26 @@ impl ExactSolver {
                 }
                 Err(_) => {
                     if prev.is_some() {
-                        // Profiles stop existing below this neck: no bridge.
                         return Ok(None);
                     }
                 }
             }
-            y0 *= 0.93;
+            psi *= 0.93;
         }
         Ok(None)
     }
 
-    /// Safeguarded Newton on h(y0; u*) = h_t between `a` (h >= h_t, smaller neck) and `b`.
-    fn suction_bisect(&self, u: f64, theta: f64, h_t: f64, a: Shot, b: Shot) -> Result<Shot, CapillaryError> {
-        let (mut lo, mut hi) = (a.neck_radius, b.neck_radius);
+    /// Safeguarded Newton on h(psi; u*) = h_t between `a` (h >= h_t, smaller psi) and `b`.
+    fn suction_root(&self, u: f64, theta: f64, h_t: f64, a: Shot, b: Shot) -> Result<Shot, CapillaryError> {
+        let (mut lo, mut hi) = (a.filling_angle, b.filling_angle);
         let mut cur = b;
-        let scale = (b.neck_radius * b.neck_radius).max(1e-300);
+        let scale = (b.filling_angle * b.filling_angle).max(1e-300);
         for _ in 0..100 {
             let r = cur.half_gap - h_t;
             if r.abs() <= 1e-13 * scale || (hi - lo) <= 1e-15 * hi {
                 return Ok(cur);
             }
-            let mut next = cur.neck_radius - r / cur.d_half_gap[0];
+            let mut next = cur.filling_angle - r / cur.d_half_gap[0];
             if !(next > lo && next < hi) || !next.is_finite() {
                 next = 0.5 * (lo + hi);
             }
@@ -831,8 +682,6 @@ impl ExactSolver {
         Ok(cur)
     }
 
-    /// Volume-controlled bridge in SI on the physical branch (continuation from contact):
-    /// spheres of `radius` [m] at `gap` [m], liquid `volume` [m^3], `contact_angle` [rad],
     /// `surface_tension` [N/m]. `None` past rupture.
     pub fn volume_controlled(
         &self,
@@ -952,7 +801,7 @@ fn check_theta(theta: f64) -> Result<f64, CapillaryError> {
     Ok(theta)
 }
 
-/// Initial guess (y0, u*) at contact from the toroidal approximation (seed eqs. 1-3,
+/// Initial guess (psi, u*) at contact from the toroidal approximation (seed eqs. 1-3,
 /// physics.md section 2) at zero gap: bisection of the toroidal volume for the filling angle.
 fn toroidal_guess(v: f64, theta: f64) -> (f64, f64) {
     let radii = |psi: f64| {
@@ -972,8 +821,7 @@ fn toroidal_guess(v: f64, theta: f64) -> (f64, f64) {
             - (2.0 * PI / 3.0) * (1.0 - psi.cos()).powi(2) * (2.0 + psi.cos())
     };
     let mut lo = 1e-9;
-    let mut hi = (FRAC_PI_2 - theta - 0.02).min(1.3).max(2e-9);
-    // Shrink hi to where the neck is still positive.
+    let mut hi = (FRAC_PI_2 - theta - 0.02).clamp(2e-9, 1.3);
     while radii(hi).1 <= 0.0 && hi > 2.0 * lo {
         hi *= 0.9;
     }
@@ -987,23 +835,40 @@ fn toroidal_guess(v: f64, theta: f64) -> (f64, f64) {
     }
     let psi = 0.5 * (lo + hi);
     let (rho1, rho2) = radii(psi);
-    let y0 = rho2.clamp(1e-12, 0.99);
-    (y0, 1.0 / rho1 - 1.0 / y0)
+    (psi, 1.0 / rho1 - 1.0 / rho2.max(1e-12))
 }
 
-/// Continuation along the curve of constant volume, from contact towards thinner necks.
+/// One point of the curve of constant volume with its unit tangent in the scaled
+/// coordinates c = (psi, u* S) and the rate of change of the half gap along the tangent.
+#[derive(Debug, Clone, Copy)]
+struct CurvePoint {
+    shot: Shot,
+    c: [f64; 2],
+    tangent: [f64; 2],
+    /// dh along the unit tangent: positive on the physical branch, zero at the fold.
+    dh: f64,
+}
+
+/// Pseudo-arclength continuation along the curve V(psi, u*) = V, from contact towards
+/// larger gaps, with targets answered in increasing order.
 struct Walker<'a> {
     solver: &'a ExactSolver,
     v: f64,
     theta: f64,
+    /// Scale of u* in the continuation coordinates.
+    scale: f64,
+    /// Step length in the scaled coordinates.
+    step: f64,
     /// Last point with h <= every target still to come (physical branch).
-    prev: Shot,
-    /// A point with a thinner neck and h >= the current target, if known (physical branch).
-    ahead: Option<Shot>,
+    prev: CurvePoint,
+    /// The next point along the curve, if computed (h may be above the current target).
+    ahead: Option<CurvePoint>,
     /// The fold, once located.
-    fold: Option<Shot>,
-    /// A point past the fold (gap slope > 0), bracketing it with `prev`.
-    past: Option<Shot>,
+    fold: Option<CurvePoint>,
+}
+
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
 }
 
 impl<'a> Walker<'a> {
@@ -1011,78 +876,151 @@ impl<'a> Walker<'a> {
         let v = require_positive("volume", volume)?;
         let theta = check_theta(contact_angle)?;
         let c = solver.contact_solution(v, theta)?;
-        Ok(Self {
+        let psi = c.filling_angle;
+        let scale = 0.25 * psi * psi;
+        let mut w = Self {
             solver,
             v,
             theta,
-            prev: c,
+            scale,
+            step: 0.08 * psi,
+            prev: CurvePoint {
+                shot: c,
+                c: [0.0; 2],
+                tangent: [0.0; 2],
+                dh: 0.0,
+            },
             ahead: None,
             fold: None,
-            past: None,
-        })
-    }
-
-    /// The curve point at neck `y0`, warm-started by linear prediction from `from`.
-    fn point(&self, y0: f64, from: &Shot) -> Result<Shot, CapillaryError> {
-        let du_dy0 = -from.d_volume[0] / from.d_volume[1];
-        let ug = from.suction + du_dy0 * (y0 - from.neck_radius);
-        self.solver.on_volume(y0, self.v, self.theta, ug)
-    }
-
-    /// Steps the neck down from `prev` until the target half gap is bracketed or the fold is
-    /// passed.
-    fn advance_to(&mut self, h_t: f64) -> Result<Option<Shot>, CapillaryError> {
-        if h_t <= self.prev.half_gap {
-            // At contact, or a repeated target: prev solves it to the tolerance.
-            return Ok(Some(self.prev));
+        };
+        let mut p = w.make_point(c, [1.0, 0.0]);
+        if p.dh < 0.0 {
+            p.tangent = [-p.tangent[0], -p.tangent[1]];
+            p.dh = -p.dh;
         }
+        w.prev = p;
+        Ok(w)
+    }
+
+    /// A curve point from a shot, the tangent oriented along `along`.
+    fn make_point(&self, shot: Shot, along: [f64; 2]) -> CurvePoint {
+        let gv = [shot.d_volume[0], shot.d_volume[1] / self.scale];
+        let gh = [shot.d_half_gap[0], shot.d_half_gap[1] / self.scale];
+        let n = (gv[0] * gv[0] + gv[1] * gv[1]).sqrt();
+        let mut t = [-gv[1] / n, gv[0] / n];
+        if dot(t, along) < 0.0 {
+            t = [-t[0], -t[1]];
+        }
+        CurvePoint {
+            shot,
+            c: [shot.filling_angle, shot.suction * self.scale],
+            tangent: t,
+            dh: dot(gh, t),
+        }
+    }
+
+    /// Newton corrector: the point of the curve on the line through `pred` normal to `normal`
+    /// (unit), tangent oriented along `along`.
+    fn correct(&self, pred: [f64; 2], normal: [f64; 2], along: [f64; 2]) -> Result<CurvePoint, CapillaryError> {
+        let mut c = pred;
+        let mut last = None;
+        for _ in 0..12 {
+            let sh = self.solver.shoot(c[0], c[1] / self.scale, self.theta)?;
+            let r1 = (sh.volume - self.v) / self.v;
+            let r2 = dot(normal, [c[0] - pred[0], c[1] - pred[1]]);
+            if r1.abs() < 1e-13 && r2.abs() < 1e-13 * (1.0 + c[0].abs()) {
+                return Ok(self.make_point(sh, along));
+            }
+            let j = Matrix2::new(sh.d_volume[0] / self.v, sh.d_volume[1] / (self.scale * self.v), normal[0], normal[1]);
+            let Some(ji) = j.try_inverse() else { break };
+            let d = -(ji * Vector2::new(r1, r2));
+            c = [c[0] + d[0], c[1] + d[1]];
+            last = Some((r1, sh));
+            if d[0].abs() < 1e-15 * c[0].abs() && d[1].abs() < 1e-15 * c[1].abs().max(self.scale) {
+                let sh = self.solver.shoot(c[0], c[1] / self.scale, self.theta)?;
+                return Ok(self.make_point(sh, along));
+            }
+        }
+        Err(solve_failure(
+            "young-laplace continuation",
+            format!(
+                "corrector did not converge near psi = {}, u* = {} (V/R^3 = {}, last residual {:?})",
+                pred[0],
+                pred[1] / self.scale,
+                self.v,
+                last.map(|l| l.0)
+            ),
+        ))
+    }
+
+    /// The next point along the curve after `p`, with step control.
+    fn step_from(&mut self, p: &CurvePoint) -> Result<CurvePoint, CapillaryError> {
+        let mut tries = 0;
         loop {
+            let ds = self.step;
+            let pred = [p.c[0] + ds * p.tangent[0], p.c[1] + ds * p.tangent[1]];
+            let ok = self
+                .correct(pred, p.tangent, p.tangent)
+                .ok()
+                .filter(|q| dot(q.tangent, p.tangent) > 0.9 && q.shot.filling_angle > 0.0);
+            match ok {
+                Some(q) => {
+                    self.step = (self.step * 1.4).min(0.25 * self.prev.shot.filling_angle.max(0.05));
+                    return Ok(q);
+                }
+                None => {
+                    tries += 1;
+                    self.step *= 0.4;
+                    if tries > 25 {
+                        return Err(solve_failure(
+                            "young-laplace continuation",
+                            format!(
+                                "no step along the volume curve from psi = {}, u* = {} (V/R^3 = {})",
+                                p.shot.filling_angle, p.shot.suction, self.v
+                            ),
+                        ));
+                    }
+                }
+            }
+        }
+    }
+
+    /// The curve point at fraction `lambda` of the segment from `a` to `b`.
+    fn on_segment(&self, a: &CurvePoint, b: &CurvePoint, lambda: f64) -> Result<CurvePoint, CapillaryError> {
+        let d = [b.c[0] - a.c[0], b.c[1] - a.c[1]];
+        let n = dot(d, d).sqrt();
+        let unit = [d[0] / n, d[1] / n];
+        let pred = [a.c[0] + lambda * d[0], a.c[1] + lambda * d[1]];
+        self.correct(pred, unit, unit)
+    }
+
+    /// Answers the next target half gap `h_t` (targets in increasing order).
+    fn advance_to(&mut self, h_t: f64) -> Result<Option<Shot>, CapillaryError> {
+        loop {
+            if h_t <= self.prev.shot.half_gap {
+                return Ok(Some(self.prev.shot));
+            }
             if let Some(f) = self.fold {
-                if h_t > f.half_gap {
+                if h_t > f.shot.half_gap {
                     return Ok(None);
                 }
                 let hi = match self.ahead {
-                    Some(a) if a.half_gap >= h_t => a,
+                    Some(a) if a.dh > 0.0 && a.shot.half_gap >= h_t => a,
                     _ => f,
                 };
-                let sol = self.root(h_t, hi, self.prev)?;
-                self.prev = sol;
-                return Ok(Some(sol));
+                return self.root(h_t, hi).map(Some);
             }
             if let Some(a) = self.ahead {
-                if a.half_gap >= h_t {
-                    let sol = self.root(h_t, a, self.prev)?;
-                    self.prev = sol;
-                    return Ok(Some(sol));
+                if a.shot.half_gap >= h_t {
+                    return self.root(h_t, a).map(Some);
                 }
                 self.prev = a;
                 self.ahead = None;
             }
-            // Step the neck radius down.
             let p = self.prev;
-            let slope = p.gap_slope();
-            let mut y_next = if slope < 0.0 {
-                p.neck_radius + 1.3 * (h_t - p.half_gap) / slope
-            } else {
-                0.8 * p.neck_radius
-            };
-            y_next = y_next.clamp(0.8 * p.neck_radius, p.neck_radius * (1.0 - 1e-4));
-            let mut tries = 0;
-            let q = loop {
-                match self.point(y_next, &p) {
-                    Ok(q) => break q,
-                    Err(e) => {
-                        tries += 1;
-                        if tries > 30 {
-                            return Err(e);
-                        }
-                        y_next = p.neck_radius - 0.5 * (p.neck_radius - y_next);
-                    }
-                }
-            };
-            if q.gap_slope() >= 0.0 {
-                self.past = Some(q);
-                self.fold = Some(self.refine_fold(q, p)?);
+            let q = self.step_from(&p)?;
+            if q.dh <= 0.0 {
+                self.fold = Some(self.refine_fold(&p, &q)?);
                 continue;
             }
             self.ahead = Some(q);
@@ -1091,12 +1029,8 @@ impl<'a> Walker<'a> {
 
     /// Walks to the fold and returns it.
     fn find_fold(&mut self) -> Result<Shot, CapillaryError> {
-        if let Some(f) = self.fold {
-            return Ok(f);
-        }
-        let r = self.advance_to(f64::INFINITY)?;
-        debug_assert!(r.is_none());
-        self.fold.ok_or_else(|| {
+        self.advance_to(f64::INFINITY)?;
+        self.fold.map(|f| f.shot).ok_or_else(|| {
             solve_failure(
                 "young-laplace rupture",
                 format!("fold not found (V/R^3 = {}, theta = {})", self.v, self.theta),
@@ -1104,99 +1038,119 @@ impl<'a> Walker<'a> {
         })
     }
 
-    /// The fold between `a` (thinner neck, gap slope >= 0) and `b` (gap slope < 0): root of
-    /// the gap slope by the Illinois variant of regula falsi.
-    fn refine_fold(&self, a: Shot, b: Shot) -> Result<Shot, CapillaryError> {
-        let (mut pa, mut pb) = (a, b);
-        let (mut fa, mut fb) = (a.gap_slope(), b.gap_slope());
+    /// The fold between `a` (dh > 0) and `b` (dh <= 0): root of dh along the segment by the
+    /// Illinois variant of regula falsi.
+    fn refine_fold(&self, a: &CurvePoint, b: &CurvePoint) -> Result<CurvePoint, CapillaryError> {
+        let (mut la, mut lb) = (0.0, 1.0);
+        let d = [b.c[0] - a.c[0], b.c[1] - a.c[1]];
+        let slope = |p: &CurvePoint| -> f64 {
+            // dh along the segment direction (tangent oriented along a -> b).
+            let gh = [p.shot.d_half_gap[0], p.shot.d_half_gap[1] / self.scale];
+            let t = if dot(p.tangent, d) >= 0.0 { p.tangent } else { [-p.tangent[0], -p.tangent[1]] };
+            dot(gh, t)
+        };
+        let (mut fa, mut fb) = (slope(a), slope(b));
+        let mut best = if a.shot.half_gap >= b.shot.half_gap { *a } else { *b };
         let mut side = 0;
-        let mut best = if fa.abs() < fb.abs() { pa } else { pb };
-        for _ in 0..100 {
-            let (ya, yb) = (pa.neck_radius, pb.neck_radius);
-            if (yb - ya).abs() <= 1e-11 * yb {
+        for _ in 0..60 {
+            if lb - la <= 1e-9 {
                 break;
             }
-            let mut y = (ya * fb - yb * fa) / (fb - fa);
-            if !(y > ya && y < yb) {
-                y = 0.5 * (ya + yb);
+            let mut l = (la * fb - lb * fa) / (fb - fa);
+            if !(l > la && l < lb) {
+                l = 0.5 * (la + lb);
             }
-            let from = if (y - ya).abs() < (y - yb).abs() { pa } else { pb };
-            let q = self.point(y, &from)?;
-            let fq = q.gap_slope();
-            if fq.abs() < best.gap_slope().abs() {
+            let q = self.on_segment(a, b, l)?;
+            if q.shot.half_gap > best.shot.half_gap {
                 best = q;
             }
+            let fq = slope(&q);
             if fq == 0.0 {
-                return Ok(q);
+                break;
             }
             if fq > 0.0 {
-                pa = q;
+                la = l;
                 fa = fq;
-                if side == -1 {
+                if side == 1 {
                     fb *= 0.5;
                 }
-                side = -1;
+                side = 1;
             } else {
-                pb = q;
+                lb = l;
                 fb = fq;
-                if side == 1 {
+                if side == -1 {
                     fa *= 0.5;
                 }
-                side = 1;
+                side = -1;
             }
         }
-        // The largest gap of the bracket: at the fold h is flat, so either end is accurate.
-        let top = [pa, pb, best]
-            .into_iter()
-            .max_by(|x, y| x.half_gap.total_cmp(&y.half_gap))
-            .unwrap_or(best);
-        Ok(top)
+        Ok(best)
     }
 
-    /// The physical solution with half gap `h_t` between `a` (thinner neck, h >= h_t) and `b`
-    /// (h <= h_t): safeguarded Newton in y0 along the volume curve.
-    fn root(&self, h_t: f64, a: Shot, b: Shot) -> Result<Shot, CapillaryError> {
-        let (mut pa, mut pb) = (a, b);
+    /// The physical solution with half gap `h_t` between `self.prev` (h <= h_t) and `b`
+    /// (h >= h_t): 2-D Newton from the nearer end, accepted if it stays on the segment, else
+    /// regula falsi along the segment.
+    fn root(&mut self, h_t: f64, b: CurvePoint) -> Result<Shot, CapillaryError> {
+        let a = self.prev;
         let lh = self.v.sqrt();
-        // Start from the end nearer in h.
-        let mut cur = if (b.half_gap - h_t).abs() <= (a.half_gap - h_t).abs() {
-            b
-        } else {
-            a
-        };
-        for _ in 0..200 {
-            let r = cur.half_gap - h_t;
-            if r.abs() <= 1e-14 * lh {
-                return Ok(cur);
-            }
-            let (ya, yb) = (pa.neck_radius, pb.neck_radius);
-            if (yb - ya) <= 4e-16 * yb {
-                return Ok(cur);
-            }
-            let slope = cur.gap_slope();
-            let mut y = if slope < 0.0 {
-                cur.neck_radius - r / slope
-            } else {
-                f64::NAN
-            };
-            if !(y > ya && y < yb) {
-                // Secant on the bracket, then bisection if that fails too.
-                let (fa, fb) = (pa.half_gap - h_t, pb.half_gap - h_t);
-                y = (ya * fb - yb * fa) / (fb - fa);
-                if !(y > ya + 0.01 * (yb - ya) && y < yb - 0.01 * (yb - ya)) {
-                    y = 0.5 * (ya + yb);
+        let tol = 1e-14 * lh;
+        if (b.shot.half_gap - h_t).abs() <= tol {
+            self.prev = b;
+            return Ok(b.shot);
+        }
+        // Fast path: Newton from the end nearer in h.
+        let start = if (h_t - a.shot.half_gap) <= (b.shot.half_gap - h_t) { a } else { b };
+        if let Ok(sh) = self
+            .solver
+            .solve_newton(self.v, 2.0 * h_t, self.theta, (start.shot.filling_angle, start.shot.suction))
+        {
+            let d = [b.c[0] - a.c[0], b.c[1] - a.c[1]];
+            let c = [sh.filling_angle, sh.suction * self.scale];
+            let lam = dot([c[0] - a.c[0], c[1] - a.c[1]], d) / dot(d, d);
+            if (-1e-9..=1.0 + 1e-9).contains(&lam) {
+                let p = self.make_point(sh, a.tangent);
+                if p.dh > 0.0 {
+                    self.prev = p;
+                    return Ok(sh);
                 }
             }
-            let from = if (y - ya).abs() < (y - yb).abs() { pa } else { pb };
-            let q = self.point(y, &from)?;
-            if q.half_gap >= h_t {
-                pa = q;
-            } else {
-                pb = q;
-            }
-            cur = q;
         }
-        Ok(cur)
+        // Safe path: regula falsi (Illinois) on the segment parameter.
+        let (mut la, mut lb) = (0.0, 1.0);
+        let (mut fa, mut fb) = (a.shot.half_gap - h_t, b.shot.half_gap - h_t);
+        let mut best = a;
+        let mut side = 0;
+        for _ in 0..100 {
+            let mut l = (la * fb - lb * fa) / (fb - fa);
+            if !(l > la && l < lb) {
+                l = 0.5 * (la + lb);
+            }
+            let q = self.on_segment(&a, &b, l)?;
+            let fq = q.shot.half_gap - h_t;
+            best = q;
+            if fq.abs() <= tol || lb - la <= 1e-15 {
+                break;
+            }
+            if fq < 0.0 {
+                la = l;
+                fa = fq;
+                if side == 1 {
+                    fb *= 0.5;
+                }
+                side = 1;
+            } else {
+                lb = l;
+                fb = fq;
+                if side == -1 {
+                    fa *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        if best.dh > 0.0 || self.fold.is_some() {
+            self.prev = best;
+        }
+        Ok(best.shot)
     }
 }
 
