@@ -558,3 +558,137 @@ fn non_finite_state_stops_the_run_with_particle_ids() {
         other => panic!("expected NonFinite, got {:?}", other.map(|_| ())),
     }
 }
+
+/// A jittered 10 x 10 x 10 cubic lattice at porosity 0.5 (periodic), with deterministic
+/// pseudo-random jitter and velocities (an LCG; no RNG crate needed).
+fn lattice_scene(
+    threads: usize,
+) -> Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<LinearLaw>> {
+    let n = 10;
+    let a = R * (4.0 * PI / (3.0 * 0.5)).cbrt();
+    let mut state: u64 = 0x2545F4914F6CDD1D;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let mut spheres = Vec::new();
+    for k in 0..n {
+        for j in 0..n {
+            for i in 0..n {
+                let c = Vec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * a
+                    + Vec3::new(next(), next(), next()) * (0.9 * (a - 2.0 * R));
+                let v = Vec3::new(next(), next(), next()) * 0.2;
+                spheres.push(Sphere {
+                    velocity: v,
+                    ..Sphere::at_rest(c, R, RHO)
+                });
+            }
+        }
+    }
+    let l = n as f64 * a;
+    let domain = Domain::new(Vec3::ZERO, Vec3::new(l, l, l), [true; 3]).unwrap();
+    let law = Composed {
+        normal: LinearSpringDashpot::new(K, 0.5).unwrap(),
+        tangential: Coulomb::new(0.3, 1.0, 1.0).unwrap(),
+    };
+    let dt = PI * (0.5 * mass(R) / K).sqrt() / 30.0;
+    Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        domain,
+        law,
+        wet(
+            LinearLaw {
+                f0: 1e-5,
+                rupture: 0.2 * R,
+            },
+            Formation::Condensation { cutoff_ratio: 0.3 },
+        ),
+        Settings {
+            threads,
+            ..settings(dt)
+        },
+    )
+    .unwrap()
+}
+
+/// Determinism: 1 and 2 threads give the same bits (every parallel loop writes its own
+/// element; sums over pairs are taken per particle in a fixed order).
+#[test]
+fn one_and_two_threads_give_the_same_bits() {
+    let mut a = lattice_scene(1);
+    let mut b = lattice_scene(2);
+    assert_eq!(b.threads(), 2);
+    assert!(
+        a.wetting.bridges().len() > 2000,
+        "{} bridges",
+        a.wetting.bridges().len()
+    );
+    a.run(300).unwrap();
+    b.run(300).unwrap();
+    assert!(
+        a.neighbours.builds > 1,
+        "the list must have been rebuilt during the run"
+    );
+    assert_eq!(a.particles.position, b.particles.position);
+    assert_eq!(a.particles.velocity, b.particles.velocity);
+    assert_eq!(a.particles.angular_velocity, b.particles.angular_velocity);
+    // Bridges compared by pair and volume (the warm-start hint is NaN for closed forms,
+    // and NaN != NaN).
+    let key = |s: &Simulation<_, CapillaryStage<LinearLaw>>| -> Vec<(u32, u32, u64)> {
+        s.wetting
+            .bridges()
+            .iter()
+            .map(|b| (b.i, b.j, b.volume.to_bits()))
+            .collect()
+    };
+    assert!(key(&a) == key(&b), "bridge lists differ");
+}
+
+/// Hertz: the undamped contact of two spheres lasts 2.87 (m*^2 / (R* E*^2 v))^(1/5)
+/// (Johnson 1985, eq. 11.24, with v the relative approach speed), and restitution is 1.
+#[test]
+fn hertz_contact_time_matches_johnson() {
+    let e_star = 1e7;
+    let v = 0.02; // relative approach speed
+    let m_star = 0.5 * mass(R);
+    let r_star = 0.5 * R;
+    let expected = 2.868 * (m_star * m_star / (r_star * e_star * e_star * v)).powf(0.2);
+    let dt = expected / 5000.0;
+    let spheres = [
+        Sphere {
+            velocity: Vec3::new(0.5 * v, 0.0, 0.0),
+            ..Sphere::at_rest(Vec3::new(-R - 1e-7, 0.0, 0.0), R, RHO)
+        },
+        Sphere {
+            velocity: Vec3::new(-0.5 * v, 0.0, 0.0),
+            ..Sphere::at_rest(Vec3::new(R + 1e-7, 0.0, 0.0), R, RHO)
+        },
+    ];
+    let law = Composed {
+        normal: caking_engine::Hertz::new(e_star, 0.0).unwrap(),
+        tangential: Off,
+    };
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        law,
+        NoCapillary,
+        settings(dt),
+    )
+    .unwrap();
+    let (mut first, mut last) = (None, None);
+    for _ in 0..20_000 {
+        sim.advance().unwrap();
+        if sim.pair_force.iter().any(|p| p.touching) {
+            first.get_or_insert(sim.time);
+            last = Some(sim.time);
+        }
+    }
+    let tc = last.unwrap() - first.unwrap() + dt;
+    // Johnson's constant 2.868 is given to 4 figures: 1e-3 relative.
+    assert!((tc - expected).abs() < 1e-3 * expected, "t_c {tc} vs {expected}");
+    let e = (sim.particles.velocity[1].x - sim.particles.velocity[0].x) / v;
+    assert!((e - 1.0).abs() < 1e-6, "e = {e}");
+}
