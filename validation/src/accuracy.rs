@@ -1,0 +1,206 @@
+//! Accuracy against cost: every bridge law's force error relative to the exact
+//! Young-Laplace solution over a grid of volumes, gaps and contact angles, beside its time
+//! per evaluation from the criterion bench `law/<name>` of caking-capillary.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use caking_capillary::exact::ExactSolver;
+use caking_capillary::law::AnyLaw;
+use caking_capillary::{BridgeInput, BridgeLaw, LawKind};
+
+use crate::bridge_figures::{SEED_RADIUS, WATER_GAMMA};
+use crate::table::Table;
+
+/// Bridge volumes of the grid, V* = V / V_particle (issue 2: 1e-4 to 0.05).
+pub const GRID_VOLUMES: [f64; 7] = [1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 2e-2, 5e-2];
+/// Contact angles of the grid [deg] (issue 2).
+pub const GRID_THETAS: [f64; 3] = [0.0, 20.0, 40.0];
+/// Gaps of the grid as fractions of the exact rupture gap, contact to just before rupture.
+pub const GRID_GAP_FRACTIONS: [f64; 14] = [
+    0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.99,
+];
+
+/// One exact reference point of the grid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ExactPoint {
+    /// V / V_particle.
+    pub volume_star: f64,
+    /// Contact angle [deg].
+    pub theta_deg: f64,
+    /// s / R.
+    pub gap_star: f64,
+    /// Exact force [N].
+    pub force: f64,
+}
+
+/// Solves the exact bridge on the grid: per (volume, angle) one rupture solve and one
+/// continuation sweep along the gaps (the physical branch, physics.md section 3). Returns
+/// the points and a description of every grid point the solver could not answer (reported,
+/// never silently dropped).
+pub fn exact_grid() -> anyhow::Result<(Vec<ExactPoint>, Vec<String>)> {
+    let solver = ExactSolver::default();
+    let mut points = Vec::new();
+    let mut failures = Vec::new();
+    for &volume_star in &GRID_VOLUMES {
+        let volume = volume_star * 4.0 / 3.0 * std::f64::consts::PI * SEED_RADIUS.powi(3);
+        for &theta_deg in &GRID_THETAS {
+            let theta = theta_deg.to_radians();
+            let rupture = match solver.rupture_gap(SEED_RADIUS, volume, theta) {
+                Ok(r) => r,
+                Err(e) => {
+                    failures.push(format!("V*={volume_star} theta={theta_deg}: rupture gap: {e}"));
+                    continue;
+                }
+            };
+            let gaps: Vec<f64> = GRID_GAP_FRACTIONS.iter().map(|f| f * rupture).collect();
+            let curve = match solver.force_curve(SEED_RADIUS, volume, theta, WATER_GAMMA, &gaps) {
+                Ok(c) => c,
+                Err(e) => {
+                    failures.push(format!("V*={volume_star} theta={theta_deg}: force curve: {e}"));
+                    continue;
+                }
+            };
+            for ((&fraction, &gap), bridge) in GRID_GAP_FRACTIONS.iter().zip(&gaps).zip(curve) {
+                match bridge {
+                    Some(b) => points.push(ExactPoint {
+                        volume_star,
+                        theta_deg,
+                        gap_star: gap / SEED_RADIUS,
+                        force: b.force,
+                    }),
+                    None => failures.push(format!(
+                        "V*={volume_star} theta={theta_deg} s/s_c={fraction}: exact says no bridge before its own rupture gap"
+                    )),
+                }
+            }
+        }
+    }
+    Ok((points, failures))
+}
+
+/// Error statistics of one law over the grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LawAccuracy {
+    /// The law.
+    pub kind: LawKind,
+    /// Median of |F_law / F_exact - 1| over the points where both have a bridge.
+    pub median_abs_error: f64,
+    /// Maximum of the same.
+    pub max_abs_error: f64,
+    /// Grid point where the maximum occurs (V*, theta deg, s/R).
+    pub worst_point: (f64, f64, f64),
+    /// Points where the law says "no bridge" although the exact bridge exists.
+    pub missing: usize,
+    /// Points compared.
+    pub compared: usize,
+    /// Points at which the law returned an error.
+    pub errors: usize,
+}
+
+/// Compares every law but the exact one with the exact points; also returns the long
+/// table of every comparison (columns `law_index, volume_star, theta_deg, gap_star,
+/// exact_force_star, law_force_star, relative_error`, law_index into [`LawKind::ALL`]).
+pub fn compare_laws(points: &[ExactPoint]) -> (Vec<LawAccuracy>, Table) {
+    let mut table = Table::new(&[
+        "law_index",
+        "volume_star",
+        "theta_deg",
+        "gap_star",
+        "exact_force_star",
+        "law_force_star",
+        "relative_error",
+    ]);
+    let f_star = |f: f64| f / (WATER_GAMMA * 2.0 * SEED_RADIUS);
+    let mut out = Vec::new();
+    for (index, &kind) in LawKind::ALL.iter().enumerate() {
+        if kind == LawKind::YoungLaplace {
+            continue;
+        }
+        let law = AnyLaw::new(kind);
+        let mut errors_abs = Vec::new();
+        let (mut missing, mut errors) = (0, 0);
+        let mut worst = (0.0, (f64::NAN, f64::NAN, f64::NAN));
+        for p in points {
+            let volume = p.volume_star * 4.0 / 3.0 * std::f64::consts::PI * SEED_RADIUS.powi(3);
+            let input = BridgeInput::equal(
+                SEED_RADIUS,
+                p.gap_star * SEED_RADIUS,
+                volume,
+                p.theta_deg.to_radians(),
+                WATER_GAMMA,
+            );
+            match law.evaluate(&input) {
+                Ok(outcome) if outcome.exists() => {
+                    let rel = outcome.force() / p.force - 1.0;
+                    table.push(vec![
+                        index as f64,
+                        p.volume_star,
+                        p.theta_deg,
+                        p.gap_star,
+                        f_star(p.force),
+                        f_star(outcome.force()),
+                        rel,
+                    ]);
+                    if rel.abs() > worst.0 {
+                        worst = (rel.abs(), (p.volume_star, p.theta_deg, p.gap_star));
+                    }
+                    errors_abs.push(rel.abs());
+                }
+                Ok(_) => missing += 1,
+                Err(_) => errors += 1,
+            }
+        }
+        errors_abs.sort_by(f64::total_cmp);
+        let median = if errors_abs.is_empty() {
+            f64::NAN
+        } else {
+            errors_abs[errors_abs.len() / 2]
+        };
+        out.push(LawAccuracy {
+            kind,
+            median_abs_error: median,
+            max_abs_error: worst.0,
+            worst_point: worst.1,
+            missing,
+            compared: errors_abs.len(),
+            errors,
+        });
+    }
+    (out, table)
+}
+
+/// Mean time per iteration [ns] of every criterion benchmark found under
+/// `criterion_dir`, keyed by its full id (e.g. `law/toroidal`).
+pub fn criterion_estimates(criterion_dir: &Path) -> BTreeMap<String, f64> {
+    let mut found = BTreeMap::new();
+    let Ok(groups) = std::fs::read_dir(criterion_dir) else {
+        return found;
+    };
+    let mut dirs: Vec<_> = groups.flatten().map(|e| e.path()).collect();
+    // Benchmarks sit one or two folders deep (group/function or function alone).
+    let mut i = 0;
+    while i < dirs.len() {
+        let dir = dirs[i].clone();
+        i += 1;
+        let bench = dir.join("new").join("benchmark.json");
+        let est = dir.join("new").join("estimates.json");
+        if bench.exists() && est.exists() {
+            let read = |p: &Path| -> Option<serde_json::Value> {
+                serde_json::from_str(&std::fs::read_to_string(p).ok()?).ok()
+            };
+            if let (Some(b), Some(e)) = (read(&bench), read(&est)) {
+                if let (Some(id), Some(ns)) = (b["full_id"].as_str(), e["mean"]["point_estimate"].as_f64()) {
+                    found.insert(id.to_string(), ns);
+                }
+            }
+        } else if let Ok(sub) = std::fs::read_dir(&dir) {
+            dirs.extend(
+                sub.flatten()
+                    .map(|e| e.path())
+                    .filter(|p| p.is_dir() && !p.ends_with("report")),
+            );
+        }
+    }
+    found
+}
