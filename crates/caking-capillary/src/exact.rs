@@ -962,7 +962,7 @@ impl<'a> Walker<'a> {
             let ok = self
                 .correct(pred, p.tangent, p.tangent)
                 .ok()
-                .filter(|q| dot(q.tangent, p.tangent) > 0.9 && q.shot.filling_angle > 0.0);
+                .filter(|q| dot(q.tangent, p.tangent) > 0.8 && q.shot.filling_angle > 0.0);
             match ok {
                 Some(q) => {
                     self.step = (self.step * 1.4).min(0.25 * self.prev.shot.filling_angle.max(0.05));
