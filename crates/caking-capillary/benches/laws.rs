@@ -11,6 +11,9 @@
 //!
 //! Run: `cargo bench -p caking-capillary --bench laws` (about a minute).
 
+// criterion_group! generates an undocumented public function.
+#![allow(missing_docs)]
+
 use std::hint::black_box;
 use std::time::Duration;
 

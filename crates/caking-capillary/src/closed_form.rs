@@ -362,7 +362,7 @@ fn closed_form_outcome(
         return Ok(BridgeOutcome::NoBridge(NoBridgeReason::NoLiquid));
     }
     let s_c = rupture?;
-    if !(input.gap < s_c) {
+    if input.gap >= s_c || s_c.is_nan() {
         return Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture));
     }
     let (f, filling_angle, suction) = force();

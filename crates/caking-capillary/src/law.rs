@@ -345,6 +345,8 @@ impl AnyLaw {
         match kind {
             LawKind::Toroidal => AnyLaw::Toroidal(crate::toroidal::Toroidal::boundary()),
             LawKind::ToroidalGorge => AnyLaw::ToroidalGorge(crate::toroidal::Toroidal::gorge()),
+            // `default()` keeps working if the exact law grows settings.
+            #[allow(clippy::default_constructed_unit_structs)]
             LawKind::YoungLaplace => AnyLaw::YoungLaplace(crate::exact::YoungLaplace::default()),
             LawKind::Tabulated => AnyLaw::Tabulated(crate::tabulated::TabulatedExact::shared()),
             LawKind::WillettNumeric => AnyLaw::WillettNumeric(cf::WillettNumeric),

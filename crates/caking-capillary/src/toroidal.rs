@@ -228,7 +228,7 @@ pub fn window_closing_gap(radius: f64, contact_angle: f64) -> f64 {
 /// the peak angle.
 fn reduced_window(hs: f64, theta: f64, psi_p: f64) -> Option<(f64, f64)> {
     let h_max = reduced_window_half_gap(psi_p, theta);
-    if !(hs <= h_max) {
+    if hs > h_max || hs.is_nan() || h_max.is_nan() {
         return None;
     }
     let f = |p: f64| reduced_window_half_gap(p, theta) - hs;
@@ -519,7 +519,7 @@ pub fn filling_angle_at_suction(
     let peak = golden_max(f, psi_min, psi_max, 1e-14);
     let g = |p: f64| us - f(p);
     let g_peak = g(peak);
-    if !(g_peak <= 0.0) {
+    if g_peak > 0.0 || g_peak.is_nan() {
         return Ok(None);
     }
     // us - f(psi_max) = us > 0.
