@@ -15,10 +15,12 @@ use caking_capillary::closed_form::{
 use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome, NoBridgeReason};
 
 /// Relative tolerance against YADE's double-precision pair curves (issue 6). Both sides
-/// evaluate the same closed form in f64 from the same doubles, so they differ only by
-/// rounding: a few ulps times the formula's condition number (at most ~1e3 over these
-/// curves, Willett numeric's nested exponentials near rupture), far below 1e-9. A wrong
-/// coefficient, radius convention or unit shows up at 1e-4 or more.
+/// evaluate the same closed form in f64 from the same doubles (YADE's recorded gap, its
+/// phys.theta in radians, the volume it was given), so they can differ only by rounding:
+/// a different operation order or libm call (e.g. `powi(3)` for `pow(x, 3.0)`) costs a few
+/// ulps times the formula's cancellation (up to ~1e4 ulps in Weigert's 1 - cos beta at
+/// tiny volumes, i.e. ~1e-12). A wrong coefficient, radius convention or unit shows up at
+/// 1e-4 or more. Measured: five laws bitwise equal, Weigert 2.8e-15.
 const YADE_REL_TOL: f64 = 1e-9;
 
 /// Relative tolerance against LIGGGHTS (issue 6). The run is in cgs and converted to SI:
@@ -306,8 +308,9 @@ fn yade_mpfr150_hard_cases_within_a_few_ulps_where_f64_allows() {
     for (law, (e, w)) in &worst {
         println!("  {law:<18} largest ulps / (1 + cond) = {e:.2} at {w}");
     }
-    // 6 laws x 4 volumes x 2 angles x 8 gap points.
-    assert_eq!(n, 384, "rows compared");
+    // 6 laws x 4 volumes x 2 angles x 8 gap points, and Weigert's 7-point V* = 0.3 curve
+    // (4 points with YADE NaN).
+    assert_eq!(n, 391, "rows compared");
     assert!(
         failures.is_empty(),
         "{} failures:\n{}",
@@ -397,11 +400,11 @@ fn peer_collisions_pose_the_same_problem() {
     let zeta = c / (2.0 * (k * m_eff).sqrt());
     let wd = w0 * (1.0 - zeta * zeta).sqrt();
     for (path, tol) in [
-        // Velocity Verlet with the damping at the half-step velocity: error O((w dt)^2 +
-        // zeta w dt) ~ 5e-4 of the peak overlap at w0 dt = 0.0052 (measured 1.6e-3 max).
+        // Velocity Verlet with the damping at the half-kicked velocity: error O(zeta w dt) of
+        // the peak overlap, w0 dt = 0.0052 (measured 7.3e-4).
         ("liggghts/collision_hooke/collision.csv", 3e-3),
-        // Leapfrog, damping at the half-step velocity, initial velocity at -dt/2: the same
-        // order (measured below the LIGGGHTS figure).
+        // Leapfrog, damping at the half-step velocity, the initial velocity taken as
+        // v(-dt/2): a phase shift of up to w dt / 2 = 2.6e-3 of the peak (measured 1.5e-3).
         ("yade/collision_viscel/collision.csv", 3e-3),
     ] {
         let data = rows(path);
@@ -428,5 +431,29 @@ fn peer_collisions_pose_the_same_problem() {
             worst <= tol,
             "{path}: overlap off the analytic oscillator by {worst:.3e} of the peak"
         );
+        // Restitution: the spheres leave with the relative speed they have where the force
+        // reaches zero (t*: k x + c x' = 0, by bisection on the analytic solution), not the
+        // unclipped exp(-zeta w0 tc) = 0.5, because both peers clip the force at zero.
+        let last = data.last().expect("rows");
+        let e_peer = (num(last, "v2") - num(last, "v1")) / v;
+        let force = |t: f64| {
+            let x = v / wd * (-zeta * w0 * t).exp() * (wd * t).sin();
+            let xd = v * (-zeta * w0 * t).exp() * ((wd * t).cos() - zeta * w0 / wd * (wd * t).sin());
+            (k * x + c * xd, xd)
+        };
+        let (mut a, mut b) = (0.5 * std::f64::consts::PI / wd, std::f64::consts::PI / wd);
+        for _ in 0..200 {
+            let m = 0.5 * (a + b);
+            if force(m).0 > 0.0 {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        let e_clip = -force(a).1 / v;
+        let rel = (e_peer - e_clip).abs() / e_clip;
+        println!("{path}: restitution {e_peer:.6} (analytic with clipping {e_clip:.6}, rel {rel:.2e})");
+        // Same discretisation error as the overlap (O(w dt) ~ 5e-3 at most).
+        assert!(rel <= 5e-3, "{path}: restitution {e_peer} vs {e_clip}");
     }
 }

@@ -258,6 +258,16 @@ pub fn yade_params(case: &Case) -> Value {
                     }
                 }
             }
+            // Weigert outside its domain: at V* = 0.3 (V/R^3 = 1.26) the asin argument
+            // (V / (0.96 R^3 Ca Ct))^(1/4) exceeds 1 for gaps below ~0.08 R, where YADE's
+            // force is NaN; the project must answer "no bridge" there, never NaN.
+            let weigert_gaps: Vec<Value> = [1e-6, 1e-2, 0.05, 0.1, 0.2]
+                .iter()
+                .map(|g| json!(["R", g]))
+                .collect();
+            let mut weigert_gaps = weigert_gaps;
+            weigert_gaps.extend([0.5, 1.001].iter().map(|f| json!(["C", f])));
+            curves.push(json!({"law": "Weigert", "v_star": 0.3, "theta_deg": 0.0, "gaps": weigert_gaps}));
             json!({"precision": "mpfr150", "radius": RADIUS, "surface_tension": SURFACE_TENSION, "curves": curves})
         }
         Kind::YadeCollision => {
