@@ -58,14 +58,19 @@ fn curves_by(table: &Table, group: usize, x: usize, y: usize, label: impl Fn(f64
         let key = row[group];
         match curves.iter_mut().find(|(k, _)| *k == key) {
             Some((_, c)) => c.points.push((row[x], row[y])),
-            None => curves.push((
-                key,
-                Curve {
-                    label: label(key),
-                    points: vec![(row[x], row[y])],
-                    dashed: false,
-                },
-            )),
+            None => {
+                let colour = curves.len();
+                let points = vec![(row[x], row[y])];
+                curves.push((
+                    key,
+                    Curve {
+                        label: label(key),
+                        points,
+                        dashed: false,
+                        colour,
+                    },
+                ));
+            }
         }
     }
     curves.into_iter().map(|(_, c)| c).collect()

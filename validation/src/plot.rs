@@ -14,6 +14,9 @@ pub struct Curve {
     pub points: Vec<(f64, f64)>,
     /// Draw dashed (used for reference curves such as the exact solution).
     pub dashed: bool,
+    /// Colour index into the palette; curves that belong together (the same volume under
+    /// two laws) share one.
+    pub colour: usize,
 }
 
 /// Axis and title settings of a plot.
@@ -87,7 +90,8 @@ macro_rules! draw_lines {
             .draw()
             .map_err(|e| anyhow!("{e}"))?;
         for (i, curve) in $curves.iter().enumerate() {
-            let c = colour(i);
+            let _ = i;
+            let c = colour(curve.colour);
             let pts: Vec<(f64, f64)> = curve
                 .points
                 .iter()
