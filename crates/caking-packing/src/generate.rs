@@ -81,7 +81,7 @@ impl Default for PackOptions {
             intermediate_tolerance: 1e-2,
             intermediate_iterations: 2_000,
             final_tolerance: RELAX_TOLERANCE,
-            final_iterations: 200_000,
+            final_iterations: 50_000,
         }
     }
 }

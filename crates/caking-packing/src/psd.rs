@@ -58,7 +58,7 @@ impl SizeDistribution {
             } else {
                 Err(PackingError::invalid(
                     name,
-                    v,
+                    format!("{v:e}"),
                     "a radius must be finite and positive (metres)",
                 ))
             }
@@ -71,8 +71,8 @@ impl SizeDistribution {
                 if max < min {
                     return Err(PackingError::invalid(
                         "psd max radius",
-                        max,
-                        format!("must be >= min {min}"),
+                        format!("{max:e}"),
+                        format!("must be >= min {min:e}"),
                     ));
                 }
                 if max / min > MAX_SIZE_RATIO {
