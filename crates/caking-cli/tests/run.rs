@@ -117,9 +117,9 @@ fn run_writes_a_complete_series() {
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let csv = std::fs::read_to_string(dir.join("series.csv")).expect("series written");
     let rows: Vec<&str> = csv.lines().collect();
-    // Header, step 0, then every 20 steps to 1500.
-    assert_eq!(rows.len(), 2 + 1500 / 20);
-    assert!(rows.last().is_some_and(|r| r.starts_with("1500,")));
+    // Header, step 0, then every 50 steps to 4000.
+    assert_eq!(rows.len(), 2 + 4000 / 50);
+    assert!(rows.last().is_some_and(|r| r.starts_with("4000,")));
     // Restitution 0.372 (damping ratio 0.3): kinetic energy ratio e^2 = 0.138.
     let ke = |r: &str| {
         r.split(',')

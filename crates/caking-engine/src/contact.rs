@@ -146,6 +146,10 @@ pub trait TangentialModel: Send + Sync + Clone {
     ) -> Vec3;
     /// Elastic energy in the tangential spring [J].
     fn energy(&self, history: &Self::History, normal_stiffness: f64) -> f64;
+    /// K_t / K_n, where the model has a tangential spring.
+    fn stiffness_ratio(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// No tangential force (frictionless); zero-sized, history `()`.
@@ -238,6 +242,9 @@ impl TangentialModel for Coulomb {
     fn energy(&self, history: &Vec3, normal_stiffness: f64) -> f64 {
         0.5 * self.stiffness_ratio * normal_stiffness * history.norm2()
     }
+    fn stiffness_ratio(&self) -> Option<f64> {
+        Some(self.stiffness_ratio)
+    }
 }
 
 /// A full contact law: the engine's pair loop calls [`ContactLaw::pair`].
@@ -291,7 +298,15 @@ impl<N: NormalModel, T: TangentialModel> ContactLaw for Composed<N, T> {
             .force(g.overlap, 0.0, g.reduced_mass, g.reduced_radius);
         self.normal.energy(g.overlap, g.reduced_radius) + self.tangential.energy(history, kn)
     }
+    /// The shorter of the normal contact time and the tangential one,
+    /// pi sqrt(m_t / K_t) with m_t = (2/7) m*: a tangential impulse also spins both solid
+    /// spheres (R^2 / I = 5 / (2 m)), so the sliding mode's effective mass is 2/7 of m*.
     fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64 {
-        self.normal.contact_time(reduced_mass, reduced_radius)
+        let normal = self.normal.contact_time(reduced_mass, reduced_radius);
+        match self.tangential.stiffness_ratio() {
+            // contact_time scales as sqrt(m / k): m -> 2/7 m, k -> ratio k.
+            Some(ratio) => normal.min(normal * (2.0 / 7.0 / ratio).sqrt()),
+            None => normal,
+        }
     }
 }

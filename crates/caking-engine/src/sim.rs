@@ -8,6 +8,13 @@
 //!    particle in a fixed order; numerical damping if enabled;
 //! 5. half kick v += F/m dt/2.
 //!
+//! The dashpots see the half-step velocity v(t + dt/2), as in LIGGGHTS and YADE. This lags
+//! the damping by dt/2, an O(dt) error in the restitution (about 5 % at 32 steps per
+//! contact for a damping ratio 0.3), but keeps explicit damping stable up to C dt / m* < 2;
+//! a first-order predictor v(t + dt/2) + F(t) dt / 2m makes the restitution O(dt^2) but
+//! halves that bound, and made the wet REV with friction (6 contacts per particle,
+//! tangential damping on the rotational effective mass) blow up: it was tried and removed.
+//!
 //! The simulation is generic over the contact law `C` and the capillary stage `W`
 //! ([`NoCapillary`] for a dry scene), so each stage is chosen once, not per pair.
 
@@ -136,11 +143,6 @@ pub struct Simulation<C: ContactLaw, W: Wetting = NoCapillary> {
     pub history: Vec<C::History>,
     /// Contact forces of the last step, parallel to `neighbours.pairs`.
     pub pair_force: Vec<PairForce>,
-    /// Velocities the velocity-dependent forces see: v(t + dt) predicted as
-    /// v(t + dt/2) + F(t) dt / (2 m) [m/s].
-    eval_velocity: Vec<Vec3>,
-    /// Angular velocities predicted the same way [rad/s].
-    eval_angular: Vec<Vec3>,
     exec: Exec,
     time_step: TimeStepCheck,
 }
@@ -209,8 +211,6 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         let mut sim = Simulation {
             history: vec![C::History::default(); neighbours.pairs.len()],
             pair_force: vec![PairForce::default(); neighbours.pairs.len()],
-            eval_velocity: particles.velocity.clone(),
-            eval_angular: particles.angular_velocity.clone(),
             particles,
             domain,
             contact,
@@ -287,29 +287,9 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         }
         self.step += 1;
         self.time += dt;
-        self.predict_velocities(0.5 * dt);
         self.compute_forces()?;
         self.kick(0.5 * dt);
         Ok(())
-    }
-
-    /// Predicts v(t + dt) = v(t + dt/2) + F(t) h / m for the dashpots (a first-order
-    /// predictor: with the half-step velocity alone the damping lags by dt/2, an O(dt)
-    /// error in the restitution; with it the error is O(dt^2)).
-    fn predict_velocities(&mut self, h: f64) {
-        let p = &self.particles;
-        for i in 0..p.len() {
-            match p.motion[i] {
-                Motion::Free => {
-                    self.eval_velocity[i] = p.velocity[i] + p.force[i] * (p.inv_mass[i] * h);
-                    self.eval_angular[i] = p.angular_velocity[i] + p.torque[i] * (p.inv_inertia[i] * h);
-                }
-                Motion::Kinematic { .. } => {
-                    self.eval_velocity[i] = p.velocity[i];
-                    self.eval_angular[i] = p.angular_velocity[i];
-                }
-            }
-        }
     }
 
     fn kick(&mut self, h: f64) {
@@ -352,7 +332,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             let law = &self.contact;
             let pairs = &self.neighbours.pairs;
             let dt = self.dt;
-            let (vel, ang) = (&self.eval_velocity, &self.eval_angular);
+            let (vel, ang) = (&self.particles.velocity, &self.particles.angular_velocity);
             self.exec
                 .for_each_mut2(&mut self.pair_force, &mut self.history, |k, out, hist| {
                     let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
@@ -395,7 +375,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             for i in 0..p.len() {
                 let overlap = p.radius[i] - (p.position[i] - wall.point).dot(wall.normal);
                 if overlap > 0.0 {
-                    let vn = -(self.eval_velocity[i] - wall.velocity).dot(wall.normal);
+                    let vn = -(p.velocity[i] - wall.velocity).dot(wall.normal);
                     total += wall.normal * self.contact.wall(overlap, vn, p.mass[i], p.radius[i]);
                 }
             }

@@ -99,15 +99,16 @@ fn wet(law: LinearLaw, formation: Formation) -> CapillaryStage<LinearLaw> {
 /// spring-dashpot, e = exp(-zeta pi / sqrt(1 - zeta^2)), t_c = pi / (w0 sqrt(1 - zeta^2)),
 /// w0 = sqrt(K / m*) (damped oscillator, e.g. Schaefer, Dippel & Wolf 1996, eq. 10).
 #[rstest]
-// Absolute tolerances on e. At 4000 steps per contact: (w0 dt)^2 ~ 6e-7, so 1e-5.
+// Absolute tolerances on e. The dashpot sees the half-step velocity: an O(zeta w0 dt)
+// error, zeta pi / 4000 <= 5.5e-4 at 4000 steps per contact (measured: <= 1e-4).
 #[case(0.0, 4000.0, 1e-5)]
-#[case(0.1, 4000.0, 1e-5)]
-#[case(0.3, 4000.0, 1e-5)]
-#[case(0.7, 4000.0, 1e-5)]
-// 32 steps per contact (the shipped pair scene): w0 dt ~ 0.1, the dashpot's error with the
-// velocity predictor is O((w0 dt)^2) ~ 1e-2 of the incoming speed.
-#[case(0.3, 32.0, 1e-2)]
-#[case(0.7, 32.0, 1e-2)]
+#[case(0.1, 4000.0, 4e-4)]
+#[case(0.3, 4000.0, 4e-4)]
+#[case(0.7, 4000.0, 4e-4)]
+// 32 steps per contact (the shipped pair scene): the dashpot sees the half-step velocity,
+// an O(zeta w0 dt) ~ 3e-2 error (sim.rs explains the choice).
+#[case(0.3, 32.0, 3e-2)]
+#[case(0.7, 32.0, 3e-2)]
 fn normal_collision_restitution_and_contact_time(#[case] zeta: f64, #[case] steps: f64, #[case] tol: f64) {
     let v0 = 0.01;
     let m_star = 0.5 * mass(R);

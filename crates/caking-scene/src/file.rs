@@ -125,7 +125,8 @@ pub struct ContactTable {
 pub struct FrictionTable {
     /// Coulomb coefficient mu.
     pub coefficient: f64,
-    /// K_t / K_n (default 1).
+    /// K_t / K_n (default 2/7: the sliding mode of two solid spheres, whose effective mass
+    /// is 2/7 m*, then oscillates at the normal frequency; the seed gives no value).
     pub stiffness_ratio: Option<f64>,
     /// Tangential damping ratio (default 1: the seed's C_t = 2 sqrt(K_t m*)).
     pub damping_ratio: Option<f64>,
