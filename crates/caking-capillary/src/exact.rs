@@ -780,9 +780,8 @@ impl ExactSolver {
         let radius = require_positive("radius", radius)?;
         let gamma = require_positive("surface_tension", surface_tension)?;
         let theta = check_theta(contact_angle)?;
-        let y0 = bridge.neck_radius / radius;
         let u = bridge.suction * radius / gamma;
-        let sh = self.shoot(y0, u, theta)?;
+        let sh = self.shoot(bridge.filling_angle, u, theta)?;
         let pts = self.profile_points(&sh, points)?;
         Ok(pts.into_iter().map(|[x, y]| [x * radius, y * radius]).collect())
     }
