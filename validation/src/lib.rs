@@ -6,6 +6,7 @@ pub mod accuracy;
 pub mod bridge_figures;
 pub mod plot;
 pub mod report;
+pub mod stated_values;
 pub mod table;
 
 use std::path::{Path, PathBuf};
@@ -150,6 +151,7 @@ fn bridge_figures_section(out: &Path, report: &mut Report) -> Result<()> {
     )?;
 
     report.checks(bf::seed_checks(&fig3, &fig4));
+    report.checks(stated_values::checks());
     let mut window_md = String::from("| s/R | psi_min [deg] | psi_max [deg] |\n|---|---|---|\n");
     for r in &window.rows {
         window_md.push_str(&format!("| {:.2} | {:.3} | {:.3} |\n", r[0], r[1], r[2]));
