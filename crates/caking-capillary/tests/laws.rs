@@ -1019,3 +1019,68 @@ fn star_helpers() {
     assert!(rel(force_star(2.0 * PI * R * GAMMA, GAMMA, R), PI) < 1e-15);
     assert!(rel(force_willett(2.0 * PI * R * GAMMA, GAMMA, R), 1.0) < 1e-15);
 }
+
+// ---------------------------------------------------------------------------------------
+// Against YADE 2023.02a itself (tests/data/yade_pairs.py wrote tests/data/yade_pairs.csv).
+// ---------------------------------------------------------------------------------------
+
+#[test]
+fn yade_laws_reproduce_yade_2023_02a() {
+    let csv = include_str!("data/yade_pairs.csv");
+    let mut checked = [0usize; 3];
+    let mut max_rel = 0.0f64;
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let num = |i: usize| {
+            f[i].parse::<f64>()
+                .unwrap_or_else(|_| panic!("field {i} of '{line}'"))
+        };
+        let law: Box<dyn BridgeLaw> = match f[0] {
+            "Willett_numeric" => Box::new(WillettNumeric),
+            "Willett_analytic" => Box::new(WillettAnalytic),
+            "Weigert" => Box::new(Weigert),
+            "Rabinovich" => Box::new(Rabinovich),
+            "Lambert" => Box::new(Lambert),
+            "Soulie" => Box::new(Soulie),
+            other => panic!("unknown CapillarType {other}"),
+        };
+        let input = BridgeInput {
+            radius1: num(1),
+            radius2: num(2),
+            gap: num(5),
+            volume: num(3),
+            // As YADE converts it: theta * M_PI / 180.
+            contact_angle: num(4) * PI / 180.0,
+            surface_tension: GAMMA,
+        };
+        let (yade_force, active) = (num(7), f[8] == "1");
+        let out = law.evaluate(&input).unwrap();
+        if !active {
+            // YADE erased the interaction: past its rupture distance.
+            assert_eq!(
+                out,
+                BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture),
+                "{line}"
+            );
+            checked[0] += 1;
+        } else if yade_force.is_nan() || yade_force < 0.0 {
+            // YADE's NaN (Weigert's asin) or a repulsive value: outside the law's domain here.
+            assert_eq!(
+                out,
+                BridgeOutcome::NoBridge(NoBridgeReason::OutsideLawDomain),
+                "{line}"
+            );
+            checked[1] += 1;
+        } else {
+            // Peers.md: YADE in double agrees to ~1e-9 relative (its gap carries ~1e-16 x 2R
+            // absolute error, and we evaluate at the gap it recorded).
+            let ours = out.force();
+            assert!(rel(ours, yade_force) < 1e-9, "{line}: ours {ours}");
+            max_rel = max_rel.max(rel(ours, yade_force));
+            checked[2] += 1;
+        }
+    }
+    // The file covers every branch: ruptured, outside the domain, and forces.
+    assert!(checked.iter().all(|&n| n > 0), "{checked:?}");
+    println!("YADE rows (ruptured, outside domain, forces) = {checked:?}; max relative force difference {max_rel:e}");
+}
