@@ -33,6 +33,11 @@ const LIGGGHTS_REL_TOL: f64 = 1e-6;
 /// `pow(V*, 2.0/3.0)`, the project `cbrt`; the two differ by a few ulps (1/3.0 is not 1/3).
 const RUPTURE_REL_TOL: f64 = 1e-14;
 
+/// `x <= bound`, false for NaN (so a NaN error counts as a failure).
+fn within(x: f64, bound: f64) -> bool {
+    x <= bound
+}
+
 fn data(path: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../reference-data")
@@ -142,7 +147,7 @@ fn yade_pair_curves_match_the_project_laws_at_the_recorded_gaps() {
         match (row["bridge"].as_str(), outcome) {
             ("1", Ok(BridgeOutcome::Bridge(b))) => {
                 let rel = (b.force - f_yade).abs() / f_yade.abs();
-                if !(rel <= YADE_REL_TOL) {
+                if !within(rel, YADE_REL_TOL) {
                     t.failures.push(format!(
                         "{law} {where_}: project {:e} N, YADE {f_yade:e} N, rel {rel:.3e}",
                         b.force
@@ -277,7 +282,7 @@ fn yade_mpfr150_hard_cases_within_a_few_ulps_where_f64_allows() {
                 let e = ulps_error(b.force, num(&row, "force_f64"), num(&row, "force_lo_ulps"));
                 let cond = condition_number(yade_law(&law).as_ref(), &input, b.force);
                 let bound = HARD_ULPS_PER_COND * (1.0 + cond);
-                if !(e <= bound) {
+                if !within(e, bound) {
                     failures.push(format!(
                         "{law} {where_}: project {:e}, MPFR {} ({e:.1} ulps, condition number {cond:.2}, bound {bound:.1})",
                         b.force, row["force"]
@@ -334,7 +339,7 @@ fn liggghts_curves(path: &str, law: &dyn BridgeLaw, expected_rows: usize) {
         match (row["bridge"].as_str(), law.evaluate(&input)) {
             ("1", Ok(BridgeOutcome::Bridge(b))) => {
                 let rel = (b.force - f_peer).abs() / f_peer.abs();
-                if !(rel <= LIGGGHTS_REL_TOL) {
+                if !within(rel, LIGGGHTS_REL_TOL) {
                     t.failures.push(format!(
                         "{where_}: project {:e} N, LIGGGHTS {f_peer:e} N, rel {rel:.3e}",
                         b.force

@@ -46,7 +46,7 @@ pub fn main(args: &[String]) -> Result<()> {
     let root = workspace_root()?;
     let selected: Vec<Case> = cases::all()
         .into_iter()
-        .filter(|c| only.as_deref().map_or(true, |n| n == c.name || n == c.id()))
+        .filter(|c| only.as_deref().is_none_or(|n| n == c.name || n == c.id()))
         .collect();
     if selected.is_empty() {
         let names: Vec<String> = cases::all().iter().map(Case::id).collect();

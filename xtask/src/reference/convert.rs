@@ -87,11 +87,8 @@ fn parse_dump(text: &str) -> Result<(Vec<String>, Vec<Frame>)> {
     let mut columns = Vec::new();
     let mut lines = text.lines().peekable();
     while let Some(line) = lines.next() {
-        if line.starts_with("ITEM: ATOMS") {
-            columns = line["ITEM: ATOMS".len()..]
-                .split_whitespace()
-                .map(str::to_string)
-                .collect();
+        if let Some(rest) = line.strip_prefix("ITEM: ATOMS") {
+            columns = rest.split_whitespace().map(str::to_string).collect();
             let mut atoms = BTreeMap::new();
             while let Some(l) = lines.peek() {
                 if l.starts_with("ITEM:") {
