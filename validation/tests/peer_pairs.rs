@@ -256,12 +256,21 @@ fn condition_number(law: &dyn BridgeLaw, input: &BridgeInput, f0: f64) -> f64 {
             hi.radius2 = hi.radius1;
         }
         let (fl, fh) = (force(lo), force(hi));
-        if fl > 0.0 && fh > 0.0 {
-            cond += ((fh.ln() - fl.ln()) / (2.0 * h)).abs();
-        } else if f0 > 0.0 {
-            // A step across rupture or into underflow: no finite sensitivity to promise.
-            return f64::INFINITY;
+        if f0 == 0.0 {
+            // Underflow: the error test needs no bound there (f64 can only answer 0).
+            continue;
         }
+        cond += if fl > 0.0 && fh > 0.0 {
+            ((fh.ln() - fl.ln()) / (2.0 * h)).abs()
+        } else if fl > 0.0 {
+            // One step crosses rupture (gaps just below s_c): one-sided difference.
+            ((f0.ln() - fl.ln()) / h).abs()
+        } else if fh > 0.0 {
+            ((fh.ln() - f0.ln()) / h).abs()
+        } else {
+            // Both steps leave the law's domain: no finite sensitivity to promise.
+            return f64::INFINITY;
+        };
     }
     cond
 }
@@ -281,6 +290,7 @@ fn yade_mpfr150_hard_cases_within_a_few_ulps_where_f64_allows() {
             ("1", Ok(BridgeOutcome::Bridge(b))) => {
                 let e = ulps_error(b.force, num(&row, "force_f64"), num(&row, "force_lo_ulps"));
                 let cond = condition_number(yade_law(&law).as_ref(), &input, b.force);
+                assert!(cond.is_finite(), "{law} {where_}: no finite condition number");
                 let bound = HARD_ULPS_PER_COND * (1.0 + cond);
                 if !within(e, bound) {
                     failures.push(format!(
