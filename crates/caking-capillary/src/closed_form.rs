@@ -49,12 +49,19 @@
 //!   The law answers s = 0 with LIGGGHTS's touching value 2 pi R_eff gamma cos theta (the
 //!   `surfacesIntersect` branch; LIGGGHTS's `surfacesClose` branch is 0 x inf = NaN there).
 //!
-//! **The contact-angle trap.** Both LIGGGHTS models use `contactAngleEff = 0.5 *
+//! **The contact-angle trap.** LIGGGHTS reads `contactAngle` in degrees and converts it to
+//! radians; both models then use `contactAngleEff = 0.5 *
 //! contactAngle[itype] * contactAngle[jtype]` (a product of radians, not a mean): for
 //! equal materials that is theta^2 / 2, not theta. The laws here take ONE contact angle
 //! and use it as is, i.e. what LIGGGHTS intended; to reproduce a LIGGGHTS run with
 //! theta != 0, pass [`liggghts_effective_contact_angle`]`(theta_i, theta_j)`. Compare at
 //! theta = 0 where the two agree.
+//!
+//! Checked against the codes themselves: `tests/data/yade_pairs.py` (YADE 2023.02a, 552
+//! bridges, all six types) and `tests/data/liggghts_pairs.py` (LIGGGHTS 3.8.0, easo and
+//! washino, equal and unequal spheres, theta 0 and 30 deg) wrote the CSV files that
+//! `tests/laws.rs` compares with: largest relative differences 7e-16 (YADE) and 2e-10
+//! (LIGGGHTS, which writes 4/3 as 1.333333333).
 //!
 //! Every plain function below is the raw formula, without input checks, as the peer code
 //! evaluates it: it can return NaN or infinity exactly where the peer's formula does (e.g.

@@ -1084,3 +1084,64 @@ fn yade_laws_reproduce_yade_2023_02a() {
     assert!(checked.iter().all(|&n| n > 0), "{checked:?}");
     println!("YADE rows (ruptured, outside domain, forces) = {checked:?}; max relative force difference {max_rel:e}");
 }
+
+// ---------------------------------------------------------------------------------------
+// Against LIGGGHTS-PUBLIC 3.8.0 itself (tests/data/liggghts_pairs.py wrote the CSV).
+// ---------------------------------------------------------------------------------------
+
+#[test]
+fn liggghts_laws_reproduce_liggghts_3_8_0() {
+    let csv = include_str!("data/liggghts_pairs.csv");
+    let (mut forces, mut ruptured, mut max_rel) = (0usize, 0usize, 0.0f64);
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let num = |i: usize| {
+            f[i].parse::<f64>()
+                .unwrap_or_else(|_| panic!("field {i} of '{line}'"))
+        };
+        let (r1, r2, content, theta_deg, gap, liggghts_force) =
+            (num(1), num(2), num(3), num(4), num(5), num(6));
+        // LIGGGHTS converts degrees to radians, then uses 0.5 theta_i theta_j (the trap).
+        let theta =
+            closed_form::liggghts_effective_contact_angle(theta_deg * PI / 180.0, theta_deg * PI / 180.0);
+        let (law, volume): (Box<dyn BridgeLaw>, f64) = match f[0] {
+            "easo" => (
+                Box::new(Easo),
+                closed_form::easo_bond_volume(r1, r2, content, content),
+            ),
+            "washino" => (
+                Box::new(Washino),
+                closed_form::washino_bond_volume(r1, r2, content, content, 0.05),
+            ),
+            other => panic!("unknown model {other}"),
+        };
+        let input = BridgeInput {
+            radius1: r1,
+            radius2: r2,
+            gap,
+            volume,
+            contact_angle: theta,
+            surface_tension: GAMMA,
+        };
+        let out = law.evaluate(&input).unwrap();
+        if liggghts_force == 0.0 {
+            assert_eq!(
+                out,
+                BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture),
+                "{line}"
+            );
+            ruptured += 1;
+        } else {
+            // LIGGGHTS prints 15 digits and writes 4/3 as 1.333333333: 1e-6 is the issue's
+            // tolerance for LIGGGHTS, with room to spare.
+            let ours = out.force();
+            assert!(rel(ours, liggghts_force) < 1e-6, "{line}: ours {ours}");
+            max_rel = max_rel.max(rel(ours, liggghts_force));
+            forces += 1;
+        }
+    }
+    assert!(forces > 0 && ruptured > 0);
+    println!(
+        "LIGGGHTS rows: {forces} forces, {ruptured} ruptured; max relative force difference {max_rel:e}"
+    );
+}
