@@ -1145,3 +1145,34 @@ fn liggghts_laws_reproduce_liggghts_3_8_0() {
         "LIGGGHTS rows: {forces} forces, {ruptured} ruptured; max relative force difference {max_rel:e}"
     );
 }
+
+#[rstest]
+fn toroidal_suction_hard_cases(
+    #[values(0.0, 1e-12, 1e-6, 0.1, 0.3, 0.31)] gap_star: f64,
+    #[values(0.0, 1e-3, 1.0, 43.8, 1e6)] suction_star: f64,
+    #[values(0.0, 45.0, 89.9)] theta_deg: f64,
+) {
+    let dp = suction_star * GAMMA / R;
+    let theta = deg(theta_deg);
+    let found = Toroidal::gorge()
+        .at_suction(R, gap_star * R, dp, theta, GAMMA)
+        .unwrap();
+    if let Some(b) = found {
+        // A bridge at a suction is finite, attractive, inside the window, with liquid.
+        assert!(b.force.is_finite() && b.force >= 0.0, "{b:?}");
+        assert!(b.volume.is_finite() && b.volume >= 0.0, "{b:?}");
+        let (lo, hi) = toroidal::condensation_window(R, gap_star * R, theta).unwrap();
+        assert!(
+            b.filling_angle >= lo && b.filling_angle <= hi,
+            "{b:?} outside [{lo}, {hi}]"
+        );
+    }
+    // Past the closing gap nothing condenses.
+    if gap_star * R > toroidal::window_closing_gap(R, theta) {
+        assert!(found.is_none());
+    }
+    assert!(matches!(
+        Toroidal::gorge().at_suction(R, gap_star * R, f64::NAN, theta, GAMMA),
+        Err(CapillaryError::NonFinite { name: "suction", .. })
+    ));
+}
