@@ -12,6 +12,21 @@
 //! - [`closed_form`]: the peer codes' fits (YADE's ViscElCap laws, LIGGGHTS easo/washino).
 //! - [`rupture`]: rupture-distance rules (Lian 1993, Willett 2000).
 //! - [`kelvin`]: the Kelvin equation (water activity, suction, Kelvin radius).
+//!
+//! One bridge, any law, chosen at run time (the seed's toroidal bridge at contact with
+//! V* = 0.01: F* = 2.456, physics.md):
+//!
+//! ```
+//! use caking_capillary::{force_star, AnyLaw, BridgeInput, BridgeLaw, LawKind};
+//!
+//! let (radius, gamma) = (2.285e-6, 0.07197); // m, N/m (water at 25 C)
+//! let input = BridgeInput::from_star(radius, 0.0, 0.01, 0.0, gamma); // s = 0, V* = 0.01, theta = 0
+//! let law = AnyLaw::new(LawKind::Toroidal);
+//! let force = law.evaluate(&input).unwrap().force(); // N, attraction positive
+//! assert!((force_star(force, gamma, radius) - 2.456).abs() < 5e-4);
+//! let rupture = law.rupture_gap(&input).unwrap().unwrap(); // m
+//! assert!(rupture > 0.25 * radius && rupture < 0.26 * radius);
+//! ```
 
 pub mod closed_form;
 pub mod error;
