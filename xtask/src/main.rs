@@ -1,5 +1,6 @@
 //! `cargo xtask`: project automation (validate, reference, bench, tidy).
 
+mod bench;
 mod reference;
 
 fn main() -> anyhow::Result<()> {
@@ -7,8 +8,9 @@ fn main() -> anyhow::Result<()> {
     match args.first().map(String::as_str) {
         Some("validate") => caking_validation::run_validate(&args[1..]),
         Some("reference") => reference::main(&args[1..]),
+        Some("bench") => bench::main(&args[1..]),
         _ => {
-            eprintln!("usage: cargo xtask <validate [--full] | reference [--case NAME] [--check]>");
+            eprintln!("usage: cargo xtask <validate [--full] | reference [--case NAME] [--check] | bench [--peers]>");
             std::process::exit(2);
         }
     }
