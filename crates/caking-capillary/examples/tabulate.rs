@@ -2,31 +2,48 @@
 //! interpolates: `cargo run --release -p caking-capillary --example tabulate >
 //! crates/caking-capillary/data/exact_table.csv`.
 //!
-//! Grid: ln V* uniform on [ln 1e-5, ln 0.1] (V* = V / (4/3 pi R^3)), theta uniform on
-//! [0, 60] deg, and eta = (2/pi) asin(sqrt(s/s_c)) uniform on [0, 1] (eta = 0 at contact, 1 at
+//! Grid: ln V* uniform on [ln 1e-5, ln 0.1] (V* = V / (4/3 pi R^3)), theta = 30 deg (xi^2 + xi)
+//! with xi uniform on [0, 1] (the rupture gap and the force near rupture vary with theta^2
+//! for theta below a few degrees and about linearly above, so the nodes are 2.5 times denser
+//! at theta = 0 than at 60 deg), and eta = (2/pi) asin(sqrt(s/s_c)) uniform on [0, 1] (eta = 0 at contact, 1 at
 //! rupture). The force has a square-root singularity in s at the fold, which is smooth in
 //! eta (1 - s/s_c = cos^2(pi eta / 2)), and the nodes crowd towards contact
 //! (s/s_c = sin^2(pi eta / 2)), where the force falls fastest. For each (ln V*, theta) node
 //! one row holds the rupture gap s_c / R and F / (2 pi R gamma) at every eta node, all from
 //! the exact solver on the physical branch (continuation from contact).
+//!
+//! `--check` instead measures the shipped table against the exact solver at the midpoints
+//! of the grid cells in all three coordinates (the worst places for the interpolation) and
+//! prints the largest and median relative force errors and the largest rupture-gap error.
 
 use std::f64::consts::PI;
 use std::io::Write;
 use std::time::Instant;
 
 use caking_capillary::exact::ExactSolver;
+use caking_capillary::tabulated::TabulatedExact;
 
 /// Number of ln V* nodes.
 const N_LNV: usize = 34;
 /// Number of theta nodes.
-const N_THETA: usize = 13;
+const N_THETA: usize = 25;
 /// Number of eta nodes.
 const N_W: usize = 25;
 const V_STAR_MIN: f64 = 1e-5;
 const V_STAR_MAX: f64 = 0.1;
 const THETA_MAX_DEG: f64 = 60.0;
 
+/// Contact angle [rad] at (fractional) theta node index `k`: 60 deg (xi^2 + xi) / 2 with
+/// xi = k / (n - 1).
+fn theta_node(k: f64) -> f64 {
+    let xi = k / (N_THETA - 1) as f64;
+    (THETA_MAX_DEG * 0.5 * (xi * xi + xi)).to_radians()
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    if std::env::args().any(|a| a == "--check") {
+        return check();
+    }
     let solver = ExactSolver::default();
     let (l0, l1) = (V_STAR_MIN.ln(), V_STAR_MAX.ln());
     let out = std::io::stdout();
@@ -39,14 +56,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     writeln!(out, "# solver: caking_capillary::exact::ExactSolver::default() (rtol {:e})", solver.rtol)?;
     writeln!(
         out,
-        "# grid: ln V* uniform on [ln {V_STAR_MIN:e}, ln {V_STAR_MAX:e}] ({N_LNV} nodes, V* = V/(4/3 pi R^3)); theta uniform on [0, {THETA_MAX_DEG}] deg ({N_THETA} nodes); eta = (2/pi) asin(sqrt(s/s_c)) uniform on [0, 1] ({N_W} nodes, eta = 0 at contact, 1 at rupture)"
+        "# grid: ln V* uniform on [ln {V_STAR_MIN:e}, ln {V_STAR_MAX:e}] ({N_LNV} nodes, V* = V/(4/3 pi R^3)); theta = {THETA_MAX_DEG} deg (xi^2 + xi)/2, xi uniform on [0, 1] ({N_THETA} nodes); eta = (2/pi) asin(sqrt(s/s_c)) uniform on [0, 1] ({N_W} nodes, eta = 0 at contact, 1 at rupture)"
     )?;
     writeln!(out, "# rows: i_lnv, i_theta, s_c/R, then F/(2 pi R gamma) at eta_0 .. eta_{}", N_W - 1)?;
-    writeln!(out, "grid,{N_LNV},{N_THETA},{N_W},{V_STAR_MIN:e},{V_STAR_MAX:e},{THETA_MAX_DEG}")?;
+    writeln!(out, "grid,{N_LNV},{N_THETA},{N_W},{V_STAR_MIN:e},{V_STAR_MAX:e},{THETA_MAX_DEG},xi-blend")?;
     let t0 = Instant::now();
     let mut solves = 0usize;
     for it in 0..N_THETA {
-        let theta = (THETA_MAX_DEG * it as f64 / (N_THETA - 1) as f64).to_radians();
+        let theta = theta_node(it as f64);
         for il in 0..N_LNV {
             let lnv = l0 + (l1 - l0) * il as f64 / (N_LNV - 1) as f64;
             let v = 4.0 / 3.0 * PI * lnv.exp();
@@ -77,5 +94,67 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         t0.elapsed().as_secs_f64(),
         t0.elapsed().as_secs_f64() * 1e6 / solves as f64
     );
+    Ok(())
+}
+
+/// Table against the exact solver at the cell midpoints.
+fn check() -> Result<(), Box<dyn std::error::Error>> {
+    let solver = ExactSolver::default();
+    let table = TabulatedExact::shared();
+    let (l0, l1) = (V_STAR_MIN.ln(), V_STAR_MAX.ln());
+    let t0 = Instant::now();
+    let mut errors = Vec::new();
+    let mut worst = (0.0f64, 0.0, 0.0, 0.0);
+    let mut worst_sc = (0.0f64, 0.0, 0.0);
+    for it in 0..N_THETA - 1 {
+        let theta = theta_node(it as f64 + 0.5);
+        for il in 0..N_LNV - 1 {
+            let v_star = (l0 + (l1 - l0) * (il as f64 + 0.5) / (N_LNV - 1) as f64).exp();
+            let v = 4.0 / 3.0 * PI * v_star;
+            let sc = 2.0 * solver.rupture_star(v, theta)?.half_gap;
+            let sc_t = table.rupture_gap_star(v_star, theta)?;
+            let e_sc = sc_t / sc - 1.0;
+            if e_sc.abs() > worst_sc.0.abs() {
+                worst_sc = (e_sc, v_star, theta.to_degrees());
+            }
+            // Midpoints in eta of the exact rupture gap, kept below the table's own s_c.
+            let gaps: Vec<f64> = (0..N_W - 1)
+                .map(|j| {
+                    let eta = (j as f64 + 0.5) / (N_W - 1) as f64;
+                    (sc * (0.5 * PI * eta).sin().powi(2)).min(sc_t * (1.0 - 1e-9))
+                })
+                .collect();
+            let exact = solver.curve_star(v, theta, &gaps)?;
+            for (g, e) in gaps.iter().zip(exact) {
+                let (Some(e), Some(t)) = (e, table.force_normalised(v_star, *g, theta)?) else {
+                    continue;
+                };
+                let err = t / e.force_normalised() - 1.0;
+                errors.push(err.abs());
+                if err.abs() > worst.0.abs() {
+                    worst = (err, v_star, g / sc, theta.to_degrees());
+                }
+            }
+        }
+    }
+    errors.sort_by(f64::total_cmp);
+    println!(
+        "table vs exact at {} cell midpoints (V* {V_STAR_MIN:e}..{V_STAR_MAX:e}, theta 0..{THETA_MAX_DEG} deg, contact..rupture):",
+        errors.len()
+    );
+    println!(
+        "  force: max |rel err| {:.3e} (signed {:+.3e} at V* {:.3e}, s/s_c {:.4}, theta {:.1} deg), median {:.3e}",
+        worst.0.abs(),
+        worst.0,
+        worst.1,
+        worst.2,
+        worst.3,
+        errors[errors.len() / 2]
+    );
+    println!(
+        "  rupture gap: max rel err {:+.3e} at V* {:.3e}, theta {:.1} deg",
+        worst_sc.0, worst_sc.1, worst_sc.2
+    );
+    println!("  ({:.1} s)", t0.elapsed().as_secs_f64());
     Ok(())
 }

@@ -329,7 +329,8 @@ impl ExactSolver {
         mut sink: ProfileSink<'_>,
         max_step: f64,
     ) -> Result<Shot, CapillaryError> {
-        if !(psi > 0.0 && psi < FRAC_PI_2) || !u.is_finite() || !theta.is_finite() {
+        let valid = psi > 0.0 && psi < FRAC_PI_2 && u.is_finite() && theta.is_finite();
+        if !valid {
             return Err(shot_failure(format!(
                 "filling angle psi = {psi} must be in (0, pi/2), suction u* = {u} and theta = {theta} finite"
             )));
@@ -510,7 +511,7 @@ impl ExactSolver {
             }
             let norm = r.norm();
             let mut accepted = false;
-            for _ in 0..40 {
+            for _ in 0..24 {
                 let q = p + alpha * dp;
                 if let Ok(sh) = self.shoot(q[0], q[1], theta) {
                     let rn = resid(&sh);
@@ -550,9 +551,22 @@ impl ExactSolver {
         let theta = require_finite("contact_angle", contact_angle)?;
         let (psi_g, u_g) = toroidal_guess(v, theta);
         let mut last_err = None;
-        for scale in [1.0, 1.1, 0.9, 1.25, 0.8] {
-            let psi = (psi_g * scale).min(FRAC_PI_2 - theta - 1e-6).max(1e-9);
-            match self.solve_newton(v, 0.0, theta, (psi, u_g / (scale * scale))) {
+        if psi_g.is_finite() && u_g.is_finite() && psi_g > 1e-8 {
+            for scale in [1.0, 1.1, 0.9, 1.25, 0.8] {
+                let psi = (psi_g * scale).min(FRAC_PI_2 - theta - 1e-6).max(1e-9);
+                match self.solve_newton(v, 0.0, theta, (psi, u_g / (scale * scale))) {
+                    Ok(sh) => return Ok(sh),
+                    Err(e) => last_err = Some(e),
+                }
+            }
+        }
+        // Steep contact angles (the toroidal model needs psi + theta < pi/2): start from the
+        // filling angle of a liquid ring of the same volume, psi ~ (4 V / pi)^(1/4), with the
+        // suction of a flat (zero mean curvature) bridge and of a weakly curved one.
+        let psi_ring = (4.0 * v / PI).powf(0.25).min(1.4);
+        for (scale, u) in [(1.0, 0.0), (0.7, 0.0), (1.4, 0.0), (1.0, 1.0), (1.0, -1.0)] {
+            let psi = (psi_ring * scale).min(1.5);
+            match self.solve_newton(v, 0.0, theta, (psi, u / (psi * psi))) {
                 Ok(sh) => return Ok(sh),
                 Err(e) => last_err = Some(e),
             }
@@ -668,7 +682,8 @@ impl ExactSolver {
                 return Ok(cur);
             }
             let mut next = cur.filling_angle - r / cur.d_half_gap[0];
-            if !(next > lo && next < hi) || !next.is_finite() {
+            let inside = next > lo && next < hi;
+            if !inside {
                 next = 0.5 * (lo + hi);
             }
             let sh = self.shoot(next, u, theta)?;
@@ -990,7 +1005,19 @@ impl<'a> Walker<'a> {
         let n = dot(d, d).sqrt();
         let unit = [d[0] / n, d[1] / n];
         let pred = [a.c[0] + lambda * d[0], a.c[1] + lambda * d[1]];
-        self.correct(pred, unit, unit)
+        let first = self.correct(pred, unit, unit);
+        if first.is_ok() {
+            return first;
+        }
+        // The chord may pass where no profile exists when the curve bends: step along the
+        // tangent of the nearer end instead (arc length ~ chord fraction).
+        let (from, dist, sign) = if lambda <= 0.5 { (a, lambda * n, 1.0) } else { (b, (1.0 - lambda) * n, -1.0) };
+        let mut t = from.tangent;
+        if dot(t, unit) * sign < 0.0 {
+            t = [-t[0], -t[1]];
+        }
+        let pred = [from.c[0] + dist * t[0], from.c[1] + dist * t[1]];
+        self.correct(pred, t, unit).or(first)
     }
 
     /// Answers the next target half gap `h_t` (targets in increasing order).
@@ -1052,7 +1079,7 @@ impl<'a> Walker<'a> {
         let mut best = if a.shot.half_gap >= b.shot.half_gap { *a } else { *b };
         let mut side = 0;
         for _ in 0..60 {
-            if lb - la <= 1e-9 {
+            if lb - la <= 1e-7 {
                 break;
             }
             let mut l = (la * fb - lb * fa) / (fb - fa);

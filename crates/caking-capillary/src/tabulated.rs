@@ -18,8 +18,12 @@
 //!
 //! # Interpolation
 //!
+//! The theta nodes are uniform in xi, theta = 60 deg (xi^2 + xi) / 2: below a few degrees the
+//! rupture gap and the force near rupture vary with theta^2, above it about linearly, so the
+//! nodes are 2.5 times denser at theta = 0 than at 60 deg.
+//!
 //! Local cubic Lagrange interpolation (4 nodes per dimension, tensor product) of
-//! ln(s_c / R) in (ln V*, theta), and of ln(f (1 + 2.1 S + 10 S^2)) in (ln V*, eta, theta), where
+//! ln(s_c / R) in (ln V*, xi), and of ln(f (1 + 2.1 S + 10 S^2)) in (ln V*, eta, xi), where
 //! f = F / (2 pi R gamma) and S = (s / 2) / sqrt(V / R) is Willett's scaled half gap: the factor
 //! is Willett's analytic decay (Willett et al., Langmuir 16 (2000) 9396, eq. 11), which takes
 //! out the fast fall of the force over the first few hundredths of R for small volumes and
@@ -82,6 +86,11 @@ fn stencil(x: f64, x0: f64, dx: f64, n: usize) -> (usize, [f64; 4]) {
     (i - 1, w)
 }
 
+/// The theta grid coordinate xi for theta / theta_max = (xi^2 + xi) / 2.
+fn theta_to_xi(t: f64) -> f64 {
+    0.5 * (-1.0 + (1.0 + 8.0 * t).sqrt())
+}
+
 /// s / s_c at the gap coordinate eta: sin^2(pi eta / 2).
 fn eta_to_fraction(eta: f64) -> f64 {
     (0.5 * PI * eta).sin().powi(2)
@@ -111,7 +120,7 @@ impl TabulatedExact {
         let mut lines = text.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty());
         let head = lines.next().ok_or_else(|| table_error("no grid line".into()))?;
         let h: Vec<&str> = head.split(',').collect();
-        if h.len() != 7 || h[0] != "grid" {
+        if h.len() != 8 || h[0] != "grid" || h[7].trim() != "xi-blend" {
             return Err(table_error(format!("bad grid line '{head}'")));
         }
         let num = |s: &str| -> Result<f64, CapillaryError> {
@@ -140,7 +149,7 @@ impl TabulatedExact {
                 return Err(table_error(format!("row index ({il}, {it}) out of the grid")));
             }
             let sc = num(c[2])?;
-            if !(sc > 0.0) {
+            if sc.is_nan() || sc <= 0.0 {
                 return Err(table_error(format!("non-positive rupture gap at ({il}, {it})")));
             }
             ln_sc[il * n_theta + it] = sc.ln();
@@ -148,7 +157,7 @@ impl TabulatedExact {
             let v = 4.0 / 3.0 * PI * lnv.exp();
             for j in 0..n_w {
                 let f = num(c[3 + j])?;
-                if !(f > 0.0) {
+                if f.is_nan() || f <= 0.0 {
                     return Err(table_error(format!("non-positive force at ({il}, {it}, {j})")));
                 }
                 let gap = sc * eta_to_fraction(j as f64 / (n_w - 1) as f64);
@@ -195,7 +204,8 @@ impl TabulatedExact {
             return None;
         }
         let lnv = self.lnv_min + (self.lnv_max - self.lnv_min) * i_lnv as f64 / (self.n_lnv - 1) as f64;
-        let theta = self.theta_max * i_theta as f64 / (self.n_theta - 1) as f64;
+        let xi = i_theta as f64 / (self.n_theta - 1) as f64;
+        let theta = self.theta_max * 0.5 * (xi * xi + xi);
         let sc = self.ln_sc[i_lnv * self.n_theta + i_theta].exp();
         let f = self.f_raw[(i_lnv * self.n_theta + i_theta) * self.n_w + i_w];
         Some((lnv.exp(), theta, sc * eta_to_fraction(i_w as f64 / (self.n_w - 1) as f64), f))
@@ -225,7 +235,7 @@ impl TabulatedExact {
     fn steps(&self) -> (f64, f64, f64) {
         (
             (self.lnv_max - self.lnv_min) / (self.n_lnv - 1) as f64,
-            self.theta_max / (self.n_theta - 1) as f64,
+            1.0 / (self.n_theta - 1) as f64,
             1.0 / (self.n_w - 1) as f64,
         )
     }
@@ -236,7 +246,7 @@ impl TabulatedExact {
         let (lnv, theta) = self.check(v_star, theta)?;
         let (dl, dt, _) = self.steps();
         let (il, wl) = stencil(lnv, self.lnv_min, dl, self.n_lnv);
-        let (it, wt) = stencil(theta, 0.0, dt, self.n_theta);
+        let (it, wt) = stencil(theta_to_xi(theta / self.theta_max), 0.0, dt, self.n_theta);
         let mut acc = 0.0;
         for (a, wa) in wl.iter().enumerate() {
             for (b, wb) in wt.iter().enumerate() {
@@ -264,7 +274,7 @@ impl TabulatedExact {
         let w = (2.0 / PI) * (gap_star / sc).clamp(0.0, 1.0).sqrt().asin();
         let (dl, dt, dw) = self.steps();
         let (il, wl) = stencil(lnv, self.lnv_min, dl, self.n_lnv);
-        let (it, wt) = stencil(theta, 0.0, dt, self.n_theta);
+        let (it, wt) = stencil(theta_to_xi(theta / self.theta_max), 0.0, dt, self.n_theta);
         let (iw, ww) = stencil(w, 0.0, dw, self.n_w);
         let mut acc = 0.0;
         for (a, wa) in wl.iter().enumerate() {
