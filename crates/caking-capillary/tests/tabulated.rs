@@ -68,9 +68,11 @@ fn generator_output_equals_exact_solver_at_nodes(#[case] il: usize, #[case] it: 
         exact_curve(v_star, theta, &[gap])[0].unwrap()
     };
     assert!((f / exact - 1.0).abs() < 1e-9, "node ({il},{it},{iw}): table {f} exact {exact}");
-    // And the interpolant reproduces the node.
+    // And the interpolant reproduces the node. At the rupture node the gap coordinate
+    // eta = (2/pi) asin(sqrt(s/s_c)) has an infinite slope, so the 1e-16 rounding of s/s_c
+    // becomes ~1e-8 in eta: 1e-7 covers that.
     let t = table.force_normalised(v_star, gap, theta).unwrap().unwrap();
-    assert!((t / f - 1.0).abs() < 1e-9, "interpolant {t} node {f}");
+    assert!((t / f - 1.0).abs() < 1e-7, "interpolant {t} node {f}");
 }
 
 #[test]
