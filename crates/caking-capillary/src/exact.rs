@@ -238,7 +238,10 @@ fn dp_step(z: &State, k1: &State, h: f64, u: f64) -> (State, State, State) {
     let k3 = rhs(&axpy(z, h, &[(A31, k1), (A32, &k2)]), u);
     let k4 = rhs(&axpy(z, h, &[(A41, k1), (A42, &k2), (A43, &k3)]), u);
     let k5 = rhs(&axpy(z, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]), u);
-    let k6 = rhs(&axpy(z, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]), u);
+    let k6 = rhs(
+        &axpy(z, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
+        u,
+    );
     let znew = axpy(z, h, &[(B1, k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)]);
     let k7 = rhs(&znew, u);
     let mut err = [0.0; N];
@@ -317,7 +320,12 @@ impl ExactSolver {
     ///
     /// Errors when the profile never reaches a mid-plane (it reaches the axis or turns over)
     /// or the integration does not finish.
-    pub fn shoot(&self, filling_angle: f64, suction: f64, contact_angle: f64) -> Result<Shot, CapillaryError> {
+    pub fn shoot(
+        &self,
+        filling_angle: f64,
+        suction: f64,
+        contact_angle: f64,
+    ) -> Result<Shot, CapillaryError> {
         self.shoot_inner(filling_angle, suction, contact_angle, None, 0.0)
     }
 
@@ -347,7 +355,12 @@ impl ExactSolver {
         let l = sp;
         // Absolute error floors: lengths scale with sin psi, the volume integral with its fourth
         // power at most.
-        let atol = [rtol * l * 1e-2, rtol * l * 1e-2, rtol * 1e-2, rtol * PI * l.powi(4) * 1e-3];
+        let atol = [
+            rtol * l * 1e-2,
+            rtol * l * 1e-2,
+            rtol * 1e-2,
+            rtol * PI * l.powi(4) * 1e-3,
+        ];
         let curv = k[2].abs();
         let mut h = 0.05 * l.min(1.0 / curv.max(1e-300));
         if max_step > 0.0 {
@@ -435,7 +448,11 @@ impl ExactSolver {
             let dtau = if dphi != 0.0 { -ze[o + 2] / dphi } else { 0.0 };
             let dx = ze[o] + ke[0] * dtau;
             let dq = ze[o + 3] + ke[3] * dtau;
-            let (dcap, da) = if kk == 0 { (PI * a * (2.0 - a) * sp, sp) } else { (0.0, 0.0) };
+            let (dcap, da) = if kk == 0 {
+                (PI * a * (2.0 - a) * sp, sp)
+            } else {
+                (0.0, 0.0)
+            };
             d_half_gap[kk] = -dx - da;
             d_volume[kk] = 2.0 * (-dq - dcap);
         }
@@ -461,7 +478,13 @@ impl ExactSolver {
         let n = points.clamp(2, 100_000);
         let max_step = shot.arc_length.max(1e-300) / (n as f64 - 1.0);
         let mut out = Vec::with_capacity(n + 8);
-        self.shoot_inner(shot.filling_angle, shot.suction, shot.contact_angle, Some(&mut out), max_step)?;
+        self.shoot_inner(
+            shot.filling_angle,
+            shot.suction,
+            shot.contact_angle,
+            Some(&mut out),
+            max_step,
+        )?;
         let x_mid = out.last().map(|p| p[0]).unwrap_or(0.0);
         out.reverse();
         Ok(out.into_iter().map(|[x, y]| [x - x_mid, y]).collect())
@@ -613,7 +636,12 @@ impl ExactSolver {
     /// gap first grows and then shrinks as the filling angle falls from its largest value;
     /// the physical root is the one on the large-filling-angle side, where the gap falls with
     /// the filling angle. `None` where the gap exceeds the largest gap this suction allows.
-    pub fn suction_star(&self, suction: f64, gap: f64, contact_angle: f64) -> Result<Option<Shot>, CapillaryError> {
+    pub fn suction_star(
+        &self,
+        suction: f64,
+        gap: f64,
+        contact_angle: f64,
+    ) -> Result<Option<Shot>, CapillaryError> {
         let u = require_finite("suction", suction)?;
         let h_t = 0.5 * require_non_negative("gap", gap)?;
         let theta = require_finite("contact_angle", contact_angle)?;
@@ -935,7 +963,12 @@ impl<'a> Walker<'a> {
 
     /// Newton corrector: the point of the curve on the line through `pred` normal to `normal`
     /// (unit), tangent oriented along `along`.
-    fn correct(&self, pred: [f64; 2], normal: [f64; 2], along: [f64; 2]) -> Result<CurvePoint, CapillaryError> {
+    fn correct(
+        &self,
+        pred: [f64; 2],
+        normal: [f64; 2],
+        along: [f64; 2],
+    ) -> Result<CurvePoint, CapillaryError> {
         let mut c = pred;
         let mut last = None;
         for _ in 0..12 {
@@ -945,7 +978,12 @@ impl<'a> Walker<'a> {
             if r1.abs() < 1e-13 && r2.abs() < 1e-13 * (1.0 + c[0].abs()) {
                 return Ok(self.make_point(sh, along));
             }
-            let j = Matrix2::new(sh.d_volume[0] / self.v, sh.d_volume[1] / (self.scale * self.v), normal[0], normal[1]);
+            let j = Matrix2::new(
+                sh.d_volume[0] / self.v,
+                sh.d_volume[1] / (self.scale * self.v),
+                normal[0],
+                normal[1],
+            );
             let Some(ji) = j.try_inverse() else { break };
             let d = -(ji * Vector2::new(r1, r2));
             c = [c[0] + d[0], c[1] + d[1]];
@@ -1011,7 +1049,11 @@ impl<'a> Walker<'a> {
         }
         // The chord may pass where no profile exists when the curve bends: step along the
         // tangent of the nearer end instead (arc length ~ chord fraction).
-        let (from, dist, sign) = if lambda <= 0.5 { (a, lambda * n, 1.0) } else { (b, (1.0 - lambda) * n, -1.0) };
+        let (from, dist, sign) = if lambda <= 0.5 {
+            (a, lambda * n, 1.0)
+        } else {
+            (b, (1.0 - lambda) * n, -1.0)
+        };
         let mut t = from.tangent;
         if dot(t, unit) * sign < 0.0 {
             t = [-t[0], -t[1]];
@@ -1072,11 +1114,19 @@ impl<'a> Walker<'a> {
         let slope = |p: &CurvePoint| -> f64 {
             // dh along the segment direction (tangent oriented along a -> b).
             let gh = [p.shot.d_half_gap[0], p.shot.d_half_gap[1] / self.scale];
-            let t = if dot(p.tangent, d) >= 0.0 { p.tangent } else { [-p.tangent[0], -p.tangent[1]] };
+            let t = if dot(p.tangent, d) >= 0.0 {
+                p.tangent
+            } else {
+                [-p.tangent[0], -p.tangent[1]]
+            };
             dot(gh, t)
         };
         let (mut fa, mut fb) = (slope(a), slope(b));
-        let mut best = if a.shot.half_gap >= b.shot.half_gap { *a } else { *b };
+        let mut best = if a.shot.half_gap >= b.shot.half_gap {
+            *a
+        } else {
+            *b
+        };
         let mut side = 0;
         for _ in 0..60 {
             if lb - la <= 1e-7 {
@@ -1125,11 +1175,17 @@ impl<'a> Walker<'a> {
             return Ok(b.shot);
         }
         // Fast path: Newton from the end nearer in h.
-        let start = if (h_t - a.shot.half_gap) <= (b.shot.half_gap - h_t) { a } else { b };
-        if let Ok(sh) = self
-            .solver
-            .solve_newton(self.v, 2.0 * h_t, self.theta, (start.shot.filling_angle, start.shot.suction))
-        {
+        let start = if (h_t - a.shot.half_gap) <= (b.shot.half_gap - h_t) {
+            a
+        } else {
+            b
+        };
+        if let Ok(sh) = self.solver.solve_newton(
+            self.v,
+            2.0 * h_t,
+            self.theta,
+            (start.shot.filling_angle, start.shot.suction),
+        ) {
             let d = [b.c[0] - a.c[0], b.c[1] - a.c[1]];
             let c = [sh.filling_angle, sh.suction * self.scale];
             let lam = dot([c[0] - a.c[0], c[1] - a.c[1]], d) / dot(d, d);

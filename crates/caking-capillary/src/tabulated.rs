@@ -117,17 +117,23 @@ impl TabulatedExact {
 
     /// Parses a table in the format `examples/tabulate.rs` writes.
     pub fn parse(text: &str) -> Result<Self, CapillaryError> {
-        let mut lines = text.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty());
+        let mut lines = text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
         let head = lines.next().ok_or_else(|| table_error("no grid line".into()))?;
         let h: Vec<&str> = head.split(',').collect();
         if h.len() != 8 || h[0] != "grid" || h[7].trim() != "xi-blend" {
             return Err(table_error(format!("bad grid line '{head}'")));
         }
         let num = |s: &str| -> Result<f64, CapillaryError> {
-            s.trim().parse::<f64>().map_err(|e| table_error(format!("'{s}': {e}")))
+            s.trim()
+                .parse::<f64>()
+                .map_err(|e| table_error(format!("'{s}': {e}")))
         };
         let int = |s: &str| -> Result<usize, CapillaryError> {
-            s.trim().parse::<usize>().map_err(|e| table_error(format!("'{s}': {e}")))
+            s.trim()
+                .parse::<usize>()
+                .map_err(|e| table_error(format!("'{s}': {e}")))
         };
         let (n_lnv, n_theta, n_w) = (int(h[1])?, int(h[2])?, int(h[3])?);
         if n_lnv < 4 || n_theta < 4 || n_w < 4 {
@@ -142,7 +148,11 @@ impl TabulatedExact {
         for line in lines {
             let c: Vec<&str> = line.split(',').collect();
             if c.len() != 3 + n_w {
-                return Err(table_error(format!("row has {} fields, expected {}", c.len(), 3 + n_w)));
+                return Err(table_error(format!(
+                    "row has {} fields, expected {}",
+                    c.len(),
+                    3 + n_w
+                )));
             }
             let (il, it) = (int(c[0])?, int(c[1])?);
             if il >= n_lnv || it >= n_theta {
@@ -208,7 +218,12 @@ impl TabulatedExact {
         let theta = self.theta_max * 0.5 * (xi * xi + xi);
         let sc = self.ln_sc[i_lnv * self.n_theta + i_theta].exp();
         let f = self.f_raw[(i_lnv * self.n_theta + i_theta) * self.n_w + i_w];
-        Some((lnv.exp(), theta, sc * eta_to_fraction(i_w as f64 / (self.n_w - 1) as f64), f))
+        Some((
+            lnv.exp(),
+            theta,
+            sc * eta_to_fraction(i_w as f64 / (self.n_w - 1) as f64),
+            f,
+        ))
     }
 
     fn check(&self, v_star: f64, theta: f64) -> Result<(f64, f64), CapillaryError> {
@@ -258,7 +273,12 @@ impl TabulatedExact {
 
     /// F / (2 pi R gamma) for V* `v_star`, gap `gap_star` = s / R and contact angle `theta`
     /// [rad]; `None` past the rupture gap.
-    pub fn force_normalised(&self, v_star: f64, gap_star: f64, theta: f64) -> Result<Option<f64>, CapillaryError> {
+    pub fn force_normalised(
+        &self,
+        v_star: f64,
+        gap_star: f64,
+        theta: f64,
+    ) -> Result<Option<f64>, CapillaryError> {
         if !(gap_star.is_finite() && gap_star >= 0.0) {
             return Err(CapillaryError::OutOfRange {
                 name: "gap (as s/R)",
@@ -312,13 +332,15 @@ impl BridgeLaw for TabulatedExact {
         }
         let r = input.effective_radius();
         let v_star = input.volume / (4.0 / 3.0 * PI * r.powi(3));
-        Ok(match self.force_normalised(v_star, input.gap / r, input.contact_angle)? {
-            Some(f) => BridgeOutcome::Bridge(BridgeForce {
-                force: 2.0 * PI * r * input.surface_tension * f,
-                filling_angle: None,
-                suction: None,
-            }),
-            None => BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture),
-        })
+        Ok(
+            match self.force_normalised(v_star, input.gap / r, input.contact_angle)? {
+                Some(f) => BridgeOutcome::Bridge(BridgeForce {
+                    force: 2.0 * PI * r * input.surface_tension * f,
+                    filling_angle: None,
+                    suction: None,
+                }),
+                None => BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture),
+            },
+        )
     }
 }

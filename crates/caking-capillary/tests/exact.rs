@@ -23,10 +23,19 @@ const REF_TOL: f64 = 6e-4;
 #[case(0.01, 0.8317)]
 #[case(0.04, 0.7559)]
 fn contact_force_matches_physics_md(#[case] v_star: f64, #[case] expected: f64) {
-    let sh = ExactSolver::default().contact_solution(v_of(v_star), 0.0).unwrap();
+    let sh = ExactSolver::default()
+        .contact_solution(v_of(v_star), 0.0)
+        .unwrap();
     let f = sh.force_normalised();
-    assert!((f / expected - 1.0).abs() < REF_TOL, "V* = {v_star}: F/(2 pi R gamma) = {f}, expected {expected}");
-    assert!(sh.half_gap.abs() < 1e-12, "contact solution has h = {}", sh.half_gap);
+    assert!(
+        (f / expected - 1.0).abs() < REF_TOL,
+        "V* = {v_star}: F/(2 pi R gamma) = {f}, expected {expected}"
+    );
+    assert!(
+        sh.half_gap.abs() < 1e-12,
+        "contact solution has h = {}",
+        sh.half_gap
+    );
 }
 
 #[rstest]
@@ -36,7 +45,10 @@ fn contact_force_matches_physics_md(#[case] v_star: f64, #[case] expected: f64) 
 #[case::v_star_1e_2(4.0 / 3.0 * PI * 0.01, 0.3585)]
 fn rupture_gap_matches_physics_md(#[case] v_r3: f64, #[case] expected: f64) {
     let sc = 2.0 * ExactSolver::default().rupture_star(v_r3, 0.0).unwrap().half_gap;
-    assert!((sc / expected - 1.0).abs() < REF_TOL, "V/R^3 = {v_r3}: s_c/R = {sc}, expected {expected}");
+    assert!(
+        (sc / expected - 1.0).abs() < REF_TOL,
+        "V/R^3 = {v_r3}: s_c/R = {sc}, expected {expected}"
+    );
 }
 
 /// physics.md: at V/R^3 = 0.01, s = 0.2 R two solutions exist; the unstable one has
@@ -45,12 +57,20 @@ fn rupture_gap_matches_physics_md(#[case] v_r3: f64, #[case] expected: f64) {
 fn continuation_avoids_the_wrong_branch() {
     let solver = ExactSolver::default();
     let phys = solver.curve_star(0.01, 0.0, &[0.2]).unwrap()[0].unwrap();
-    assert!((phys.force_normalised() / 0.0925 - 1.0).abs() < REF_TOL, "physical F = {}", phys.force_normalised());
+    assert!(
+        (phys.force_normalised() / 0.0925 - 1.0).abs() < REF_TOL,
+        "physical F = {}",
+        phys.force_normalised()
+    );
     // A cold Newton solve from a thin-filling-angle, zero-suction guess lands on the other one:
     // the wrong branch really exists, and the continuation did not take it.
     let cold = solver.solve_newton(0.01, 0.2, 0.0, (0.1, 0.0)).unwrap();
     // 0.039 is quoted to 2 significant figures: half a unit of the last digit.
-    assert!((cold.force_normalised() - 0.039).abs() < 5e-4, "cold F = {}", cold.force_normalised());
+    assert!(
+        (cold.force_normalised() - 0.039).abs() < 5e-4,
+        "cold F = {}",
+        cold.force_normalised()
+    );
     assert!((cold.volume / 0.01 - 1.0).abs() < 1e-10 && (cold.half_gap - 0.1).abs() < 1e-10);
     assert!((cold.force_normalised() - phys.force_normalised()).abs() > 0.05);
     // Same through the SI law interface.
@@ -70,7 +90,10 @@ fn continuation_avoids_the_wrong_branch() {
 fn force_converges_under_step_refinement(#[case] v: f64, #[case] theta_deg: f64, #[case] gaps: &[f64]) {
     let theta = theta_deg.to_radians();
     let coarse = ExactSolver::default().curve_star(v, theta, gaps).unwrap();
-    let fine = ExactSolver::new(1e-13).unwrap().curve_star(v, theta, gaps).unwrap();
+    let fine = ExactSolver::new(1e-13)
+        .unwrap()
+        .curve_star(v, theta, gaps)
+        .unwrap();
     for ((c, f), g) in coarse.iter().zip(&fine).zip(gaps) {
         let (c, f) = (c.unwrap().force, f.unwrap().force);
         assert!((c / f - 1.0).abs() < 1e-8, "s/R = {g}: {c} vs {f}");
@@ -107,9 +130,15 @@ fn small_volume_limit_is_cos_theta(#[values(0.0, 30.0, 60.0)] theta_deg: f64) {
     let theta = theta_deg.to_radians();
     let mut last = f64::INFINITY;
     for v_star in [1e-6, 1e-8, 1e-10, 1e-12] {
-        let f = ExactSolver::default().contact_solution(v_of(v_star), theta).unwrap().force_normalised();
+        let f = ExactSolver::default()
+            .contact_solution(v_of(v_star), theta)
+            .unwrap()
+            .force_normalised();
         let dev = 1.0 - f / theta.cos();
-        assert!(dev > 0.0 && dev < last, "V* = {v_star}: deviation {dev} (previous {last})");
+        assert!(
+            dev > 0.0 && dev < last,
+            "V* = {v_star}: deviation {dev} (previous {last})"
+        );
         last = dev;
     }
     // At V* = 1e-12 the filling angle is ~0.1 deg: within 0.2 %.
@@ -129,7 +158,10 @@ fn suction_controlled_contact_volume_matches_kelvin_numbers(
 ) {
     let sh = ExactSolver::default().suction_star(u, 0.0, 0.0).unwrap().unwrap();
     let got = sh.volume / v_of(1.0);
-    assert!((got - v_star).abs() < tol, "u* = {u}: V* = {got}, expected {v_star}");
+    assert!(
+        (got - v_star).abs() < tol,
+        "u* = {u}: V* = {got}, expected {v_star}"
+    );
 }
 
 /// Suction- and volume-controlled solutions are the same bridges: solving at the suction of a
@@ -143,8 +175,18 @@ fn suction_and_volume_controlled_agree(#[case] v: f64, #[case] theta_deg: f64, #
     let a = solver.curve_star(v, theta, &[gap]).unwrap()[0].unwrap();
     let b = solver.suction_star(a.suction, gap, theta).unwrap().unwrap();
     // Both are converged to ~1e-12 in their residuals; 1e-8 leaves room for conditioning.
-    assert!((b.volume / a.volume - 1.0).abs() < 1e-8, "{} vs {}", b.volume, a.volume);
-    assert!((b.force / a.force - 1.0).abs() < 1e-8, "{} vs {}", b.force, a.force);
+    assert!(
+        (b.volume / a.volume - 1.0).abs() < 1e-8,
+        "{} vs {}",
+        b.volume,
+        a.volume
+    );
+    assert!(
+        (b.force / a.force - 1.0).abs() < 1e-8,
+        "{} vs {}",
+        b.force,
+        a.force
+    );
     // Through the SuctionLaw interface in SI.
     let (radius, gamma) = (2.285e-6, 0.07197);
     let sb = YoungLaplace
@@ -165,16 +207,30 @@ fn law_interface_gives_the_issue_number_and_no_bridge_past_rupture() {
     let out = YoungLaplace.evaluate(&input).unwrap();
     let f_star = out.force() / (gamma * 2.0 * radius);
     assert!((f_star / (0.8317 * PI) - 1.0).abs() < REF_TOL, "F* = {f_star}");
-    let BridgeOutcome::Bridge(b) = out else { panic!("no bridge at contact") };
+    let BridgeOutcome::Bridge(b) = out else {
+        panic!("no bridge at contact")
+    };
     assert!(b.filling_angle.unwrap() > 0.0 && b.suction.unwrap() > 0.0);
     let sc = YoungLaplace.rupture_gap(&input).unwrap().unwrap();
     assert!((sc / radius / 0.3585 - 1.0).abs() < REF_TOL);
-    let past = YoungLaplace.evaluate(&BridgeInput { gap: sc * (1.0 + 1e-6), ..input }).unwrap();
+    let past = YoungLaplace
+        .evaluate(&BridgeInput {
+            gap: sc * (1.0 + 1e-6),
+            ..input
+        })
+        .unwrap();
     assert_eq!(past, BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture));
     // Just inside rupture (within 1e-10 relative) the bridge still exists.
-    let inside = YoungLaplace.evaluate(&BridgeInput { gap: sc * (1.0 - 1e-10), ..input }).unwrap();
+    let inside = YoungLaplace
+        .evaluate(&BridgeInput {
+            gap: sc * (1.0 - 1e-10),
+            ..input
+        })
+        .unwrap();
     assert!(inside.exists() && inside.force() > 0.0);
-    let dry = YoungLaplace.evaluate(&BridgeInput { volume: 0.0, ..input }).unwrap();
+    let dry = YoungLaplace
+        .evaluate(&BridgeInput { volume: 0.0, ..input })
+        .unwrap();
     assert_eq!(dry, BridgeOutcome::NoBridge(NoBridgeReason::NoLiquid));
 }
 
@@ -186,12 +242,22 @@ fn force_falls_with_gap_on_the_physical_branch(#[values(1e-4, 1e-3, 0.02, 0.08)]
     let v = v_of(v_star);
     let sc = 2.0 * solver.rupture_star(v, 0.0).unwrap().half_gap;
     let gaps: Vec<f64> = (0..=40).map(|i| sc * i as f64 / 40.0).collect();
-    let f: Vec<f64> = solver.curve_star(v, 0.0, &gaps).unwrap().iter().map(|s| s.unwrap().force).collect();
+    let f: Vec<f64> = solver
+        .curve_star(v, 0.0, &gaps)
+        .unwrap()
+        .iter()
+        .map(|s| s.unwrap().force)
+        .collect();
     for w in f.windows(2) {
         assert!(w[1] < w[0], "force rises with gap: {} -> {}", w[0], w[1]);
     }
     let near = solver.curve_star(v, 0.0, &[1e-9 * sc]).unwrap()[0].unwrap().force;
-    assert!((near / f[0] - 1.0).abs() < 1e-6, "jump at contact: {} vs {}", near, f[0]);
+    assert!(
+        (near / f[0] - 1.0).abs() < 1e-6,
+        "jump at contact: {} vs {}",
+        near,
+        f[0]
+    );
 }
 
 /// The meridian starts at the neck on the mid-plane and ends on the sphere surface.
@@ -205,7 +271,10 @@ fn profile_runs_from_the_neck_to_the_sphere() {
     let last = *pts.last().unwrap();
     assert!(first[0].abs() < 1e-14 && (first[1] - sh.neck_radius).abs() < 1e-12);
     let centre = 1.0 + sh.half_gap;
-    assert!(((last[0] - centre).powi(2) + last[1].powi(2) - 1.0).abs() < 1e-9, "end off the sphere");
+    assert!(
+        ((last[0] - centre).powi(2) + last[1].powi(2) - 1.0).abs() < 1e-9,
+        "end off the sphere"
+    );
     assert!((last[1] - sh.filling_angle.sin()).abs() < 1e-12);
     // SI version scales lengths by R.
     let radius = 3e-6;
@@ -247,7 +316,9 @@ fn hard_cases_are_finite_or_explicit_errors(
 #[rstest]
 fn tiny_gaps_match_contact(#[values(1e-8, 1e-4, 0.05)] v_star: f64, #[values(0.0, 60.0)] theta_deg: f64) {
     let theta = theta_deg.to_radians();
-    let r = ExactSolver::default().curve_star(v_of(v_star), theta, &[0.0, 1e-12]).unwrap();
+    let r = ExactSolver::default()
+        .curve_star(v_of(v_star), theta, &[0.0, 1e-12])
+        .unwrap();
     let (a, b) = (r[0].unwrap().force, r[1].unwrap().force);
     assert!(a.is_finite() && (a / b - 1.0).abs() < 1e-7, "{a} vs {b}");
 }

@@ -36,7 +36,10 @@ fn table_within_half_percent_of_exact_off_grid(
     let v = 4.0 / 3.0 * PI * v_star;
     let sc_exact = 2.0 * ExactSolver::default().rupture_star(v, theta).unwrap().half_gap;
     // Rupture gap: same 0.5 % budget as the force.
-    assert!((sc / sc_exact - 1.0).abs() < 5e-3, "s_c table {sc} exact {sc_exact}");
+    assert!(
+        (sc / sc_exact - 1.0).abs() < 5e-3,
+        "s_c table {sc} exact {sc_exact}"
+    );
     // Fractions of the EXACT rupture gap, staying a little inside it so that the table's own
     // s_c error (checked above) cannot put a point past its rupture.
     let fractions = [0.0, 0.013, 0.071, 0.23, 0.47, 0.71, 0.89, 0.97];
@@ -44,9 +47,15 @@ fn table_within_half_percent_of_exact_off_grid(
     let exact = exact_curve(v_star, theta, &gaps);
     for (g, e) in gaps.iter().zip(exact) {
         let e = e.expect("exact bridge exists below rupture");
-        let t = table.force_normalised(v_star, *g, theta).unwrap().expect("table bridge exists");
+        let t = table
+            .force_normalised(v_star, *g, theta)
+            .unwrap()
+            .expect("table bridge exists");
         let rel = t / e - 1.0;
-        assert!(rel.abs() < 5e-3, "V* {v_star} theta {theta_deg} s/R {g}: table {t} exact {e} ({rel:+.2e})");
+        assert!(
+            rel.abs() < 5e-3,
+            "V* {v_star} theta {theta_deg} s/R {g}: table {t} exact {e} ({rel:+.2e})"
+        );
     }
 }
 
@@ -63,11 +72,17 @@ fn generator_output_equals_exact_solver_at_nodes(#[case] il: usize, #[case] it: 
     let v = 4.0 / 3.0 * PI * v_star;
     let exact = if iw == table.grid().2 - 1 {
         // The last eta node is the fold itself.
-        ExactSolver::default().rupture_star(v, theta).unwrap().force_normalised()
+        ExactSolver::default()
+            .rupture_star(v, theta)
+            .unwrap()
+            .force_normalised()
     } else {
         exact_curve(v_star, theta, &[gap])[0].unwrap()
     };
-    assert!((f / exact - 1.0).abs() < 1e-9, "node ({il},{it},{iw}): table {f} exact {exact}");
+    assert!(
+        (f / exact - 1.0).abs() < 1e-9,
+        "node ({il},{it},{iw}): table {f} exact {exact}"
+    );
     // And the interpolant reproduces the node. At the rupture node the gap coordinate
     // eta = (2/pi) asin(sqrt(s/s_c)) has an infinite slope, so the 1e-16 rounding of s/s_c
     // becomes ~1e-8 in eta: 1e-7 covers that.
@@ -106,15 +121,28 @@ fn beyond_rupture_is_no_bridge_and_si_interface_scales() {
     let (radius, gamma): (f64, f64) = (2.285e-6, 0.07197);
     let v_star = 0.01;
     let volume = v_star * 4.0 / 3.0 * PI * radius.powi(3);
-    let sc = law.rupture_gap(&BridgeInput::equal(radius, 0.0, volume, 0.0, gamma)).unwrap().unwrap();
+    let sc = law
+        .rupture_gap(&BridgeInput::equal(radius, 0.0, volume, 0.0, gamma))
+        .unwrap()
+        .unwrap();
     // physics.md: exact s_c/R = 0.3585 at V* = 0.01 (4 digits: 5e-4 relative).
-    assert!((sc / radius / 0.3585 - 1.0).abs() < 5e-4, "s_c/R = {}", sc / radius);
-    let past = law.evaluate(&BridgeInput::equal(radius, sc * 1.001, volume, 0.0, gamma)).unwrap();
+    assert!(
+        (sc / radius / 0.3585 - 1.0).abs() < 5e-4,
+        "s_c/R = {}",
+        sc / radius
+    );
+    let past = law
+        .evaluate(&BridgeInput::equal(radius, sc * 1.001, volume, 0.0, gamma))
+        .unwrap();
     assert_eq!(past, BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture));
-    let at = law.evaluate(&BridgeInput::equal(radius, 0.0, volume, 0.0, gamma)).unwrap();
+    let at = law
+        .evaluate(&BridgeInput::equal(radius, 0.0, volume, 0.0, gamma))
+        .unwrap();
     // physics.md: contact F/(2 pi R gamma) = 0.8317 at V* = 0.01 (4 digits).
     let f = at.force() / (2.0 * PI * radius * gamma);
     assert!((f / 0.8317 - 1.0).abs() < 6e-4, "F/(2 pi R gamma) = {f}");
-    let none = law.evaluate(&BridgeInput::equal(radius, 0.0, 0.0, 0.0, gamma)).unwrap();
+    let none = law
+        .evaluate(&BridgeInput::equal(radius, 0.0, 0.0, 0.0, gamma))
+        .unwrap();
     assert_eq!(none, BridgeOutcome::NoBridge(NoBridgeReason::NoLiquid));
 }
