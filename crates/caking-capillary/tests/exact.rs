@@ -337,3 +337,44 @@ fn bad_input_is_an_error_naming_the_parameter(#[case] input: BridgeInput, #[case
         other => panic!("expected an error naming {name}, got {other}"),
     }
 }
+
+/// theta > 0 against an independent fit: Willett et al. 2000's rupture distance
+/// s_c/R = (1 + theta/2) [(V/R^3)^(1/3) + 0.1 (V/R^3)^(2/3)] (physics.md section 4; within
+/// -1.3..+0.5 % of exact at theta = 0). Its linear theta factor approximates a convex
+/// dependence, so for theta > 0 this is a gross-error check (wrong contact-angle convention,
+/// wrong branch) with a 5 % band, not a precision check; at theta = 0 the physics.md band.
+#[rstest]
+fn rupture_gap_follows_willetts_fit(
+    #[values(1e-4, 1e-3, 1e-2, 5e-2)] v: f64,
+    #[values(0.0, 20.0, 40.0)] theta_deg: f64,
+) {
+    let theta = theta_deg.to_radians();
+    let sc = 2.0 * ExactSolver::default().rupture_star(v, theta).unwrap().half_gap;
+    let fit = (1.0 + theta / 2.0) * (v.cbrt() + 0.1 * v.powf(2.0 / 3.0));
+    let rel = fit / sc - 1.0;
+    let (lo, hi) = if theta_deg == 0.0 {
+        (-0.013, 0.005)
+    } else {
+        (-0.05, 0.05)
+    };
+    assert!(
+        rel > lo && rel < hi,
+        "V/R^3 = {v}, theta = {theta_deg}: fit/exact - 1 = {rel:+.4}"
+    );
+}
+
+/// The rupture gap grows with the contact angle (physics.md section 4: the (1 + theta/2)
+/// factor of Lian and Willett).
+#[rstest]
+fn rupture_gap_grows_with_contact_angle(#[values(1e-4, 1e-2)] v: f64) {
+    let solver = ExactSolver::default();
+    let mut last = 0.0;
+    for theta_deg in [0.0, 5.0, 10.0, 20.0, 30.0, 40.0, 50.0] {
+        let sc = solver
+            .rupture_star(v, f64::to_radians(theta_deg))
+            .unwrap()
+            .half_gap;
+        assert!(sc > last, "theta {theta_deg}: h_c {sc} not above {last}");
+        last = sc;
+    }
+}
