@@ -1069,8 +1069,13 @@ impl<'a> Walker<'a> {
                 return Ok(Some(self.prev.shot));
             }
             if let Some(f) = self.fold {
-                if h_t > f.shot.half_gap {
+                // The fold is located to ~1e-13 relative; a target within 1e-12 above it (e.g.
+                // a rupture gap from a separate search) is the fold itself.
+                if h_t > f.shot.half_gap * (1.0 + 1e-12) {
                     return Ok(None);
+                }
+                if h_t >= f.shot.half_gap {
+                    return Ok(Some(f.shot));
                 }
                 let hi = match self.ahead {
                     Some(a) if a.dh > 0.0 && a.shot.half_gap >= h_t => a,
@@ -1128,8 +1133,11 @@ impl<'a> Walker<'a> {
             *b
         };
         let mut side = 0;
+        // Near the fold h is quadratic along the curve, so h_c - h = dh^2 / (2 |h''|): a
+        // slope 1e-6 of the initial one leaves h_c exact to ~1e-13 relative.
+        let slope_tol = 1e-6 * fa.abs().max(fb.abs());
         for _ in 0..60 {
-            if lb - la <= 1e-7 {
+            if lb - la <= 1e-9 {
                 break;
             }
             let mut l = (la * fb - lb * fa) / (fb - fa);
@@ -1141,7 +1149,7 @@ impl<'a> Walker<'a> {
                 best = q;
             }
             let fq = slope(&q);
-            if fq == 0.0 {
+            if fq.abs() <= slope_tol {
                 break;
             }
             if fq > 0.0 {
