@@ -286,15 +286,20 @@ impl TabulatedExact {
                 requirement: "finite and non-negative",
             });
         }
-        let sc = self.rupture_gap_star(v_star, theta)?;
-        if gap_star > sc {
-            return Ok(None);
-        }
         let (lnv, theta) = self.check(v_star, theta)?;
-        let w = (2.0 / PI) * (gap_star / sc).clamp(0.0, 1.0).sqrt().asin();
         let (dl, dt, dw) = self.steps();
         let (il, wl) = stencil(lnv, self.lnv_min, dl, self.n_lnv);
         let (it, wt) = stencil(theta_to_xi(theta / self.theta_max), 0.0, dt, self.n_theta);
+        let mut ln_sc = 0.0;
+        for (a, wa) in wl.iter().enumerate() {
+            let row = &self.ln_sc[(il + a) * self.n_theta + it..(il + a) * self.n_theta + it + 4];
+            ln_sc += wa * (wt[0] * row[0] + wt[1] * row[1] + wt[2] * row[2] + wt[3] * row[3]);
+        }
+        let sc = ln_sc.exp();
+        if gap_star > sc {
+            return Ok(None);
+        }
+        let w = (2.0 / PI) * (gap_star / sc).clamp(0.0, 1.0).sqrt().asin();
         let (iw, ww) = stencil(w, 0.0, dw, self.n_w);
         let mut acc = 0.0;
         for (a, wa) in wl.iter().enumerate() {
