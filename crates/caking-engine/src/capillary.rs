@@ -98,7 +98,7 @@ pub struct Bridge {
 }
 
 /// What the capillary stage computed for one bridge this step.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BridgeEval {
     /// Force on i [N] (attraction: along +n, towards j).
     pub force: Vec3,
@@ -108,8 +108,8 @@ pub struct BridgeEval {
     pub gap: f64,
     /// Whether the bridge ruptured this step.
     pub ruptured: bool,
-    /// The law's error, if it failed.
-    pub error: Option<CapillaryError>,
+    /// Whether the law failed (the error is recomputed, serially, for the report).
+    pub failed: bool,
 }
 
 /// The interface the engine's step uses; [`NoCapillary`] (zero-sized) or
@@ -375,20 +375,29 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
                 }
                 Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture)) => out.ruptured = true,
                 Ok(BridgeOutcome::NoBridge(_)) => {}
-                Err(e) => out.error = Some(e),
+                Err(_) => out.failed = true,
             }
         });
-        if let Some((k, e)) = self
-            .eval
-            .iter()
-            .enumerate()
-            .find_map(|(k, e)| e.error.clone().map(|e| (k, e)))
-        {
+        if let Some(k) = self.eval.iter().position(|e| e.failed) {
             let b = self.bridges[k];
+            let input = self.input(
+                particles.radius[b.i as usize],
+                particles.radius[b.j as usize],
+                self.eval[k].gap.max(0.0),
+                b.volume,
+            );
+            let mut hint = b.hint;
+            let source = match self.law.evaluate_warm(&input, &mut hint) {
+                Err(e) => e,
+                Ok(_) => CapillaryError::NoConvergence {
+                    solver: "bridge law",
+                    detail: "failed in the parallel loop but not when repeated".into(),
+                },
+            };
             return Err(EngineError::BridgeLaw {
                 i: b.i as usize,
                 j: b.j as usize,
-                source: e,
+                source,
             });
         }
         self.eval_pairs.clear();
@@ -411,8 +420,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             self.ruptures += count;
             // Forces of this step come from `eval` (ruptured ones are zero); the gather
             // below walks the live list, so rebuild the evaluations to match it.
-            let kept: Vec<BridgeEval> = self.eval.iter().filter(|e| !e.ruptured).cloned().collect();
-            self.eval = kept;
+            self.eval.retain(|e| !e.ruptured);
             self.eval_pairs = self.bridges.iter().map(|b| (b.i, b.j)).collect();
             self.adjacency = Adjacency::build(particles.len(), &self.eval_pairs);
         }

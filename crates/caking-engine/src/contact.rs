@@ -125,10 +125,46 @@ impl NormalModel for Hertz {
     }
 }
 
+/// What the pair loop stores per pair for the torques: `n x F_t` [N] (torque on i is
+/// R_i n x F_t, on j R_j n x F_t), or nothing (`()`) for a law without tangential force, so
+/// a frictionless scene neither computes, stores nor sums torques.
+pub trait TorqueArm: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq {
+    /// Whether torques exist (a compile-time constant: the branches on it vanish).
+    const ON: bool;
+    /// From n x F_t [N].
+    fn from_arm(arm: Vec3) -> Self;
+    /// n x F_t [N] (zero when off).
+    fn arm(&self) -> Vec3;
+}
+
+impl TorqueArm for () {
+    const ON: bool = false;
+    #[inline(always)]
+    fn from_arm(_: Vec3) -> Self {}
+    #[inline(always)]
+    fn arm(&self) -> Vec3 {
+        Vec3::ZERO
+    }
+}
+
+impl TorqueArm for Vec3 {
+    const ON: bool = true;
+    #[inline(always)]
+    fn from_arm(arm: Vec3) -> Self {
+        arm
+    }
+    #[inline(always)]
+    fn arm(&self) -> Vec3 {
+        *self
+    }
+}
+
 /// A tangential force model with its per-contact history.
 pub trait TangentialModel: Send + Sync + Clone {
     /// Per-contact state (zero-sized for [`Off`]).
     type History: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq;
+    /// Per-pair torque storage: `()` for [`Off`], [`Vec3`] otherwise.
+    type Arm: TorqueArm;
     /// Name in schedules.
     fn name(&self) -> &'static str;
     /// Tangential force on i [N] for tangential relative velocity `tangential_velocity`
@@ -158,6 +194,7 @@ pub struct Off;
 
 impl TangentialModel for Off {
     type History = ();
+    type Arm = ();
     fn name(&self) -> &'static str {
         "off"
     }
@@ -205,6 +242,7 @@ pub type TangentialDisplacement = Vec3;
 
 impl TangentialModel for Coulomb {
     type History = TangentialDisplacement;
+    type Arm = Vec3;
     fn name(&self) -> &'static str {
         "coulomb"
     }
@@ -251,6 +289,8 @@ impl TangentialModel for Coulomb {
 pub trait ContactLaw: Send + Sync + Clone {
     /// Per-contact state.
     type History: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq;
+    /// Per-pair torque storage.
+    type Arm: TorqueArm;
     /// `contact<normal, tangential>` for schedules.
     fn describe(&self) -> String;
     /// Force on i [N] (normal + tangential) and the tangential part [N] (for torques) of a
@@ -275,6 +315,7 @@ pub struct Composed<N, T> {
 
 impl<N: NormalModel, T: TangentialModel> ContactLaw for Composed<N, T> {
     type History = T::History;
+    type Arm = T::Arm;
     fn describe(&self) -> String {
         format!("contact<{}, {}>", self.normal.name(), self.tangential.name())
     }

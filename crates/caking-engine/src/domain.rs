@@ -46,18 +46,30 @@ impl Domain {
         l.x * l.y * l.z
     }
 
-    /// Minimum-image form of a separation vector `d` [m] (periodic axes only).
+    /// Minimum-image form of a separation vector `d` [m] (periodic axes only), for
+    /// separations of positions inside the box or within one box length of it
+    /// (|d| < 1.5 L): one comparison per side instead of a division and a rounding.
     #[inline]
     pub fn min_image(&self, mut d: Vec3) -> Vec3 {
         let l = self.lengths();
+        #[inline(always)]
+        fn fold(x: f64, l: f64) -> f64 {
+            if x > 0.5 * l {
+                x - l
+            } else if x < -0.5 * l {
+                x + l
+            } else {
+                x
+            }
+        }
         if self.periodic[0] {
-            d.x -= l.x * (d.x / l.x).round();
+            d.x = fold(d.x, l.x);
         }
         if self.periodic[1] {
-            d.y -= l.y * (d.y / l.y).round();
+            d.y = fold(d.y, l.y);
         }
         if self.periodic[2] {
-            d.z -= l.z * (d.z / l.z).round();
+            d.z = fold(d.z, l.z);
         }
         d
     }

@@ -54,7 +54,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         };
         for (k, &(i, j)) in self.neighbours.pairs.iter().enumerate() {
             let pf = &self.pair_force[k];
-            if !pf.touching {
+            if !pf.touching() {
                 continue;
             }
             contacts += 1;

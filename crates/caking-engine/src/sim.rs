@@ -19,7 +19,7 @@
 //! ([`NoCapillary`] for a dry scene), so each stage is chosen once, not per pair.
 
 use crate::capillary::{NoCapillary, Wetting};
-use crate::contact::{ContactLaw, PairGeometry};
+use crate::contact::{ContactLaw, PairGeometry, TorqueArm};
 use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
@@ -101,15 +101,20 @@ pub struct Settings {
 
 /// Per-pair output of the contact stage for one step.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct PairForce {
-    /// Force on i [N] (j gets the opposite).
+pub struct PairForce<A> {
+    /// Force on i [N] (j gets the opposite); exactly zero when the pair does not touch.
     pub force: Vec3,
-    /// Torque on i [N m].
-    pub torque_i: Vec3,
-    /// Torque on j [N m].
-    pub torque_j: Vec3,
-    /// Whether the pair touched.
-    pub touching: bool,
+    /// n x F_t [N] for the torques (`()` without tangential force).
+    pub arm: A,
+}
+
+impl<A> PairForce<A> {
+    /// Whether the pair touched (non-zero force; a touching pair at exactly zero overlap
+    /// and zero approach speed counts as not touching).
+    #[inline]
+    pub fn touching(&self) -> bool {
+        self.force != Vec3::ZERO
+    }
 }
 
 /// A running simulation.
@@ -142,7 +147,7 @@ pub struct Simulation<C: ContactLaw, W: Wetting = NoCapillary> {
     /// Contact histories, parallel to `neighbours.pairs`.
     pub history: Vec<C::History>,
     /// Contact forces of the last step, parallel to `neighbours.pairs`.
-    pub pair_force: Vec<PairForce>,
+    pub pair_force: Vec<PairForce<C::Arm>>,
     exec: Exec,
     time_step: TimeStepCheck,
 }
@@ -210,7 +215,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         let n_walls = settings.walls.len();
         let mut sim = Simulation {
             history: vec![C::History::default(); neighbours.pairs.len()],
-            pair_force: vec![PairForce::default(); neighbours.pairs.len()],
+            pair_force: vec![PairForce::<C::Arm>::default(); neighbours.pairs.len()],
             particles,
             domain,
             contact,
@@ -323,7 +328,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             );
             self.history = carry_over(&old_pairs, &self.history, &self.neighbours.pairs);
             self.pair_force
-                .resize(self.neighbours.pairs.len(), PairForce::default());
+                .resize(self.neighbours.pairs.len(), PairForce::<C::Arm>::default());
         }
         // Contact stage: one pass over candidate pairs, each writing its own output.
         {
@@ -341,7 +346,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                     let dist2 = d.norm2();
                     let sum = ri + rj;
                     if dist2 >= sum * sum {
-                        *out = PairForce::default();
+                        *out = PairForce::<C::Arm>::default();
                         *hist = C::History::default();
                         return;
                     }
@@ -358,9 +363,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                     let (force, tangential) = law.pair(&g, hist, dt);
                     *out = PairForce {
                         force,
-                        torque_i: (normal * ri).cross(tangential),
-                        torque_j: (normal * rj).cross(tangential),
-                        touching: true,
+                        arm: C::Arm::from_arm(normal.cross(tangential)),
                     };
                 });
         }
@@ -416,10 +419,11 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 let pf = &pair_force[(e >> 1) as usize];
                 if e & 1 == 0 {
                     fi += pf.force;
-                    ti += pf.torque_i;
                 } else {
                     fi -= pf.force;
-                    ti += pf.torque_j;
+                }
+                if <C::Arm as TorqueArm>::ON {
+                    ti += pf.arm.arm() * radius[i];
                 }
             }
             wetting.add_forces(i, &mut fi);

@@ -137,7 +137,7 @@ fn normal_collision_restitution_and_contact_time(#[case] zeta: f64, #[case] step
     let mut last = None;
     for _ in 0..(5.0 * steps) as usize {
         sim.advance().unwrap();
-        if sim.pair_force.iter().any(|p| p.touching) {
+        if sim.pair_force.iter().any(|p| p.touching()) {
             first.get_or_insert(sim.time);
             last = Some(sim.time);
         }
@@ -343,7 +343,7 @@ fn energy_is_conserved_without_damping_over_a_million_steps() {
     let mut touching_before = false;
     for step in 0..1_000_000u32 {
         sim.advance().unwrap();
-        let touching = sim.pair_force.iter().any(|p| p.touching);
+        let touching = sim.pair_force.iter().any(|p| p.touching());
         if touching && !touching_before {
             collisions += 1;
         }
@@ -407,6 +407,12 @@ fn off_parts_are_zero_sized() {
         0
     );
     assert_eq!(std::mem::size_of::<NoCapillary>(), 0);
+    // A frictionless law stores no torque per pair: the pair output is just the force.
+    type Dry = Composed<LinearSpringDashpot, Off>;
+    assert_eq!(
+        std::mem::size_of::<caking_engine::sim::PairForce<<Dry as ContactLaw>::Arm>>(),
+        std::mem::size_of::<Vec3>()
+    );
 }
 
 /// A dry scene's schedule has no capillary stage; a wet one has it.
@@ -682,7 +688,7 @@ fn hertz_contact_time_matches_johnson() {
     let (mut first, mut last) = (None, None);
     for _ in 0..20_000 {
         sim.advance().unwrap();
-        if sim.pair_force.iter().any(|p| p.touching) {
+        if sim.pair_force.iter().any(|p| p.touching()) {
             first.get_or_insert(sim.time);
             last = Some(sim.time);
         }

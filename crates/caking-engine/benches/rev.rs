@@ -1,0 +1,234 @@
+//! Throughput on the seed's REV-like scene (10 000 spheres, porosity 0.5, periodic, linear
+//! contact + Coulomb friction + a bridge on every pair with gap <= 0.3 R), in
+//! particle-steps per second on 1 and 2 threads, closed-form and toroidal laws separately;
+//! and the zero-cost check: the composed dry law with `Off` parts against a hand-written
+//! loop over the same pairs.
+//!
+//! The packing is a jittered simple cubic lattice (20 x 20 x 25): ~3 bridges per particle,
+//! the seed's REV has ~3.3 (peers.md). Run: `cargo bench -p caking-engine --bench rev`.
+
+use std::f64::consts::PI;
+
+use caking_capillary::closed_form::WillettNumeric;
+use caking_capillary::toroidal::Toroidal;
+use caking_capillary::BridgeLaw;
+use caking_engine::{
+    CapillaryParams, CapillaryStage, Composed, Coulomb, Domain, Formation, LinearSpringDashpot, NoCapillary,
+    Off, Particles, Settings, Simulation, Sphere, Vec3, VolumeRule,
+};
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput};
+
+const R: f64 = 2.285e-6;
+const RHO: f64 = 1500.0;
+const K: f64 = 100.0;
+const DT: f64 = 5e-9;
+const STEPS: u64 = 5;
+
+fn rev_spheres(count: [usize; 3]) -> (Vec<Sphere>, Domain) {
+    let a = R * (4.0 * PI / (3.0 * 0.5)).cbrt();
+    let mut state: u64 = 0x9E3779B97F4A7C15;
+    let mut next = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let mut spheres = Vec::new();
+    for k in 0..count[2] {
+        for j in 0..count[1] {
+            for i in 0..count[0] {
+                let c = Vec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * a
+                    + Vec3::new(next(), next(), next()) * (0.9 * (a - 2.0 * R));
+                spheres.push(Sphere::at_rest(c, R, RHO));
+            }
+        }
+    }
+    let max = Vec3::new(count[0] as f64 * a, count[1] as f64 * a, count[2] as f64 * a);
+    (
+        spheres,
+        Domain::new(Vec3::ZERO, max, [true; 3]).expect("valid box"),
+    )
+}
+
+fn settings(threads: usize) -> Settings {
+    Settings {
+        dt: DT,
+        skin: None,
+        gravity: None,
+        damping: None,
+        walls: vec![],
+        threads,
+    }
+}
+
+fn wet<L: BridgeLaw + 'static>(
+    law: L,
+    threads: usize,
+) -> Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<L>> {
+    let (spheres, domain) = rev_spheres([20, 20, 25]);
+    let contact = Composed {
+        normal: LinearSpringDashpot::new(K, 1.0).expect("valid"),
+        tangential: Coulomb::new(0.3, 2.0 / 7.0, 1.0).expect("valid"),
+    };
+    let stage = CapillaryStage::new(
+        law,
+        CapillaryParams {
+            surface_tension: 0.072,
+            contact_angle: 0.0,
+            formation: Formation::Condensation { cutoff_ratio: 0.3 },
+            volume: VolumeRule::Saturation(0.0064),
+        },
+    )
+    .expect("valid");
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).expect("valid"),
+        domain,
+        contact,
+        stage,
+        settings(threads),
+    )
+    .expect("valid scene");
+    // Let the bridges pull the packing into contact first (the state the seed's runs
+    // spend their time in).
+    sim.run(200).expect("runs");
+    sim
+}
+
+fn bench_rev(c: &mut Criterion) {
+    let mut g = c.benchmark_group("rev_step");
+    g.sampling_mode(SamplingMode::Flat).sample_size(10);
+    g.throughput(Throughput::Elements(10_000 * STEPS));
+    for threads in [1usize, 2] {
+        let mut sim = wet(WillettNumeric, threads);
+        eprintln!(
+            "willett-numeric, {threads} thread(s): {} bridges, {} candidate pairs",
+            sim.wetting_bridges(),
+            sim.neighbours.pairs.len()
+        );
+        g.bench_function(BenchmarkId::new("willett-numeric", threads), |b| {
+            b.iter(|| sim.run(STEPS).expect("runs"))
+        });
+        let mut sim = wet(Toroidal::boundary(), threads);
+        g.bench_function(BenchmarkId::new("toroidal", threads), |b| {
+            b.iter(|| sim.run(STEPS).expect("runs"))
+        });
+    }
+    g.finish();
+}
+
+/// The pair loop of `Composed<LinearSpringDashpot, Off>` written by hand: same pairs, same
+/// per-pair output buffer, same per-particle gather, the same two O(N) passes the engine
+/// makes each step (Verlet-skin displacement check, non-finite check), no traits.
+fn hand_written_forces(
+    p: &Particles,
+    domain: &Domain,
+    pairs: &[(u32, u32)],
+    adjacency: &caking_engine::neighbours::Adjacency,
+    out: &mut [Vec3],
+    force: &mut [Vec3],
+    reference: &[Vec3],
+) {
+    let damping = 2.0 * 1.0;
+    let skin2 = 0.25 * (0.1 * R) * (0.1 * R);
+    let moved = p
+        .position
+        .iter()
+        .zip(reference)
+        .any(|(&x, &r)| domain.min_image(x - r).norm2() > skin2);
+    assert!(!moved);
+    for (k, &(i, j)) in pairs.iter().enumerate() {
+        let (i, j) = (i as usize, j as usize);
+        let d = domain.min_image(p.position[j] - p.position[i]);
+        let sum = p.radius[i] + p.radius[j];
+        let d2 = d.norm2();
+        if d2 >= sum * sum {
+            out[k] = Vec3::ZERO;
+            continue;
+        }
+        let dist = d2.sqrt();
+        let n = d / dist;
+        let m = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+        let vn = (p.velocity[i] - p.velocity[j]).dot(n);
+        let f = K * (sum - dist) + damping * (K * m).sqrt() * vn;
+        out[k] = -(n * f);
+    }
+    for (i, f) in force.iter_mut().enumerate() {
+        let mut fi = Vec3::ZERO;
+        for &e in adjacency.of(i) {
+            let pf = out[(e >> 1) as usize];
+            if e & 1 == 0 {
+                fi += pf;
+            } else {
+                fi -= pf;
+            }
+        }
+        *f = fi;
+    }
+    assert!(force.iter().all(|f| f.is_finite()) && p.position.iter().all(|x| x.is_finite()));
+}
+
+fn bench_zero_cost(c: &mut Criterion) {
+    let mut g = c.benchmark_group("dry_forces");
+    g.sample_size(30);
+    let (spheres, domain) = rev_spheres([20, 20, 25]);
+    // Compress the lattice slightly so that every lattice bond is a contact.
+    let spheres: Vec<Sphere> = spheres
+        .iter()
+        .map(|s| Sphere {
+            radius: 1.02 * s.radius,
+            ..*s
+        })
+        .collect();
+    let contact = Composed {
+        normal: LinearSpringDashpot::new(K, 1.0).expect("valid"),
+        tangential: Off,
+    };
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).expect("valid"),
+        domain,
+        contact,
+        NoCapillary,
+        settings(1),
+    )
+    .expect("valid");
+    let touching = sim.pair_force.iter().filter(|p| p.touching()).count();
+    eprintln!(
+        "dry forces: {} pairs, {touching} touching",
+        sim.neighbours.pairs.len()
+    );
+    g.bench_function("composed<linear, off>", |b| {
+        b.iter(|| sim.compute_forces().expect("ok"))
+    });
+    let pairs = sim.neighbours.pairs.clone();
+    let adjacency = sim.neighbours.adjacency.clone();
+    let mut out = vec![Vec3::ZERO; pairs.len()];
+    let mut force = vec![Vec3::ZERO; sim.particles.len()];
+    let reference = sim.particles.position.clone();
+    g.bench_function("hand-written", |b| {
+        b.iter(|| {
+            hand_written_forces(
+                &sim.particles,
+                &sim.domain,
+                &pairs,
+                &adjacency,
+                &mut out,
+                &mut force,
+                &reference,
+            )
+        })
+    });
+    g.finish();
+}
+
+trait BridgeCount {
+    fn wetting_bridges(&self) -> usize;
+}
+
+impl<C: caking_engine::ContactLaw, W: caking_engine::Wetting> BridgeCount for Simulation<C, W> {
+    fn wetting_bridges(&self) -> usize {
+        self.wetting.bridges().len()
+    }
+}
+
+criterion_group!(benches, bench_rev, bench_zero_cost);
+criterion_main!(benches);
