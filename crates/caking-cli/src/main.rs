@@ -3,6 +3,7 @@
 mod bridge;
 mod pack;
 mod run;
+mod tensile;
 
 use std::process::ExitCode;
 
@@ -26,6 +27,8 @@ enum Command {
     Run(run::RunArgs),
     /// Check a scene file: print the resolved stage schedule and derived values.
     Check(run::CheckArgs),
+    /// Tensile test of a capillary-bonded REV at a saturation (the seed's figure 7).
+    Tensile(tensile::TensileArgs),
 }
 
 /// How a subcommand failed: bad input (exit code 2) or a failure while working (exit 1).
@@ -56,6 +59,7 @@ fn main() -> ExitCode {
         Command::Pack(args) => pack::main(args),
         Command::Run(args) => run::run_main(args),
         Command::Check(args) => run::check_main(args),
+        Command::Tensile(args) => tensile::main(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
