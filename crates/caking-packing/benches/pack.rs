@@ -1,7 +1,7 @@
 //! Criterion benches of packing generation and statistics (1000 spheres, short settings).
 //!
-//! `cargo bench -p caking-packing`. The 10 000 and 100 000 sphere timings of the closing
-//! note come from `caking pack` and the `pack_timing` example (see the crate README).
+//! `cargo bench -p caking-packing`. Timings of 10 000 and 100 000 spheres, stage by stage,
+//! come from `caking pack` (its `time:` line) and the `pack_timing` example.
 
 // criterion_group! generates undocumented functions.
 #![allow(missing_docs)]

@@ -1,5 +1,5 @@
 //! Times one packing generation stage by stage: `cargo run --release -p caking-packing --example
-//! pack_timing -- N POROSITY [SEED] [PHI0] [DPHI] [TOL]`.
+//! pack_timing -- N POROSITY [SEED] [PHI0] [DPHI] [TOL] [MID_TOL] [MID_ITER]`.
 
 use std::time::Instant;
 
@@ -19,6 +19,12 @@ fn main() {
     }
     if let Some(v) = args.get(6).and_then(|s| s.parse().ok()) {
         options.final_tolerance = v;
+    }
+    if let Some(v) = args.get(7).and_then(|s| s.parse().ok()) {
+        options.intermediate_tolerance = v;
+    }
+    if let Some(v) = args.get(8).and_then(|s| s.parse().ok()) {
+        options.step_iterations = v;
     }
     let request = PackRequest {
         count: n,

@@ -9,12 +9,16 @@
 //!    exactly: `L^3 = sum(4/3 pi r^3) / (1 - porosity)`.
 //! 2. Centres are placed uniformly at random (walls: the whole final sphere inside), and the
 //!    spheres are renumbered in cell order for memory locality.
-//! 3. The radii start scaled down to a solid fraction `phi_0` and grow in steps of `dphi`
-//!    (`phi` is the solid fraction `1 - porosity`); after each step the overlaps are
-//!    relaxed by minimising the harmonic overlap energy `E = 1/2 sum(delta^2)`
-//!    (`delta = r_i + r_j - d_ij > 0`, walls likewise) with FIRE. Intermediate steps stop at a
-//!    loose tolerance; the final one at the full size stops when the largest overlap is
-//!    below [`RELAX_TOLERANCE`] of the smaller radius.
+//! 3. The radii start scaled down to a solid fraction `phi_0` (`phi = 1 - porosity`) and
+//!    grow in steps of at most `dphi`; after each step the overlaps are relaxed by minimising
+//!    the harmonic overlap energy `E = 1/2 sum(delta^2)` (`delta = r_i + r_j - d_ij > 0`,
+//!    walls likewise) with FIRE, until the largest overlap is below a tolerance. A step whose
+//!    relaxation does not converge within its iteration cap is retried from the partly
+//!    relaxed state at half the increment and twice the cap (an adaptive compression rate,
+//!    slow only near jamming); a converged step lets the increment grow back. The final step
+//!    at full size stops when the largest overlap is below [`RELAX_TOLERANCE`] of the smaller
+//!    radius. An increment below `1e-4` or too many iterations in all is reported as
+//!    [`PackingError::Jammed`].
 //! 4. Periodic centres are wrapped into the box, walled centres are clamped inside by a
 //!    relative `1e-12` margin, and the largest overlap is measured afresh with a cell list.
 
@@ -37,6 +41,8 @@ pub const MAX_POROSITY: f64 = 0.70;
 pub const MAX_OVERLAP: f64 = 1e-3;
 /// Overlap (fraction of the smaller radius) at which the final relaxation stops.
 pub const RELAX_TOLERANCE: f64 = 1e-5;
+/// Smallest growth increment of the solid fraction before the request counts as jammed.
+const MIN_GROWTH_STEP: f64 = 1e-4;
 /// Largest number of spheres (indices are stored as `u32`).
 pub const MAX_COUNT: usize = 50_000_000;
 
@@ -64,24 +70,25 @@ pub struct PackOptions {
     pub growth_step: f64,
     /// Overlap tolerance of the intermediate relaxations (fraction of the smaller radius).
     pub intermediate_tolerance: f64,
-    /// Iteration cap of one intermediate relaxation.
-    pub intermediate_iterations: usize,
+    /// Iteration cap of one growth step's relaxation; past it the step is halved and the cap
+    /// doubled (up to eight times this value).
+    pub step_iterations: usize,
     /// Overlap (fraction of the smaller radius) at which the final relaxation stops; at most
     /// a tenth of [`MAX_OVERLAP`].
     pub final_tolerance: f64,
-    /// Iteration cap of the final relaxation; past it the request counts as jammed.
-    pub final_iterations: usize,
+    /// Cap on all minimiser iterations; past it the request counts as jammed.
+    pub max_iterations: usize,
 }
 
 impl Default for PackOptions {
     fn default() -> Self {
         PackOptions {
             initial_solid_fraction: 0.30,
-            growth_step: 0.04,
-            intermediate_tolerance: 1e-2,
-            intermediate_iterations: 2_000,
+            growth_step: 0.02,
+            intermediate_tolerance: 1e-4,
+            step_iterations: 2_000,
             final_tolerance: RELAX_TOLERANCE,
-            final_iterations: 50_000,
+            max_iterations: 60_000,
         }
     }
 }
@@ -212,53 +219,81 @@ pub fn pack_with(
         iterations: 0,
     });
 
-    // 3. Growth with collective rearrangement.
+    // 3. Growth with collective rearrangement, at an adaptive rate: a step whose relaxation
+    //    does not converge within its iteration cap is retried at half the increment from
+    //    the partly relaxed state, and a converged step lets the increment grow back.
     let target = 1.0 - request.porosity;
-    let mut schedule = Vec::new();
-    let mut phi = options.initial_solid_fraction.min(target);
-    while phi < target - 1e-12 {
-        schedule.push(phi);
-        phi += options.growth_step;
-    }
-    schedule.push(target);
-
-    let t = Instant::now();
+    let start = options.initial_solid_fraction.min(target);
     let mut relax = Relaxer::new(domain, centres, radii, skin);
-    let steps = schedule.len();
-    for (k, &phi) in schedule[..steps - 1].iter().enumerate() {
+    let (mut grow_seconds, mut relax_seconds) = (0.0, 0.0);
+    let (mut grow_iterations, mut relax_iterations) = (0, 0);
+    let mut phi_done: Option<f64> = None;
+    let mut step = options.growth_step;
+    let mut steps = 0usize;
+    let mut cap = options.step_iterations;
+    loop {
+        let phi = match phi_done {
+            None => start,
+            Some(done) => (done + step).min(target),
+        };
+        let at_target = phi >= target;
         progress(Progress {
-            stage: "grow",
-            fraction: k as f64 / steps as f64,
+            stage: if at_target { "relax" } else { "grow" },
+            fraction: if target > start {
+                (phi_done.unwrap_or(start) - start) / (target - start)
+            } else {
+                0.0
+            },
         });
+        let t = Instant::now();
+        let before = relax.iterations;
         relax.set_scale((phi / target).cbrt());
-        relax.minimise(options.intermediate_tolerance, options.intermediate_iterations);
+        let tolerance = if at_target {
+            options.final_tolerance
+        } else {
+            options.intermediate_tolerance
+        };
+        let budget = options.max_iterations.saturating_sub(relax.iterations);
+        let converged = relax.minimise(tolerance, cap.min(budget));
+        if at_target {
+            relax_seconds += t.elapsed().as_secs_f64();
+            relax_iterations += relax.iterations - before;
+        } else {
+            grow_seconds += t.elapsed().as_secs_f64();
+            grow_iterations += relax.iterations - before;
+        }
+        if converged {
+            steps += 1;
+            phi_done = Some(phi);
+            if at_target {
+                break;
+            }
+            step = (step * 1.5).min(options.growth_step);
+        } else {
+            if phi_done.is_some() {
+                step *= 0.5;
+            }
+            // Near jamming relaxations are slow: be more patient with each smaller step.
+            cap = (2 * cap).min(8 * options.step_iterations);
+            if step < MIN_GROWTH_STEP || relax.iterations >= options.max_iterations {
+                return Err(PackingError::Jammed {
+                    porosity: request.porosity,
+                    max_overlap: relax.max_overlap,
+                    iterations: relax.iterations,
+                });
+            }
+        }
     }
-    let grow_iterations = relax.iterations;
     stages.push(StageTiming {
         name: "grow",
-        seconds: t.elapsed().as_secs_f64(),
+        seconds: grow_seconds,
         iterations: grow_iterations,
     });
-
-    let t = Instant::now();
-    progress(Progress {
-        stage: "relax",
-        fraction: (steps - 1) as f64 / steps as f64,
-    });
-    relax.set_scale(1.0);
-    let converged = relax.minimise(options.final_tolerance, options.final_iterations);
     stages.push(StageTiming {
         name: "relax",
-        seconds: t.elapsed().as_secs_f64(),
-        iterations: relax.iterations - grow_iterations,
+        seconds: relax_seconds,
+        iterations: relax_iterations,
     });
-    if !converged {
-        return Err(PackingError::Jammed {
-            porosity: request.porosity,
-            max_overlap: relax.max_overlap,
-            iterations: relax.iterations,
-        });
-    }
 
     // 4. Wrap, clamp, verify.
     let t = Instant::now();

@@ -5,7 +5,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use caking_packing::{
-    pack, statistics, Domain, PackRequest, Packing, PackingError, SizeDistribution, StatsOptions,
+    pack, pack_with, statistics, Domain, PackOptions, PackRequest, Packing, PackingError, SizeDistribution,
+    StatsOptions,
 };
 use rstest::rstest;
 
@@ -242,6 +243,7 @@ fn cell_list_finds_the_same_pairs_as_all_pairs_in_boxes_one_to_three_cells_wide(
 #[case::loose_periodic(1500, 0.70, [true; 3])]
 #[case::seed_porosity_periodic(1500, 0.50, [true; 3])]
 #[case::dense_periodic(1500, 0.42, [true; 3])]
+#[case::near_random_close_packing(1500, 0.38, [true; 3])]
 #[case::walls_z(1500, 0.50, [true, true, false])]
 #[case::walls_everywhere(1500, 0.55, [false; 3])]
 fn generated_packing_meets_porosity_overlap_and_box_bounds(
@@ -332,6 +334,39 @@ fn same_seed_gives_the_same_bytes_and_another_seed_does_not() {
     assert_eq!(a, b);
     let c = generate(&PackRequest { seed: 43, ..req }).to_csv_string();
     assert_ne!(a, c);
+}
+
+#[test]
+fn a_relaxation_that_runs_out_of_iterations_reports_jammed() {
+    let options = PackOptions {
+        max_iterations: 20,
+        ..PackOptions::default()
+    };
+    match pack_with(&request(500, 0.40, [true; 3], 1), &options, &mut |_| {}) {
+        Err(PackingError::Jammed {
+            porosity,
+            max_overlap,
+            ..
+        }) => {
+            assert_eq!(porosity, 0.40);
+            assert!(max_overlap > 0.0);
+        }
+        Err(other) => panic!("expected Jammed, got {other}"),
+        Ok(_) => panic!("expected Jammed, got a packing"),
+    }
+}
+
+#[test]
+fn progress_is_reported_from_zero_to_one() {
+    let mut seen = Vec::new();
+    pack(&request(300, 0.5, [true; 3], 1), &mut |p| seen.push(p)).unwrap();
+    assert_eq!(seen.first().unwrap().stage, "place");
+    assert_eq!(seen.last().unwrap().stage, "verify");
+    assert!(
+        seen.windows(2).all(|w| w[1].fraction >= w[0].fraction),
+        "monotone"
+    );
+    assert_eq!(seen.last().unwrap().fraction, 1.0);
 }
 
 #[test]
