@@ -25,6 +25,9 @@ pub struct RunArgs {
     /// No progress bar and no summary.
     #[arg(long)]
     pub quiet: bool,
+    /// Continue from a checkpoint written by this scene (`checkpoint.txt`).
+    #[arg(long)]
+    pub restart: Option<PathBuf>,
 }
 
 /// Arguments of `caking check`.
@@ -118,6 +121,12 @@ pub fn check_main(args: CheckArgs) -> Result<(), CliError> {
 /// Runs `caking run`.
 pub fn run_main(args: RunArgs) -> Result<(), CliError> {
     let (scene, mut sim) = load(&args.scene, args.threads)?;
+    if let Some(r) = &args.restart {
+        let text =
+            std::fs::read_to_string(r).map_err(|e| crate::usage!("cannot read {}: {e}", r.display()))?;
+        sim.restore(&text)
+            .map_err(|e| crate::usage!("{}: {e}", r.display()))?;
+    }
     let stem = args
         .scene
         .file_stem()
@@ -156,11 +165,15 @@ pub fn run_main(args: RunArgs) -> Result<(), CliError> {
         b
     };
     let start = Instant::now();
-    let mut done = 0u64;
+    let mut done = sim.step();
+    let first = done;
+    let ckpt_path = out.join("checkpoint.txt");
     while done < scene.steps {
         let mut next = (done / scene.csv_every + 1) * scene.csv_every;
-        if scene.vtk_every > 0 {
-            next = next.min((done / scene.vtk_every + 1) * scene.vtk_every);
+        for every in [scene.vtk_every, scene.checkpoint_every] {
+            if every > 0 {
+                next = next.min((done / every + 1) * every);
+            }
         }
         let n = next.min(scene.steps) - done;
         if let Err(e) = sim.run(n) {
@@ -183,6 +196,9 @@ pub fn run_main(args: RunArgs) -> Result<(), CliError> {
         if scene.vtk_every > 0 && done % scene.vtk_every == 0 {
             write_vtk(sim.as_ref())?;
         }
+        if scene.checkpoint_every > 0 && done % scene.checkpoint_every == 0 {
+            write_atomic(&ckpt_path, sim.checkpoint().as_bytes()).map_err(|e| anyhow!("{e}"))?;
+        }
     }
     bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
@@ -190,10 +206,10 @@ pub fn run_main(args: RunArgs) -> Result<(), CliError> {
         let n = sim.particles().len() as f64;
         println!(
             "done: {} steps of {} particles in {:.2} s ({:.3e} particle-steps/s, {} thread(s)); output in {}",
-            scene.steps,
+            scene.steps - first,
             n,
             secs,
-            n * scene.steps as f64 / secs.max(1e-9),
+            n * (scene.steps - first) as f64 / secs.max(1e-9),
             args.threads.unwrap_or(scene.settings.threads),
             out.display()
         );

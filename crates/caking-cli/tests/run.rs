@@ -74,14 +74,14 @@ const PAIR: &str = "[simulation]\ndt = 2e-9\nsteps = 10\n\n[domain]\nmin = [-1e-
 
 #[test]
 fn misspelled_key_fails_with_its_line() {
-    // `stifness` on line 14.
+    // `stifness` on line 15.
     let text = PAIR.replace("stiffness = 100.0", "stifness = 100.0");
-    assert_eq!(text.lines().position(|l| l.starts_with("stifness")), Some(13));
+    assert_eq!(text.lines().position(|l| l.starts_with("stifness")), Some(14));
     let p = temp_scene("typo.toml", &text);
     let out = caking().arg("check").arg(&p).output().expect("runs");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("typo.toml:14:"), "{stderr}");
+    assert!(stderr.contains("typo.toml:15:"), "{stderr}");
     assert!(stderr.contains("stifness"), "{stderr}");
 }
 
@@ -92,7 +92,7 @@ fn bad_value_fails_naming_key_and_line() {
     let out = caking().arg("check").arg(&p).output().expect("runs");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("negative.toml:14: contact.stiffness"), "{stderr}");
+    assert!(stderr.contains("negative.toml:15: contact.stiffness"), "{stderr}");
 }
 
 #[test]
@@ -136,4 +136,49 @@ fn run_writes_a_complete_series() {
         "KE ratio {ratio} vs {}",
         e * e
     );
+}
+
+#[test]
+fn checkpoint_and_restart_reproduce_the_uninterrupted_run() {
+    let base = std::env::temp_dir().join(format!("caking-cli-ckpt-{}", std::process::id()));
+    let scene = PAIR.replace("steps = 10", "steps = 3000")
+        + "\n[output]\ncsv_every = 1000\ncheckpoint_every = 1000\n";
+    let scene = scene.replace(
+        "radius = 2.285e-6 }, {",
+        "radius = 2.285e-6, velocity = [0.01, 0.0, 0.0] }, {",
+    );
+    let p = temp_scene("ckpt.toml", &scene);
+    let run = |out: &Path, restart: Option<&Path>| {
+        let mut c = caking();
+        c.args(["run", "--quiet", "--out"]).arg(out).arg(&p);
+        if let Some(r) = restart {
+            c.arg("--restart").arg(r);
+        }
+        let o = c.output().expect("runs");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        std::fs::read_to_string(out.join("series.csv")).expect("series")
+    };
+    let full = run(&base.join("full"), None);
+    // Restart the same scene from the final checkpoint of a first run cut at 3000 steps:
+    // use the checkpoint written at step 2000 by copying it aside first.
+    let ck = base.join("full").join("checkpoint.txt");
+    assert!(std::fs::read_to_string(&ck)
+        .expect("checkpoint")
+        .starts_with("caking-checkpoint 1\nstep 3000"));
+    let short = scene.replace("steps = 3000", "steps = 2000");
+    let p2 = temp_scene("ckpt-short.toml", &short);
+    let o = caking()
+        .args(["run", "--quiet", "--out"])
+        .arg(base.join("short"))
+        .arg(&p2)
+        .output()
+        .expect("runs");
+    assert!(o.status.success());
+    let resumed = run(
+        &base.join("resumed"),
+        Some(&base.join("short").join("checkpoint.txt")),
+    );
+    // The last row (step 3000) is the same text, i.e. the same bits.
+    assert_eq!(full.lines().last(), resumed.lines().last());
+    assert!(resumed.lines().last().is_some_and(|l| l.starts_with("3000,")));
 }

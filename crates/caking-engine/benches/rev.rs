@@ -58,6 +58,7 @@ fn settings(threads: usize) -> Settings {
         damping: None,
         walls: vec![],
         threads,
+        energy: false,
     }
 }
 

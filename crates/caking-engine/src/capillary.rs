@@ -145,6 +145,8 @@ pub trait Wetting: Send + Sync {
     fn last_pairs(&self) -> &[(u32, u32)];
     /// Liquid released by ruptured bridges [m^3].
     fn released_liquid(&self) -> f64;
+    /// Replaces the bridges (restart from a checkpoint) for `n` particles.
+    fn restore(&mut self, bridges: Vec<Bridge>, released: f64, n: usize) -> Result<(), EngineError>;
 }
 
 /// No capillary stage: zero-sized, every method a no-op.
@@ -178,6 +180,16 @@ impl Wetting for NoCapillary {
     }
     fn released_liquid(&self) -> f64 {
         0.0
+    }
+    fn restore(&mut self, bridges: Vec<Bridge>, _: f64, _: usize) -> Result<(), EngineError> {
+        if bridges.is_empty() {
+            Ok(())
+        } else {
+            Err(EngineError::InvalidSetup(format!(
+                "the checkpoint has {} bridges but the scene has no capillary stage",
+                bridges.len()
+            )))
+        }
     }
 }
 
@@ -450,6 +462,25 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
     }
     fn released_liquid(&self) -> f64 {
         self.released
+    }
+    fn restore(&mut self, bridges: Vec<Bridge>, released: f64, n: usize) -> Result<(), EngineError> {
+        if !bridges.windows(2).all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j)) {
+            return Err(EngineError::InvalidSetup(
+                "checkpoint bridges must be sorted by (i, j)".into(),
+            ));
+        }
+        self.bridges = bridges;
+        self.released = released;
+        self.eval_pairs = self.bridge_pairs();
+        self.adjacency = Adjacency::build(n, &self.eval_pairs);
+        self.eval.clear();
+        self.eval.resize(self.bridges.len(), BridgeEval::default());
+        if let Some(b) = self.bridges.first() {
+            if self.volume_per_new_bridge.is_nan() {
+                self.volume_per_new_bridge = b.volume;
+            }
+        }
+        Ok(())
     }
 }
 

@@ -162,7 +162,7 @@ impl TorqueArm for Vec3 {
 /// A tangential force model with its per-contact history.
 pub trait TangentialModel: Send + Sync + Clone {
     /// Per-contact state (zero-sized for [`Off`]).
-    type History: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq;
+    type History: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq + crate::checkpoint::HistoryIo;
     /// Per-pair torque storage: `()` for [`Off`], [`Vec3`] otherwise.
     type Arm: TorqueArm;
     /// Name in schedules.
@@ -288,7 +288,7 @@ impl TangentialModel for Coulomb {
 /// A full contact law: the engine's pair loop calls [`ContactLaw::pair`].
 pub trait ContactLaw: Send + Sync + Clone {
     /// Per-contact state.
-    type History: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq;
+    type History: Copy + Default + Send + Sync + std::fmt::Debug + PartialEq + crate::checkpoint::HistoryIo;
     /// Per-pair torque storage.
     type Arm: TorqueArm;
     /// `contact<normal, tangential>` for schedules.

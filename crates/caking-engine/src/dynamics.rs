@@ -3,6 +3,7 @@
 //! query; the pair loops inside stay monomorphic.
 
 use crate::capillary::{Bridge, Wetting};
+use crate::checkpoint::HistoryIo;
 use crate::contact::ContactLaw;
 use crate::error::EngineError;
 use crate::observe::Observables;
@@ -35,9 +36,16 @@ pub trait Dynamics: Send {
     fn neighbour_range(&self) -> (f64, f64);
     /// Number of candidate pairs in the Verlet list.
     fn candidate_pairs(&self) -> usize;
+    /// Checkpoint text of the current state ([`crate::checkpoint`]).
+    fn checkpoint(&self) -> String;
+    /// Restores a checkpoint written by the same scene.
+    fn restore(&mut self, text: &str) -> Result<(), EngineError>;
 }
 
-impl<C: ContactLaw + 'static, W: Wetting + 'static> Dynamics for Simulation<C, W> {
+impl<C: ContactLaw + 'static, W: Wetting + 'static> Dynamics for Simulation<C, W>
+where
+    C::History: HistoryIo,
+{
     fn run(&mut self, n: u64) -> Result<(), EngineError> {
         Simulation::run(self, n)
     }
@@ -73,5 +81,11 @@ impl<C: ContactLaw + 'static, W: Wetting + 'static> Dynamics for Simulation<C, W
     }
     fn candidate_pairs(&self) -> usize {
         self.neighbours.pairs.len()
+    }
+    fn checkpoint(&self) -> String {
+        Simulation::checkpoint(self)
+    }
+    fn restore(&mut self, text: &str) -> Result<(), EngineError> {
+        Simulation::restore(self, text)
     }
 }

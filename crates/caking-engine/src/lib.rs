@@ -12,6 +12,7 @@
 //! [`exec`] (deterministic parallelism), [`error`].
 
 pub mod capillary;
+pub mod checkpoint;
 pub mod contact;
 pub mod domain;
 pub mod dynamics;

@@ -36,6 +36,14 @@ pub struct Observables {
     pub stress: [[f64; 3]; 3],
     /// Force of the particles on each wall [N].
     pub wall_forces: Vec<Vec3>,
+    /// Work of the capillary forces since the start [J] (NaN unless energy tracking is on).
+    pub work_capillary: f64,
+    /// Work of gravity since the start [J] (NaN unless energy tracking is on).
+    pub work_gravity: f64,
+    /// Energy dissipated since the start, E_0 + W_capillary + W_gravity - KE - E_elastic
+    /// [J] (NaN unless energy tracking is on; without walls and kinematic groups, whose
+    /// work is not counted).
+    pub dissipated: f64,
 }
 
 impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
@@ -95,6 +103,11 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             liquid_released: self.wetting.released_liquid(),
             stress,
             wall_forces: self.wall_force.clone(),
+            work_capillary: self.energy_account().map_or(f64::NAN, |a| a.work_capillary),
+            work_gravity: self.energy_account().map_or(f64::NAN, |a| a.work_gravity),
+            dissipated: self.energy_account().map_or(f64::NAN, |a| {
+                a.initial + a.work_capillary + a.work_gravity - p.kinetic_energy() - elastic
+            }),
         }
     }
 
@@ -192,7 +205,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
 pub fn csv_header(walls: usize) -> String {
     let mut s = String::from(
         "step,time,kinetic_energy,elastic_energy,contacts,bridges,liquid_in_bridges,liquid_released,\
-         stress_xx,stress_yy,stress_zz,stress_xy,stress_xz,stress_yz",
+         stress_xx,stress_yy,stress_zz,stress_xy,stress_xz,stress_yz,work_capillary,work_gravity,dissipated",
     );
     for w in 0..walls {
         let _ = write!(s, ",wall{w}_fx,wall{w}_fy,wall{w}_fz");
@@ -204,7 +217,7 @@ pub fn csv_header(walls: usize) -> String {
 pub fn csv_row(o: &Observables) -> String {
     let st = &o.stress;
     let mut s = format!(
-        "{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+        "{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
         o.step,
         o.time,
         o.kinetic_energy,
@@ -218,7 +231,10 @@ pub fn csv_row(o: &Observables) -> String {
         st[2][2],
         st[0][1],
         st[0][2],
-        st[1][2]
+        st[1][2],
+        o.work_capillary,
+        o.work_gravity,
+        o.dissipated
     );
     for f in &o.wall_forces {
         let _ = write!(s, ",{:e},{:e},{:e}", f.x, f.y, f.z);

@@ -97,6 +97,9 @@ pub struct Settings {
     pub walls: Vec<Wall>,
     /// Worker threads.
     pub threads: usize,
+    /// Track the work of the capillary forces and of gravity (an energy balance; costs
+    /// two O(N) passes per step).
+    pub energy: bool,
 }
 
 /// Per-pair output of the contact stage for one step.
@@ -148,8 +151,23 @@ pub struct Simulation<C: ContactLaw, W: Wetting = NoCapillary> {
     pub history: Vec<C::History>,
     /// Contact forces of the last step, parallel to `neighbours.pairs`.
     pub pair_force: Vec<PairForce<C::Arm>>,
-    exec: Exec,
+    pub(crate) exec: Exec,
     time_step: TimeStepCheck,
+    energy: Option<EnergyAccount>,
+}
+
+/// Work done on the particles since the start, for the energy balance
+/// KE + E_elastic = E_0 + W_capillary + W_gravity - dissipated.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct EnergyAccount {
+    /// Kinetic + elastic energy at the start [J].
+    pub initial: f64,
+    /// Work of the capillary forces [J] (trapezoidal in time over each step's
+    /// displacement: second order, like the integrator).
+    pub work_capillary: f64,
+    /// Work of gravity on the free particles [J].
+    pub work_gravity: f64,
+    capillary_force: Vec<Vec3>,
 }
 
 impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
@@ -230,6 +248,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             neighbours,
             exec,
             time_step,
+            energy: None,
         };
         sim.wetting
             .initialise(&sim.domain, &sim.particles, &sim.neighbours)?;
@@ -293,8 +312,47 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         self.step += 1;
         self.time += dt;
         self.compute_forces()?;
+        if self.energy.is_some() {
+            self.account_work();
+        }
         self.kick(0.5 * dt);
         Ok(())
+    }
+
+    /// The energy account, when the settings asked for one.
+    pub fn energy_account(&self) -> Option<&EnergyAccount> {
+        self.energy.as_ref()
+    }
+
+    /// Capillary force on each particle [N].
+    fn capillary_forces(&self) -> Vec<Vec3> {
+        (0..self.particles.len())
+            .map(|i| {
+                let mut f = Vec3::ZERO;
+                self.wetting.add_forces(i, &mut f);
+                f
+            })
+            .collect()
+    }
+
+    /// Adds this step's work: the displacement of the step is v(t + dt/2) dt (the velocity
+    /// is still the half-step one here).
+    fn account_work(&mut self) {
+        let new = self.capillary_forces();
+        let p = &self.particles;
+        let dt = self.dt;
+        let Some(a) = self.energy.as_mut() else { return };
+        let (mut w_cap, mut w_g) = (0.0, 0.0);
+        for i in 0..p.len() {
+            let dx = p.velocity[i] * dt;
+            w_cap += 0.5 * (a.capillary_force[i] + new[i]).dot(dx);
+            if let (Some(g), Motion::Free) = (self.gravity, p.motion[i]) {
+                w_g += p.mass[i] * g.dot(dx);
+            }
+        }
+        a.work_capillary += w_cap;
+        a.work_gravity += w_g;
+        a.capillary_force = new;
     }
 
     fn kick(&mut self, h: f64) {
@@ -356,7 +414,13 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                     let g = PairGeometry {
                         normal,
                         overlap: sum - dist,
-                        relative_velocity: vel[i] - vel[j] + (ang[i] * ri + ang[j] * rj).cross(normal),
+                        // The spin term (R_i w_i + R_j w_j) x n is normal to n: only a tangential
+                        // law can see it, so a frictionless law does not compute it.
+                        relative_velocity: if <C::Arm as TorqueArm>::ON {
+                            vel[i] - vel[j] + (ang[i] * ri + ang[j] * rj).cross(normal)
+                        } else {
+                            vel[i] - vel[j]
+                        },
                         reduced_mass: mi * mj / (mi + mj),
                         reduced_radius: ri * rj / sum,
                     };

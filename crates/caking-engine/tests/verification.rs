@@ -39,6 +39,7 @@ fn settings(dt: f64) -> Settings {
         damping: None,
         walls: vec![],
         threads: 1,
+        energy: false,
     }
 }
 
@@ -698,4 +699,82 @@ fn hertz_contact_time_matches_johnson() {
     assert!((tc - expected).abs() < 1e-3 * expected, "t_c {tc} vs {expected}");
     let e = (sim.particles.velocity[1].x - sim.particles.velocity[0].x) / v;
     assert!((e - 1.0).abs() < 1e-6, "e = {e}");
+}
+
+/// Energy balance: a bridged pair with every damping off, pulled into contact by the
+/// bridge and bouncing: KE + E_elastic - W_capillary stays at its initial value, and the
+/// "dissipated" column stays at zero (the bridge force of the linear law derives from a
+/// potential, so the balance is exact up to the integrator's error).
+#[test]
+fn energy_balance_closes_for_an_undamped_bridged_pair() {
+    let law = LinearLaw {
+        f0: 1e-4,
+        rupture: 0.3 * R,
+    };
+    let spheres = [
+        Sphere::at_rest(Vec3::new(-R - 0.05 * R, 0.0, 0.0), R, RHO),
+        Sphere::at_rest(Vec3::new(R + 0.05 * R, 0.0, 0.0), R, RHO),
+    ];
+    let dt = PI * (0.5 * mass(R) / K).sqrt() / 200.0;
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        linear(0.0),
+        wet(law, Formation::Condensation { cutoff_ratio: 0.3 }),
+        Settings {
+            energy: true,
+            ..settings(dt)
+        },
+    )
+    .unwrap();
+    // Work of the bridge from gap 0.1 R to contact: the integral of f0 (1 - s / s_r) ds.
+    let s0 = 0.1 * R;
+    let w_to_contact = law.f0 * (s0 - s0 * s0 / (2.0 * law.rupture));
+    let mut max_ke: f64 = 0.0;
+    let mut worst: f64 = 0.0;
+    for _ in 0..20_000 {
+        sim.advance().unwrap();
+        let o = sim.observe();
+        max_ke = max_ke.max(o.kinetic_energy);
+        worst = worst.max(o.dissipated.abs());
+    }
+    // The pair reached contact with (about) the bridge's work as kinetic energy.
+    assert!(
+        (max_ke - w_to_contact).abs() < 1e-2 * w_to_contact,
+        "max KE {max_ke} vs {w_to_contact}"
+    );
+    // Velocity Verlet with 200 steps per contact: energy error ~ (w dt)^2 / 8 ~ 3e-5 of
+    // the energy in play.
+    assert!(
+        worst < 1e-4 * w_to_contact,
+        "balance off by {worst} J of {w_to_contact} J"
+    );
+}
+
+/// Restart: run 2n steps, or n steps, checkpoint, restore into a freshly built simulation,
+/// n more steps: the same bits (friction histories and bridges included).
+#[test]
+fn restart_from_checkpoint_continues_with_the_same_bits() {
+    let mut straight = lattice_scene(1);
+    straight.run(200).unwrap();
+    let mut first = lattice_scene(1);
+    first.run(100).unwrap();
+    let text = first.checkpoint();
+    assert!(text.starts_with("caking-checkpoint 1\n"));
+    let mut resumed = lattice_scene(1);
+    resumed.restore(&text).unwrap();
+    assert_eq!(resumed.step, 100);
+    resumed.run(100).unwrap();
+    assert_eq!(straight.particles.position, resumed.particles.position);
+    assert_eq!(straight.particles.velocity, resumed.particles.velocity);
+    assert_eq!(
+        straight.particles.angular_velocity,
+        resumed.particles.angular_velocity
+    );
+    // A checkpoint of another version is refused with its line.
+    let other = text.replacen("caking-checkpoint 1", "caking-checkpoint 2", 1);
+    match resumed.restore(&other) {
+        Err(EngineError::InvalidSetup(m)) => assert!(m.contains("line 1") && m.contains("version 2"), "{m}"),
+        r => panic!("expected an error, got {r:?}"),
+    }
 }

@@ -48,6 +48,8 @@ pub struct SimulationTable {
     pub skin: Option<f64>,
     /// Worker threads (default 1; the CLI's --threads overrides).
     pub threads: Option<usize>,
+    /// Track the energy balance (capillary and gravity work, dissipation; default false).
+    pub energy: Option<bool>,
 }
 
 /// `[domain]`.
@@ -206,4 +208,7 @@ pub struct OutputTable {
     pub csv_every: Option<u64>,
     /// Steps between VTK snapshots (default 0: none).
     pub vtk_every: Option<u64>,
+    /// Steps between checkpoints (default 0: none); each overwrites `checkpoint.txt`
+    /// atomically, so the last good one survives a failed run.
+    pub checkpoint_every: Option<u64>,
 }

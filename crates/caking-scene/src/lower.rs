@@ -70,6 +70,8 @@ pub struct Scene {
     pub csv_every: u64,
     /// Steps between VTK snapshots (0: none).
     pub vtk_every: u64,
+    /// Steps between checkpoints (0: none).
+    pub checkpoint_every: u64,
 }
 
 fn v3(a: [f64; 3]) -> Vec3 {
@@ -349,6 +351,7 @@ impl Scene {
                 }),
                 walls,
                 threads: f.simulation.threads.unwrap_or(1),
+                energy: f.simulation.energy.unwrap_or(false),
             },
             steps,
             contact,
@@ -356,7 +359,8 @@ impl Scene {
             wet,
             groups,
             csv_every,
-            vtk_every: out.and_then(|o| o.vtk_every).unwrap_or(0),
+            vtk_every: out.as_ref().and_then(|o| o.vtk_every).unwrap_or(0),
+            checkpoint_every: out.and_then(|o| o.checkpoint_every).unwrap_or(0),
         })
     }
 
