@@ -124,10 +124,10 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         let mut lines = Vec::with_capacity(bridges.len());
         for b in bridges {
             let (i, j) = (b.i as usize, b.j as usize);
-            let d = self.domain.min_image(p.position[j] - p.position[i]);
-            let j_img = p.position[i] + d;
-            if (j_img - p.position[j]).norm2() > 0.0 {
-                points.push(j_img);
+            let raw = p.position[j] - p.position[i];
+            let d = self.domain.min_image(raw);
+            if d != raw {
+                points.push(p.position[i] + d);
                 lines.push((i, points.len() - 1));
             } else {
                 lines.push((i, j));

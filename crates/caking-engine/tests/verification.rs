@@ -778,3 +778,173 @@ fn restart_from_checkpoint_continues_with_the_same_bits() {
         r => panic!("expected an error, got {r:?}"),
     }
 }
+
+/// A sphere dropped on a fixed wall under gravity comes to rest with overlap m g / K
+/// (critically damped contact), and the wall carries the weight m g.
+#[test]
+fn sphere_rests_on_a_wall_under_gravity() {
+    let g = 9.81;
+    let m = mass(R);
+    let wall = caking_engine::Wall::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO).unwrap();
+    let spheres = [Sphere::at_rest(Vec3::new(0.0, 0.0, 1.01 * R), R, RHO)];
+    // Sphere-wall contact: m* = m, period pi sqrt(m / K).
+    let dt = PI * (m / K).sqrt() / 100.0;
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        linear(1.0),
+        NoCapillary,
+        Settings {
+            gravity: Some(Vec3::new(0.0, 0.0, -g)),
+            walls: vec![wall],
+            ..settings(dt)
+        },
+    )
+    .unwrap();
+    sim.run(20_000).unwrap();
+    let overlap = R - sim.particles.position[0].z;
+    let expected = m * g / K;
+    // Critically damped: settled to rounding after 200 contact periods.
+    assert!(
+        (overlap - expected).abs() < 1e-6 * expected,
+        "overlap {overlap} vs {expected}"
+    );
+    // Force of the particle on the wall: its weight, downwards.
+    assert!(
+        (sim.wall_force[0].z + m * g).abs() < 1e-6 * m * g,
+        "{:?}",
+        sim.wall_force[0]
+    );
+}
+
+/// Love-Weber stress of two spheres pressed together across a periodic face: the only
+/// non-zero component is sigma_xx = -f l / V (compression negative).
+#[test]
+fn love_weber_stress_of_a_compressed_pair() {
+    let l = 10.0 * R;
+    let domain = Domain::new(Vec3::ZERO, Vec3::new(l, l, l), [true; 3]).unwrap();
+    let overlap = 1e-3 * R;
+    let spheres = [
+        Sphere::at_rest(Vec3::new(0.5 * l - R + 0.5 * overlap, 0.5 * l, 0.5 * l), R, RHO),
+        Sphere::at_rest(Vec3::new(0.5 * l + R - 0.5 * overlap, 0.5 * l, 0.5 * l), R, RHO),
+    ];
+    let sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        domain,
+        linear(0.0),
+        NoCapillary,
+        settings(1e-6),
+    )
+    .unwrap();
+    let o = sim.observe();
+    let branch = 2.0 * R - overlap;
+    let expected = -K * overlap * branch / (l * l * l);
+    // Rounding only (positions of order l, overlap 1e-3 R).
+    assert!(
+        (o.stress[0][0] - expected).abs() < 1e-9 * expected.abs(),
+        "{} vs {expected}",
+        o.stress[0][0]
+    );
+    for (a, b) in [(1, 1), (2, 2), (0, 1), (0, 2), (1, 2)] {
+        assert_eq!(o.stress[a][b], 0.0);
+    }
+    assert_eq!(o.contacts, 1);
+}
+
+/// The VTK snapshot declares as many points and cells as it writes: particles as vertices,
+/// bridges as lines.
+#[test]
+fn vtu_snapshot_counts_match() {
+    let law = LinearLaw {
+        f0: 1e-5,
+        rupture: 0.2 * R,
+    };
+    let spheres = [
+        Sphere::at_rest(Vec3::ZERO, R, RHO),
+        Sphere::at_rest(Vec3::new(2.1 * R, 0.0, 0.0), R, RHO),
+        Sphere::at_rest(Vec3::new(4.2 * R, 0.0, 0.0), R, RHO),
+    ];
+    let sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        linear(1.0),
+        wet(law, Formation::Condensation { cutoff_ratio: 0.3 }),
+        settings(1e-6),
+    )
+    .unwrap();
+    let v = sim.vtu();
+    assert!(
+        v.contains("<Piece NumberOfPoints=\"3\" NumberOfCells=\"5\">"),
+        "{v}"
+    );
+    // Cell types: three vertices (1) and two lines (3).
+    let types = v.split("Name=\"types\" format=\"ascii\">\n").nth(1).unwrap();
+    let types: Vec<&str> = types.lines().take(5).collect();
+    assert_eq!(types, ["1", "1", "1", "3", "3"]);
+    assert!(v.trim_end().ends_with("</VTKFile>"));
+}
+
+/// Pull-off with a real law (Willett's numeric fit, as YADE computes it): the engine's
+/// bridge force equals the law's closed form at every gap, and the bridge ruptures at
+/// YADE's s_c = (1 + theta/2)(V*^(1/3) + 0.1 V*^(2/3)) R (peers.md), within one step.
+#[rstest]
+#[case(1e-3)]
+#[case(1e-2)]
+fn pull_off_with_willett_numeric_follows_the_closed_form(#[case] v_star: f64) {
+    use caking_capillary::closed_form::{willett_numeric_force, WillettNumeric};
+    let (gamma, volume) = (0.072, v_star * R * R * R);
+    let v = 1e-3;
+    let gap0 = 1e-3 * R;
+    let spheres = [
+        Sphere::at_rest(Vec3::new(-R - 0.5 * gap0, 0.0, 0.0), R, RHO),
+        Sphere::at_rest(Vec3::new(R + 0.5 * gap0, 0.0, 0.0), R, RHO),
+    ];
+    let mut particles = Particles::new(&spheres).unwrap();
+    let left = particles.add_group(Vec3::new(-v, 0.0, 0.0));
+    let right = particles.add_group(Vec3::new(v, 0.0, 0.0));
+    particles.set_kinematic(0, left).unwrap();
+    particles.set_kinematic(1, right).unwrap();
+    let stage = CapillaryStage::new(
+        WillettNumeric,
+        CapillaryParams {
+            surface_tension: gamma,
+            contact_angle: 0.0,
+            formation: Formation::Condensation { cutoff_ratio: 0.3 },
+            volume: VolumeRule::PerBridge(volume),
+        },
+    )
+    .unwrap();
+    let dt = 1e-6;
+    let mut sim = Simulation::new(particles, open_box(0.1), linear(1.0), stage, settings(dt)).unwrap();
+    let s_c = (v_star.cbrt() + 0.1 * v_star.powf(2.0 / 3.0)) * R;
+    let mut ruptured_at = None;
+    let mut checked = 0;
+    for _ in 0..200_000 {
+        sim.advance().unwrap();
+        match sim.wetting.evaluations().first() {
+            Some(e) => {
+                let f = willett_numeric_force(R, e.gap, volume, 0.0, gamma);
+                // Same formula, same inputs: rounding only.
+                assert!(
+                    (e.magnitude - f).abs() <= 1e-12 * f.abs(),
+                    "gap {}: {} vs {f}",
+                    e.gap,
+                    e.magnitude
+                );
+                checked += 1;
+            }
+            None => {
+                let d = sim.particles.position[1].x - sim.particles.position[0].x;
+                ruptured_at = Some(d - 2.0 * R);
+                break;
+            }
+        }
+    }
+    assert!(checked > 100);
+    let at = ruptured_at.expect("ruptured");
+    // The first step past s_c: the gap grows 2 v dt per step.
+    assert!(
+        at > s_c && at <= s_c + 2.0 * v * dt * (1.0 + 1e-9),
+        "ruptured at {at}, s_c {s_c}"
+    );
+}
