@@ -1,6 +1,326 @@
-//! `cargo xtask bench`: caking against the peer codes on the same scene (being written).
+//! `cargo xtask bench [--peers] [--steps N] [--threads 1,2]`: throughput of caking's engine on
+//! the seed's REV, side by side with LIGGGHTS 3.8.0 and YADE 2023.02a on the same packing
+//! (issue 4 item 9, issue 6 item 3).
+//!
+//! One command, in order:
+//! 1. the REV packing from caking-packing (10 000 spheres, R = 2.285 um, porosity 0.5,
+//!    periodic in x, y, z, fixed seed), exported to CSV (caking), LIGGGHTS `read_data` (cgs)
+//!    and YADE text, under `target/bench/`;
+//! 2. caking's engine on it (through a scene file loaded by caking-scene): linear
+//!    spring-dashpot, tangential spring with Coulomb limit, capillary bridges on every pair
+//!    with gap <= 0.3 R (condensation) with LIGGGHTS's closed-form `washino` law and with the
+//!    seed's `toroidal` law (a filling-angle solve per bridge per step), on 1 and 2 threads;
+//!    and two dry variants (no capillary stage; frictionless) to show where the time goes;
+//! 3. with `--peers`: the same scene in LIGGGHTS (1 rank and 2 MPI ranks, hooke/stiffness,
+//!    tangential history, washino/capillary/viscous) and YADE (-j1, -j2, ViscElCapMat
+//!    Willett_numeric; bridges there form only on contact, see [`peers`]);
+//! 4. a table and `target/bench/peers.json` with every figure, the machine, the date and
+//!    the commands.
+//!
+//! Only the stepping is timed: caking's `Dynamics::run(steps)` (setup, neighbour build and
+//! bridge formation excluded), LIGGGHTS's own "Loop time of" line, YADE's wall time around
+//! `O.run(steps, True)` after one warm-up step. The figure is particle-steps per second,
+//! N_particles x steps / seconds. Nothing here is committed as reference data: timings
+//! depend on the machine and its load (the load average is recorded with every run).
+
+mod caking;
+mod peers;
+mod report;
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context, Result};
+use serde::Serialize;
+
+/// The benchmark scene, in SI units; every code receives these numbers (converted to cgs
+/// for LIGGGHTS).
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchScene {
+    /// Number of spheres.
+    pub count: usize,
+    /// Radius [m] (the seed's REV, physics.md section 1).
+    pub radius: f64,
+    /// Porosity [-].
+    pub porosity: f64,
+    /// Packing seed.
+    pub seed: u64,
+    /// Density [kg/m^3] (the seed's).
+    pub density: f64,
+    /// Normal stiffness K_n [N/m] (physics.md section 6: 100-1000 N/m).
+    pub stiffness: f64,
+    /// Normal damping ratio (1: the seed's critical damping, C_n = 2 sqrt(K_n m*)).
+    pub damping_ratio: f64,
+    /// Coulomb friction coefficient [-].
+    pub friction: f64,
+    /// K_t / K_n [-].
+    pub tangential_stiffness_ratio: f64,
+    /// Tangential damping ratio (C_t = 2 zeta_t sqrt(K_t m*)).
+    pub tangential_damping_ratio: f64,
+    /// Surface tension [N/m].
+    pub surface_tension: f64,
+    /// Condensation cut-off gap over R [-].
+    pub cutoff_ratio: f64,
+    /// Bridge volume over the particle volume [-].
+    pub bridge_volume_fraction: f64,
+    /// Time step [s].
+    pub dt: f64,
+    /// Steps timed.
+    pub steps: u64,
+    /// Verlet skin over R [-] (caking's default 0.1 R; the same skin is given to the peers).
+    pub skin_ratio: f64,
+}
+
+impl Default for BenchScene {
+    fn default() -> Self {
+        BenchScene {
+            count: 10_000,
+            radius: 2.285e-6,
+            porosity: 0.5,
+            seed: 20_261_214,
+            density: 1500.0,
+            stiffness: 100.0,
+            damping_ratio: 1.0,
+            friction: 0.3,
+            tangential_stiffness_ratio: 2.0 / 7.0,
+            tangential_damping_ratio: 1.0,
+            surface_tension: 0.072,
+            cutoff_ratio: 0.3,
+            // V_b = 0.01 V_p: V_b^(1/3) = 0.347 R exceeds the 0.3 R cut-off, so that the
+            // stateless washino law (bridge while s < V^(1/3)) keeps every bridge that the
+            // condensation rule forms, in caking and in LIGGGHTS alike.
+            bridge_volume_fraction: 0.01,
+            dt: 5e-9,
+            steps: 1000,
+            skin_ratio: 0.1,
+        }
+    }
+}
+
+impl BenchScene {
+    /// Mass of one sphere [kg].
+    pub fn mass(&self) -> f64 {
+        self.density * self.particle_volume()
+    }
+    /// Volume of one sphere [m^3].
+    pub fn particle_volume(&self) -> f64 {
+        4.0 / 3.0 * std::f64::consts::PI * self.radius.powi(3)
+    }
+    /// Reduced mass of a pair of equal spheres [kg].
+    pub fn reduced_mass(&self) -> f64 {
+        0.5 * self.mass()
+    }
+    /// Normal dashpot C_n = 2 zeta sqrt(K_n m*) [N s/m] (caking's LinearSpringDashpot).
+    pub fn normal_damping(&self) -> f64 {
+        2.0 * self.damping_ratio * (self.stiffness * self.reduced_mass()).sqrt()
+    }
+    /// Tangential stiffness K_t [N/m].
+    pub fn tangential_stiffness(&self) -> f64 {
+        self.tangential_stiffness_ratio * self.stiffness
+    }
+    /// Tangential dashpot C_t = 2 zeta_t sqrt(K_t m*) [N s/m] (caking's Coulomb).
+    pub fn tangential_damping(&self) -> f64 {
+        2.0 * self.tangential_damping_ratio * (self.tangential_stiffness() * self.reduced_mass()).sqrt()
+    }
+    /// Bridge volume [m^3].
+    pub fn bridge_volume(&self) -> f64 {
+        self.bridge_volume_fraction * self.particle_volume()
+    }
+    /// Skin [m].
+    pub fn skin(&self) -> f64 {
+        self.skin_ratio * self.radius
+    }
+}
+
+/// One timed run of one code.
+#[derive(Debug, Clone, Serialize)]
+pub struct Measurement {
+    /// `caking`, `LIGGGHTS` or `YADE`.
+    pub code: String,
+    /// What was run (`washino`, `toroidal`, `dry`, `Willett_numeric`, ...).
+    pub law: String,
+    /// Threads (caking, YADE) or MPI ranks (LIGGGHTS).
+    pub threads: usize,
+    /// Steps timed.
+    pub steps: u64,
+    /// Particles.
+    pub particles: usize,
+    /// Seconds of stepping, by the code's own timer.
+    pub seconds: f64,
+    /// Particle-steps per second.
+    pub particle_steps_per_s: f64,
+    /// Wall time of the whole process or call, setup included [s].
+    pub total_seconds: f64,
+    /// Bridges (or wet interactions) before the timed steps, where known.
+    pub bridges_start: Option<usize>,
+    /// Bridges after the timed steps, where known.
+    pub bridges_end: Option<usize>,
+    /// Other counts the code reports (pairs, contacts, neighbour builds), as text.
+    pub detail: String,
+    /// The command line.
+    pub command: String,
+    /// `/proc/loadavg` just before the run.
+    pub load_before: String,
+    /// `/proc/loadavg` just after the run.
+    pub load_after: String,
+}
+
+impl Measurement {
+    /// Fills `particle_steps_per_s` from the other fields.
+    pub fn finish(mut self) -> Self {
+        self.particle_steps_per_s = self.particles as f64 * self.steps as f64 / self.seconds.max(1e-12);
+        self
+    }
+}
+
+/// `/proc/loadavg`, trimmed (empty where unreadable).
+pub fn loadavg() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.trim().to_string())
+        .unwrap_or_default()
+}
+
+/// The workspace root (the parent of `xtask/`).
+fn workspace_root() -> Result<PathBuf> {
+    let here = Path::new(env!("CARGO_MANIFEST_DIR"));
+    Ok(here
+        .parent()
+        .context("xtask has no parent directory")?
+        .to_path_buf())
+}
+
+/// caking's runs: the two bridge laws, then the dry variants (no capillary stage; also
+/// frictionless) that show what each stage costs.
+const CAKING_RUNS: [&str; 4] = ["washino", "toroidal", "dry", "dry-frictionless"];
+
+struct Options {
+    peers: bool,
+    steps: u64,
+    threads: Vec<usize>,
+    runs: Vec<String>,
+}
+
+fn parse_args(args: &[String]) -> Result<Options> {
+    let mut o = Options {
+        peers: false,
+        steps: BenchScene::default().steps,
+        threads: vec![1, 2],
+        runs: CAKING_RUNS.iter().map(|s| s.to_string()).collect(),
+    };
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        match a.as_str() {
+            "--peers" => o.peers = true,
+            "--steps" => {
+                let v = it.next().context("--steps needs a number")?;
+                o.steps = v.parse().with_context(|| format!("--steps: not a number: {v}"))?;
+                if o.steps == 0 {
+                    bail!("--steps must be at least 1");
+                }
+            }
+            "--threads" => {
+                let v = it.next().context("--threads needs a list such as 1,2")?;
+                o.threads = v
+                    .split(',')
+                    .map(|t| t.trim().parse::<usize>())
+                    .collect::<Result<_, _>>()
+                    .with_context(|| format!("--threads: not a list of numbers: {v}"))?;
+                if o.threads.is_empty() || o.threads.contains(&0) {
+                    bail!("--threads: every count must be at least 1, got {v}");
+                }
+            }
+            "--caking" => {
+                let v = it
+                    .next()
+                    .context("--caking needs a list such as washino,toroidal")?;
+                o.runs = v.split(',').map(|s| s.trim().to_string()).collect();
+                if let Some(bad) = o.runs.iter().find(|r| !CAKING_RUNS.contains(&r.as_str())) {
+                    bail!("--caking: unknown run '{bad}'; known: {}", CAKING_RUNS.join(", "));
+                }
+            }
+            "-h" | "--help" => {
+                println!(
+                    "usage: cargo xtask bench [--peers] [--steps N (default 1000)] [--threads 1,2] [--caking washino,toroidal,dry,dry-frictionless]\n\
+                     Times caking on the seed's REV (10 000 spheres, bridges on every pair within 0.3 R) and, with\n\
+                     --peers, LIGGGHTS 3.8.0 and YADE 2023.02a on the same packing; writes target/bench/peers.json."
+                );
+                std::process::exit(0);
+            }
+            other => bail!(
+                "unknown argument '{other}'; usage: cargo xtask bench [--peers] [--steps N] [--threads 1,2]"
+            ),
+        }
+    }
+    Ok(o)
+}
 
 /// Runs `cargo xtask bench [--peers]`.
-pub fn main(_args: &[String]) -> anyhow::Result<()> {
-    anyhow::bail!("cargo xtask bench is not available yet")
+pub fn main(args: &[String]) -> Result<()> {
+    let opts = parse_args(args)?;
+    let root = workspace_root()?;
+    let out = root.join("target").join("bench");
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let scene = BenchScene {
+        steps: opts.steps,
+        ..BenchScene::default()
+    };
+    if opts.peers {
+        peers::require_installed()?;
+    }
+    println!(
+        "bench: machine {} ({} cores), load {}",
+        report::cpu_model(),
+        report::nproc(),
+        loadavg()
+    );
+
+    // 1. Packing and exports.
+    let files = caking::make_packing(&scene, &out)?;
+
+    // 2. caking.
+    let mut runs: Vec<Measurement> = Vec::new();
+    let mut plan: Vec<(&str, usize)> = Vec::new();
+    for law in &opts.runs {
+        if law.starts_with("dry") {
+            // The dry variants only show the cost of the stages: one thread.
+            plan.push((law, 1));
+        } else {
+            for &t in &opts.threads {
+                plan.push((law, t));
+            }
+        }
+    }
+    for (k, (law, threads)) in plan.iter().enumerate() {
+        println!(
+            "[caking {}/{}] {law}, {threads} thread(s), {} steps ...",
+            k + 1,
+            plan.len(),
+            scene.steps
+        );
+        let m = caking::run(&scene, &out, &files, law, *threads)?;
+        println!(
+            "    {:.3} s, {:.3e} particle-steps/s ({}), load {}",
+            m.seconds, m.particle_steps_per_s, m.detail, m.load_after
+        );
+        runs.push(m);
+    }
+
+    // 3. Peers.
+    let mut notes: Vec<String> = vec![caking::NOTE.to_string()];
+    if opts.peers {
+        let (peer_runs, peer_notes) = peers::run_all(&root, &scene, &out, &files, &opts.threads)?;
+        runs.extend(peer_runs);
+        notes.extend(peer_notes);
+    } else {
+        notes.push("peers not run (add --peers; they need `apt-get install -y liggghts yade`)".into());
+    }
+
+    // 4. Report.
+    report::print_table(&runs);
+    let path = out.join("peers.json");
+    report::write_json(&path, &scene, &files, &runs, &notes, args)?;
+    println!("wrote {}", path.display());
+    for n in &notes {
+        println!("note: {n}");
+    }
+    Ok(())
 }

@@ -1,0 +1,155 @@
+//! The benchmark's table on stdout and `target/bench/peers.json`.
+
+use std::path::Path;
+use std::process::Command;
+
+use anyhow::{Context, Result};
+use serde_json::json;
+
+use super::caking::PackingFiles;
+use super::{loadavg, BenchScene, Measurement};
+
+/// Issue 4's targets: caking at least this many times LIGGGHTS on one thread ...
+pub const TARGET_RATIO: f64 = 2.0;
+/// ... and at least this speed-up from one to two threads.
+pub const TARGET_SPEEDUP: f64 = 1.7;
+
+/// The CPU model from /proc/cpuinfo.
+pub fn cpu_model() -> String {
+    std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split(':').nth(1))
+                .map(|v| v.trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown".into())
+}
+
+/// Logical cores available.
+pub fn nproc() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+fn find<'a>(runs: &'a [Measurement], code: &str, law: &str, threads: usize) -> Option<&'a Measurement> {
+    runs.iter()
+        .find(|m| m.code == code && m.law == law && m.threads == threads)
+}
+
+/// Rate of the same code and law on one thread, for the speed-up column.
+fn speedup(runs: &[Measurement], m: &Measurement) -> Option<f64> {
+    if m.threads == 1 {
+        return None;
+    }
+    find(runs, &m.code, &m.law, 1).map(|one| m.particle_steps_per_s / one.particle_steps_per_s)
+}
+
+/// caking's rate over LIGGGHTS's at the same thread / rank count.
+fn ratio(runs: &[Measurement], m: &Measurement) -> Option<f64> {
+    if m.code != "caking" {
+        return None;
+    }
+    find(runs, "LIGGGHTS", "washino", m.threads).map(|l| m.particle_steps_per_s / l.particle_steps_per_s)
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".into(), |x| format!("{x:.digits$}"))
+}
+
+/// Prints the table.
+pub fn print_table(runs: &[Measurement]) {
+    println!();
+    println!(
+        "{:<9} {:<17} {:>7} {:>6} {:>9} {:>14} {:>12} {:>9} {:>8}",
+        "code", "law", "threads", "steps", "seconds", "particle-st/s", "vs LIGGGHTS", "speed-up", "bridges"
+    );
+    for m in runs {
+        println!(
+            "{:<9} {:<17} {:>7} {:>6} {:>9.3} {:>14.3e} {:>12} {:>9} {:>8}",
+            m.code,
+            m.law,
+            m.threads,
+            m.steps,
+            m.seconds,
+            m.particle_steps_per_s,
+            opt(ratio(runs, m), 2),
+            opt(speedup(runs, m), 2),
+            m.bridges_start.map_or("-".into(), |b| b.to_string())
+        );
+    }
+    println!("(threads: MPI ranks for LIGGGHTS; vs LIGGGHTS: caking's rate over LIGGGHTS washino at the same count)");
+    for law in ["washino", "toroidal"] {
+        let r1 = find(runs, "caking", law, 1).and_then(|m| ratio(runs, m));
+        let s2 = find(runs, "caking", law, 2).and_then(|m| speedup(runs, m));
+        println!(
+            "targets ({law}): caking/LIGGGHTS on 1 thread {} (target >= {TARGET_RATIO}: {}), 1 -> 2 thread speed-up {} \
+             (target >= {TARGET_SPEEDUP}: {})",
+            opt(r1, 2),
+            r1.map_or("not measured", |r| if r >= TARGET_RATIO { "met" } else { "NOT met" }),
+            opt(s2, 2),
+            s2.map_or("not measured", |s| if s >= TARGET_SPEEDUP { "met" } else { "NOT met" }),
+        );
+    }
+}
+
+fn command_output(cmd: &str, args: &[&str]) -> String {
+    Command::new(cmd)
+        .args(args)
+        .output()
+        .ok()
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+        .unwrap_or_default()
+}
+
+/// Writes `peers.json`.
+pub fn write_json(
+    path: &Path,
+    scene: &BenchScene,
+    files: &PackingFiles,
+    runs: &[Measurement],
+    notes: &[String],
+    args: &[String],
+) -> Result<()> {
+    let rows: Vec<_> = runs
+        .iter()
+        .map(|m| {
+            let mut v = serde_json::to_value(m).expect("a Measurement serialises");
+            v["ratio_to_liggghts_same_threads"] = json!(ratio(runs, m));
+            v["speedup_vs_1_thread"] = json!(speedup(runs, m));
+            v
+        })
+        .collect();
+    let target = |law: &str| {
+        let r1 = find(runs, "caking", law, 1).and_then(|m| ratio(runs, m));
+        let s2 = find(runs, "caking", law, 2).and_then(|m| speedup(runs, m));
+        json!({
+            "ratio_1_thread": r1, "ratio_target": TARGET_RATIO, "ratio_met": r1.map(|r| r >= TARGET_RATIO),
+            "speedup_2_threads": s2, "speedup_target": TARGET_SPEEDUP, "speedup_met": s2.map(|s| s >= TARGET_SPEEDUP),
+        })
+    };
+    let doc = json!({
+        "command": format!("cargo xtask bench {}", args.join(" ")).trim().to_string(),
+        "date": command_output("date", &["-u", "+%Y-%m-%dT%H:%M:%SZ"]),
+        "machine": {
+            "nproc": nproc(),
+            "cpu_model": cpu_model(),
+            "uname": command_output("uname", &["-srm"]),
+            "loadavg_at_end": loadavg(),
+        },
+        "scene": scene,
+        "derived": {
+            "mass_kg": scene.mass(),
+            "normal_damping_N_s_per_m": scene.normal_damping(),
+            "tangential_stiffness_N_per_m": scene.tangential_stiffness(),
+            "tangential_damping_N_s_per_m": scene.tangential_damping(),
+            "bridge_volume_m3": scene.bridge_volume(),
+        },
+        "packing": files,
+        "runs": rows,
+        "targets": { "washino": target("washino"), "toroidal": target("toroidal") },
+        "notes": notes,
+    });
+    let text = serde_json::to_string_pretty(&doc)?;
+    std::fs::write(path, text).with_context(|| format!("cannot write {}", path.display()))
+}
