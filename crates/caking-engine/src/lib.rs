@@ -21,6 +21,7 @@ pub mod exec;
 pub mod neighbours;
 pub mod observe;
 pub mod particles;
+pub mod protocol;
 pub mod sim;
 pub mod vec3;
 

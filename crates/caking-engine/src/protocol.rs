@@ -1,0 +1,560 @@
+//! The seed's REV protocol (section 3.2, physics.md section 7) on a [`Simulation`]:
+//! [`distribute_liquid`] (saturation degree to bridge volumes), [`equilibrate`] (run to a
+//! minimum of kinetic energy), and [`tensile`] (bottom layer fixed, top layer pulled up),
+//! with the stress measures of the tensile curve.
+//!
+//! Geometry: the box must be open (not periodic) along z; x and y may be periodic. The
+//! boundary layers are kinematic groups ([`Particles::add_group`]): the particles whose
+//! centre lies within `layer_thickness` of the box bottom (top) follow the fixed (moving)
+//! wall, as in the seed ("the particles of both lower and upper sides are subjected to the
+//! same kinematic conditions as the fixed and mobile walls").
+//!
+//! Stress measures of one state, tension positive, A = L_x L_y the box cross-section:
+//! - **cross-section** (the seed's): the z-resultant of the forces (bridge + contact) that
+//!   the particles above the plane z = z_mid exert on those below, over A; z_mid is the
+//!   middle between the two layers' current reference heights;
+//! - **reactions**: the z-force on the driven (top) layer from the particles outside it,
+//!   over A (sign flipped so that tension is positive), and likewise for the fixed layer;
+//! - **Love-Weber** sigma_zz of [`Simulation::observe`] (box volume).
+//!
+//! At quasi-static equilibrium, with no gravity and no walls, the force balance of the slab
+//! between any two horizontal planes makes the three first measures equal; the inertia of
+//! the sample makes them differ in a dynamic test, which is how the test speed is judged.
+//!
+//! [`Particles::add_group`]: crate::particles::Particles::add_group
+
+use caking_capillary::BridgeLaw;
+
+use crate::capillary::{CapillaryStage, Formation, VolumeRule, Wetting};
+use crate::contact::ContactLaw;
+use crate::error::{require_positive, EngineError};
+use crate::particles::Motion;
+use crate::sim::Simulation;
+use crate::vec3::Vec3;
+
+/// What [`distribute_liquid`] did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiquidReport {
+    /// Saturation degree nu [-].
+    pub saturation: f64,
+    /// Pore volume V_pores = box volume - solid volume [m^3].
+    pub pore_volume: f64,
+    /// Number of bridges formed N_b.
+    pub bridges: usize,
+    /// Volume per bridge V_b = nu V_pores / N_b [m^3].
+    pub volume_per_bridge: f64,
+    /// Liquid in bridges after the distribution, sum of V_b [m^3] (= nu V_pores).
+    pub liquid: f64,
+}
+
+/// Spreads the liquid of saturation degree `saturation` (nu = liquid / pore volume) equally
+/// over every pair with gap <= `cutoff_ratio` R* (the seed: 0.3), replacing any bridges the
+/// stage had: V_b = nu V_pores / N_b, V_pores = box volume - solid volume (seed section 3.2;
+/// physics.md section 7). This reuses the stage's own condensation rule
+/// ([`Formation::Condensation`] with [`VolumeRule::Saturation`]), then recomputes the forces.
+///
+/// Errors: a saturation or cut-off that is not positive and finite, a cut-off beyond the
+/// neighbour search's range (the search was sized for the stage's cut-off when the
+/// simulation was built), no pair within the cut-off, or a non-positive pore volume.
+pub fn distribute_liquid<C: ContactLaw, L: BridgeLaw>(
+    sim: &mut Simulation<C, CapillaryStage<L>>,
+    saturation: f64,
+    cutoff_ratio: f64,
+) -> Result<LiquidReport, EngineError> {
+    require_positive("distribute_liquid.saturation", saturation)?;
+    require_positive("distribute_liquid.cutoff_ratio", cutoff_ratio)?;
+    let r_max = sim.particles.max_radius();
+    if cutoff_ratio * r_max > sim.neighbours.range * (1.0 + 1e-12) {
+        return Err(EngineError::InvalidParameter {
+            name: "distribute_liquid.cutoff_ratio".into(),
+            value: cutoff_ratio,
+            requirement: "within the neighbour range the simulation was built with (the capillary \
+                          stage's condensation cut-off)",
+        });
+    }
+    // A fresh pair list for the current positions, then the stage's condensation rule.
+    sim.compute_forces()?;
+    sim.wetting.params.formation = Formation::Condensation { cutoff_ratio };
+    sim.wetting.params.volume = VolumeRule::Saturation(saturation);
+    sim.wetting.restore(Vec::new(), 0.0, sim.particles.len())?;
+    sim.wetting
+        .initialise(&sim.domain, &sim.particles, &sim.neighbours)?;
+    sim.compute_forces()?;
+    let bridges = sim.wetting.bridges();
+    Ok(LiquidReport {
+        saturation,
+        pore_volume: sim.domain.volume() - sim.particles.solid_volume(),
+        bridges: bridges.len(),
+        volume_per_bridge: sim.wetting.volume_per_bridge(),
+        liquid: bridges.iter().map(|b| b.volume).sum(),
+    })
+}
+
+/// Mean bridge force magnitude over the live bridges of the last step [N] (0 with none).
+pub fn mean_bridge_force<C: ContactLaw, W: Wetting>(sim: &Simulation<C, W>) -> f64 {
+    let e = sim.wetting.evaluations();
+    if e.is_empty() {
+        0.0
+    } else {
+        e.iter().map(|x| x.magnitude).sum::<f64>() / e.len() as f64
+    }
+}
+
+/// The capillary energy scale E_cap = N_b F_mean R_mean [J]: the work of every bridge force
+/// over one radius, against which the kinetic energy is judged.
+pub fn capillary_energy_scale<C: ContactLaw, W: Wetting>(sim: &Simulation<C, W>) -> f64 {
+    let p = &sim.particles;
+    let r_mean = p.radius.iter().sum::<f64>() / p.len() as f64;
+    sim.wetting.evaluations().len() as f64 * mean_bridge_force(sim) * r_mean
+}
+
+/// Settings of [`equilibrate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EquilibrateOptions {
+    /// Threshold on the kinetic energy relative to [`capillary_energy_scale`]: converged when
+    /// KE < `relative_threshold` x N_b F_mean R_mean over a whole window. Default 1e-6.
+    pub relative_threshold: f64,
+    /// Time limit [s].
+    pub max_time: f64,
+    /// Length of the window over which the kinetic energy must stay below the threshold,
+    /// in critical time steps ([`Simulation::time_step_check`]); a single low sample could be
+    /// the turning point of a collective oscillation. Default 20.
+    pub window_critical_steps: f64,
+    /// Steps between kinetic-energy samples. Default 10.
+    pub check_every: u64,
+}
+
+impl Default for EquilibrateOptions {
+    fn default() -> Self {
+        EquilibrateOptions {
+            relative_threshold: 1e-6,
+            max_time: 1e-4,
+            window_critical_steps: 20.0,
+            check_every: 10,
+        }
+    }
+}
+
+/// How [`equilibrate`] ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Equilibrium {
+    /// Whether the kinetic energy stayed below the threshold over a whole window.
+    pub converged: bool,
+    /// Steps run.
+    pub steps: u64,
+    /// Simulated time run [s].
+    pub time: f64,
+    /// Kinetic energy at the end [J].
+    pub kinetic_energy: f64,
+    /// Threshold at the end, `relative_threshold` x E_cap [J].
+    pub threshold: f64,
+    /// Live bridges at the end.
+    pub bridges: usize,
+    /// Mean bridge force at the end [N].
+    pub mean_bridge_force: f64,
+}
+
+/// Runs until the kinetic energy of the free particles stays below `relative_threshold` x
+/// N_b F_mean R_mean (both taken from the current state) for a window of
+/// `window_critical_steps` critical steps, or until `max_time`; the seed starts its tensile
+/// test "once the REV reaches its equilibrium (minimum of kinetic energy)". A dry state
+/// (no bridge force) counts as converged only at zero kinetic energy.
+pub fn equilibrate<C: ContactLaw, W: Wetting>(
+    sim: &mut Simulation<C, W>,
+    options: &EquilibrateOptions,
+) -> Result<Equilibrium, EngineError> {
+    require_positive("equilibrate.relative_threshold", options.relative_threshold)?;
+    require_positive("equilibrate.max_time", options.max_time)?;
+    require_positive("equilibrate.window_critical_steps", options.window_critical_steps)?;
+    if options.check_every == 0 {
+        return Err(EngineError::InvalidParameter {
+            name: "equilibrate.check_every".into(),
+            value: 0.0,
+            requirement: "at least 1",
+        });
+    }
+    let window = options.window_critical_steps * sim.time_step_check().critical;
+    let (t0, s0) = (sim.time, sim.step);
+    let mut below_since: Option<f64> = None;
+    let mut converged = false;
+    let (mut ke, mut threshold);
+    loop {
+        sim.run(options.check_every)?;
+        ke = sim.particles.kinetic_energy();
+        threshold = options.relative_threshold * capillary_energy_scale(sim);
+        if ke < threshold || (threshold == 0.0 && ke == 0.0) {
+            let since = *below_since.get_or_insert(sim.time);
+            if sim.time - since >= window {
+                converged = true;
+                break;
+            }
+        } else {
+            below_since = None;
+        }
+        if sim.time - t0 >= options.max_time {
+            break;
+        }
+    }
+    Ok(Equilibrium {
+        converged,
+        steps: sim.step - s0,
+        time: sim.time - t0,
+        kinetic_energy: ke,
+        threshold,
+        bridges: sim.wetting.evaluations().len(),
+        mean_bridge_force: mean_bridge_force(sim),
+    })
+}
+
+/// Role of a particle in the tensile test.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// Free particle of the sample.
+    Free,
+    /// Member of the fixed bottom layer.
+    Bottom,
+    /// Member of the driven top layer.
+    Top,
+}
+
+/// The two kinematic boundary layers of the tensile test.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Layers {
+    /// Role of each particle.
+    pub role: Vec<Role>,
+    /// Kinematic group of the bottom layer.
+    pub bottom_group: usize,
+    /// Kinematic group of the top layer.
+    pub top_group: usize,
+    /// Particles in the bottom layer.
+    pub bottom_count: usize,
+    /// Particles in the top layer.
+    pub top_count: usize,
+    /// Reference height of the bottom layer (box bottom) [m].
+    pub z_bottom: f64,
+    /// Reference height of the top layer at fixing time (box top) [m].
+    pub z_top: f64,
+    /// Layer thickness [m].
+    pub thickness: f64,
+}
+
+impl Layers {
+    /// Makes the particles whose centre is within `thickness` of the box bottom (top) a
+    /// kinematic group at rest (both groups start at rest; [`tensile`] sets the top one
+    /// moving). Particles already kinematic are left in their group and counted as free
+    /// for the stress measures only if outside both layers.
+    ///
+    /// Errors: `thickness` not positive, a box periodic in z, an empty layer, or layers that
+    /// overlap (thickness over half the box height).
+    pub fn fix<C: ContactLaw, W: Wetting>(sim: &mut Simulation<C, W>, thickness: f64) -> Result<Self, EngineError> {
+        require_positive("tensile.layer_thickness", thickness)?;
+        if sim.domain.periodic[2] {
+            return Err(EngineError::InvalidSetup(
+                "tensile: the box must not be periodic along z (the layers are its bottom and top)".into(),
+            ));
+        }
+        let (z_bottom, z_top) = (sim.domain.min.z, sim.domain.max.z);
+        if 2.0 * thickness >= z_top - z_bottom {
+            return Err(EngineError::InvalidParameter {
+                name: "tensile.layer_thickness".into(),
+                value: thickness,
+                requirement: "less than half the box height",
+            });
+        }
+        let p = &mut sim.particles;
+        let bottom_group = p.add_group(Vec3::ZERO);
+        let top_group = p.add_group(Vec3::ZERO);
+        let mut role = vec![Role::Free; p.len()];
+        let (mut nb, mut nt) = (0, 0);
+        for i in 0..p.len() {
+            let z = p.position[i].z;
+            if z - z_bottom <= thickness {
+                p.set_kinematic(i, bottom_group)?;
+                role[i] = Role::Bottom;
+                nb += 1;
+            } else if z_top - z <= thickness {
+                p.set_kinematic(i, top_group)?;
+                role[i] = Role::Top;
+                nt += 1;
+            }
+        }
+        if nb == 0 || nt == 0 {
+            return Err(EngineError::InvalidSetup(format!(
+                "tensile: empty layer (bottom {nb}, top {nt} particles) for thickness {thickness:e} m"
+            )));
+        }
+        Ok(Layers {
+            role,
+            bottom_group,
+            top_group,
+            bottom_count: nb,
+            top_count: nt,
+            z_bottom,
+            z_top,
+            thickness,
+        })
+    }
+}
+
+/// Settings of [`tensile`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TensileOptions {
+    /// Velocity of the top layer along +z [m/s] (the seed: 1e-4).
+    pub velocity: f64,
+    /// Displacement of the top layer at which the test ends, over the mean radius [-].
+    pub max_displacement_ratio: f64,
+    /// End earlier once, after the peak, the cross-section stress has stayed below this
+    /// fraction of the peak for `stop_window_ratio` (softened); `None`: run to the end.
+    pub stop_below_fraction: Option<f64>,
+    /// Displacement over the radius during which the stress must stay below
+    /// `stop_below_fraction` x peak before the early end [-].
+    pub stop_window_ratio: f64,
+    /// Steps between samples of the curve.
+    pub sample_every: u64,
+}
+
+impl Default for TensileOptions {
+    fn default() -> Self {
+        TensileOptions {
+            velocity: 1e-4,
+            max_displacement_ratio: 1.0,
+            stop_below_fraction: None,
+            stop_window_ratio: 0.05,
+            sample_every: 50,
+        }
+    }
+}
+
+/// The stress measures of one state of the tensile test (tension positive).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StressSample {
+    /// Time since the start of the pull [s].
+    pub time: f64,
+    /// Displacement of the top layer [m].
+    pub displacement: f64,
+    /// Displacement over the mean radius [-].
+    pub displacement_ratio: f64,
+    /// Cross-section stress at z_mid (bridges + contacts) [Pa].
+    pub cross_section: f64,
+    /// Bridge part of the cross-section stress [Pa] (the seed's "resultant of capillary
+    /// force acting on the cross section").
+    pub cross_section_capillary: f64,
+    /// Reaction on the driven (top) layer over the area [Pa].
+    pub reaction_top: f64,
+    /// Reaction on the fixed (bottom) layer over the area [Pa].
+    pub reaction_bottom: f64,
+    /// Love-Weber sigma_zz [Pa] (box volume).
+    pub love_weber_zz: f64,
+    /// Live bridges.
+    pub bridges: usize,
+    /// Coordination number k = 2 N_b / N (bridges per particle, each bridge counted at
+    /// both ends) [-].
+    pub coordination: f64,
+    /// Mean bridge force [N].
+    pub mean_bridge_force: f64,
+    /// Kinetic energy of the free particles [J].
+    pub kinetic_energy: f64,
+}
+
+/// A tensile curve and its peak.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TensileCurve {
+    /// Samples in order (the first at zero displacement).
+    pub samples: Vec<StressSample>,
+    /// Index of the sample with the largest cross-section stress.
+    pub peak: usize,
+    /// Strength: the peak cross-section stress [Pa].
+    pub strength: f64,
+    /// Cross-section area A = L_x L_y [m^2].
+    pub area: f64,
+    /// Top-layer velocity [m/s].
+    pub velocity: f64,
+    /// Mean radius [m].
+    pub radius: f64,
+    /// Steps run.
+    pub steps: u64,
+}
+
+impl TensileCurve {
+    /// The sample at the peak.
+    pub fn peak_sample(&self) -> &StressSample {
+        &self.samples[self.peak]
+    }
+
+    /// Whether the curve rises to an interior peak and softens: the peak exceeds the first
+    /// sample by `rise` x peak, is not the last sample, and the last sample is below
+    /// `(1 - soften)` x peak.
+    pub fn rises_peaks_softens(&self, rise: f64, soften: f64) -> bool {
+        let first = self.samples[0].cross_section;
+        let last = self.samples[self.samples.len() - 1].cross_section;
+        self.strength > 0.0
+            && self.strength - first >= rise * self.strength
+            && self.peak + 1 < self.samples.len()
+            && last <= (1.0 - soften) * self.strength
+    }
+}
+
+/// The stress measures of the current state (from the forces of the last step).
+/// `displacement` is the top layer's displacement since it was fixed [m]; z_mid is
+/// (z_bottom + z_top + displacement) / 2.
+pub fn measure<C: ContactLaw, W: Wetting>(
+    sim: &Simulation<C, W>,
+    layers: &Layers,
+    displacement: f64,
+    with_love_weber: bool,
+) -> StressSample {
+    let p = &sim.particles;
+    let l = sim.domain.lengths();
+    let area = l.x * l.y;
+    let z_mid = 0.5 * (layers.z_bottom + layers.z_top + displacement);
+    let role = &layers.role;
+    // Accumulators: force on the lower particle from the upper across z_mid, force on the
+    // top layer and on the bottom layer from outside.
+    let (mut cross, mut cross_cap, mut top, mut bottom) = (0.0, 0.0, 0.0, 0.0);
+    let mut add = |i: usize, j: usize, f_on_i: f64, capillary: bool| {
+        let (zi, zj) = (p.position[i].z, p.position[j].z);
+        if (zi < z_mid) != (zj < z_mid) {
+            // Force on the lower particle, z component.
+            let f_lower = if zi < zj { f_on_i } else { -f_on_i };
+            cross += f_lower;
+            if capillary {
+                cross_cap += f_lower;
+            }
+        }
+        match (role[i], role[j]) {
+            (Role::Top, r) if r != Role::Top => top += f_on_i,
+            (r, Role::Top) if r != Role::Top => top -= f_on_i,
+            _ => {}
+        }
+        match (role[i], role[j]) {
+            (Role::Bottom, r) if r != Role::Bottom => bottom += f_on_i,
+            (r, Role::Bottom) if r != Role::Bottom => bottom -= f_on_i,
+            _ => {}
+        }
+    };
+    for (k, &(i, j)) in sim.neighbours.pairs.iter().enumerate() {
+        let pf = &sim.pair_force[k];
+        if pf.touching() {
+            add(i as usize, j as usize, pf.force.z, false);
+        }
+    }
+    let evals = sim.wetting.evaluations();
+    for (&(i, j), e) in sim.wetting.last_pairs().iter().zip(evals) {
+        add(i as usize, j as usize, e.force.z, true);
+    }
+    let n_b = evals.len();
+    StressSample {
+        time: 0.0,
+        displacement,
+        displacement_ratio: displacement / mean_radius(sim),
+        cross_section: cross / area,
+        cross_section_capillary: cross_cap / area,
+        reaction_top: -top / area,
+        reaction_bottom: bottom / area,
+        love_weber_zz: if with_love_weber {
+            sim.observe().stress[2][2]
+        } else {
+            f64::NAN
+        },
+        bridges: n_b,
+        coordination: 2.0 * n_b as f64 / p.len() as f64,
+        mean_bridge_force: mean_bridge_force(sim),
+        kinetic_energy: p.kinetic_energy(),
+    }
+}
+
+fn mean_radius<C: ContactLaw, W: Wetting>(sim: &Simulation<C, W>) -> f64 {
+    sim.particles.radius.iter().sum::<f64>() / sim.particles.len() as f64
+}
+
+/// The tensile test: the top layer moves up at `velocity` (the bottom layer stays fixed)
+/// until its displacement reaches `max_displacement_ratio` x R (or the curve has softened,
+/// see [`TensileOptions::stop_below_fraction`]); a sample every `sample_every` steps, each
+/// passed to `progress`. The strength is the peak cross-section stress (the seed).
+pub fn tensile<C: ContactLaw, W: Wetting>(
+    sim: &mut Simulation<C, W>,
+    layers: &Layers,
+    options: &TensileOptions,
+    progress: &mut dyn FnMut(&StressSample),
+) -> Result<TensileCurve, EngineError> {
+    let v = require_positive("tensile.velocity", options.velocity)?;
+    let max_ratio = require_positive("tensile.max_displacement_ratio", options.max_displacement_ratio)?;
+    if let Some(f) = options.stop_below_fraction {
+        if !(f.is_finite() && f > 0.0 && f < 1.0) {
+            return Err(EngineError::InvalidParameter {
+                name: "tensile.stop_below_fraction".into(),
+                value: f,
+                requirement: "in (0, 1)",
+            });
+        }
+    }
+    if options.sample_every == 0 {
+        return Err(EngineError::InvalidParameter {
+            name: "tensile.sample_every".into(),
+            value: 0.0,
+            requirement: "at least 1",
+        });
+    }
+    if layers.role.len() != sim.particles.len() {
+        return Err(EngineError::InvalidSetup(format!(
+            "tensile: layers for {} particles, simulation has {}",
+            layers.role.len(),
+            sim.particles.len()
+        )));
+    }
+    let r = mean_radius(sim);
+    let l = sim.domain.lengths();
+    let area = l.x * l.y;
+    let p = &mut sim.particles;
+    p.group_velocity[layers.top_group] = Vec3::new(0.0, 0.0, v);
+    p.group_velocity[layers.bottom_group] = Vec3::ZERO;
+    for i in 0..p.len() {
+        if let Motion::Kinematic { group } = p.motion[i] {
+            p.velocity[i] = p.group_velocity[group];
+        }
+    }
+    let (t0, s0) = (sim.time, sim.step);
+    let mut samples = Vec::new();
+    let mut first = measure(sim, layers, 0.0, true);
+    first.time = 0.0;
+    progress(&first);
+    samples.push(first);
+    let (mut peak, mut strength) = (0, first.cross_section);
+    let mut below_since: Option<f64> = None;
+    loop {
+        sim.run(options.sample_every)?;
+        let t = sim.time - t0;
+        let d = v * t;
+        let mut s = measure(sim, layers, d, true);
+        s.time = t;
+        progress(&s);
+        samples.push(s);
+        if s.cross_section > strength {
+            strength = s.cross_section;
+            peak = samples.len() - 1;
+            below_since = None;
+        }
+        if d >= max_ratio * r {
+            break;
+        }
+        if let Some(f) = options.stop_below_fraction {
+            if peak > 0 && s.cross_section < f * strength {
+                let since = *below_since.get_or_insert(d);
+                if d - since >= options.stop_window_ratio * r {
+                    break;
+                }
+            } else {
+                below_since = None;
+            }
+        }
+    }
+    Ok(TensileCurve {
+        samples,
+        peak,
+        strength,
+        area,
+        velocity: v,
+        radius: r,
+        steps: sim.step - s0,
+    })
+}
