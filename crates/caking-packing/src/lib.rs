@@ -42,6 +42,23 @@
 //! - The random placement and the fast, athermal quench leave no crystalline order: the
 //!   statistics report Steinhardt's Q6 and the crystal-like fraction to show it.
 //!
+//! The growth rate adapts: a step whose relaxation stalls is retried at half the increment
+//! with twice the patience, so the compression is fast far from jamming and slow near it
+//! (the slower the compression, the denser a random packing can get before it jams).
+//!
+//! # Limits (measured on 2 shared cores, release build, 10 000 spheres)
+//!
+//! - Monosized spheres: porosity 0.50 in about 1 s; 0.40 in 2-5 s; 0.38 in 5-11 s; 0.37 in
+//!   7-27 s. Porosity 0.36 is the random close packing of equal spheres (solid fraction
+//!   0.64): it succeeds or jams depending on the seed (23 s in one run, [`PackingError::Jammed`]
+//!   after [`PackOptions::max_iterations`] in another). A size distribution packs denser:
+//!   `lognormal:2.285e-6,0.25` reached 0.36 in 31 s.
+//! - The packing is overlap-free, not mechanically stable: at porosity 0.5 few pairs touch
+//!   (0.3 contacts per sphere within 1e-3 R) while most neighbours sit at small gaps (6.6 per
+//!   sphere within 0.3 R). The engine's equilibration under capillary forces sets the contacts.
+//! - Walls order the first layers: near random close packing a few per cent of the spheres
+//!   count as crystal-like with walls (none in periodic boxes).
+//!
 //! Random numbers come from ChaCha20 ([`rand_chacha`]) seeded with [`PackRequest::seed`];
 //! everything runs serially in a fixed order, so the same seed gives the same bytes.
 //!
