@@ -78,6 +78,7 @@ fn wet<L: BridgeLaw + 'static>(
             contact_angle: 0.0,
             formation: Formation::Condensation { cutoff_ratio: 0.3 },
             volume: VolumeRule::Saturation(0.0064),
+            viscous_damping: 0.0,
         },
     )
     .expect("valid");

@@ -64,6 +64,9 @@ pub struct CapillaryParams {
     pub formation: Formation,
     /// Volume rule.
     pub volume: VolumeRule,
+    /// Viscous bridge damping coefficient c [N s/m]: a force -c v_n n on i, v_n the
+    /// approach speed (YADE's `dcap`); 0 switches it off (the seed neglects viscosity).
+    pub viscous_damping: f64,
 }
 
 impl CapillaryParams {
@@ -71,6 +74,7 @@ impl CapillaryParams {
     pub fn validate(&self) -> Result<(), EngineError> {
         require_positive("capillary.surface_tension", self.surface_tension)?;
         require_non_negative("capillary.contact_angle", self.contact_angle)?;
+        require_non_negative("capillary.viscous_damping", self.viscous_damping)?;
         if let Formation::Condensation { cutoff_ratio } = self.formation {
             require_non_negative("capillary.cutoff_ratio", cutoff_ratio)?;
         }
@@ -384,6 +388,10 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
                 Ok(BridgeOutcome::Bridge(f)) => {
                     out.magnitude = f.force;
                     out.force = normal * f.force;
+                    if params.viscous_damping > 0.0 {
+                        let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
+                        out.force -= normal * (params.viscous_damping * approach);
+                    }
                 }
                 Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture)) => out.ruptured = true,
                 Ok(BridgeOutcome::NoBridge(_)) => {}

@@ -39,12 +39,19 @@ pub struct LiquidReport {
     pub saturation: f64,
     /// Pore volume V_pores = box volume - solid volume [m^3].
     pub pore_volume: f64,
-    /// Number of bridges formed N_b.
+    /// Number of bridges formed N_b (every pair with gap <= cut-off).
     pub bridges: usize,
     /// Volume per bridge V_b = nu V_pores / N_b [m^3].
     pub volume_per_bridge: f64,
-    /// Liquid in bridges after the distribution, sum of V_b [m^3] (= nu V_pores).
+    /// Liquid given to the bridges, N_b V_b [m^3] (= nu V_pores).
     pub liquid: f64,
+    /// Bridges that ruptured at once, in the first force evaluation: pairs within the
+    /// cut-off whose gap exceeds the law's rupture gap for V_b (the toroidal law has no
+    /// bridge there). Their liquid is counted as released, so bridges + released = nu
+    /// V_pores still holds.
+    pub ruptured_at_once: usize,
+    /// Liquid of those bridges [m^3].
+    pub liquid_released_at_once: f64,
 }
 
 /// Spreads the liquid of saturation degree `saturation` (nu = liquid / pore volume) equally
@@ -79,14 +86,18 @@ pub fn distribute_liquid<C: ContactLaw, L: BridgeLaw>(
     sim.wetting.restore(Vec::new(), 0.0, sim.particles.len())?;
     sim.wetting
         .initialise(&sim.domain, &sim.particles, &sim.neighbours)?;
+    let formed = sim.wetting.bridges().len();
+    let liquid = sim.wetting.bridges().iter().map(|b| b.volume).sum();
+    let ruptures = sim.wetting.ruptures;
     sim.compute_forces()?;
-    let bridges = sim.wetting.bridges();
     Ok(LiquidReport {
         saturation,
         pore_volume: sim.domain.volume() - sim.particles.solid_volume(),
-        bridges: bridges.len(),
+        bridges: formed,
         volume_per_bridge: sim.wetting.volume_per_bridge(),
-        liquid: bridges.iter().map(|b| b.volume).sum(),
+        liquid,
+        ruptured_at_once: (sim.wetting.ruptures - ruptures) as usize,
+        liquid_released_at_once: sim.wetting.released_liquid(),
     })
 }
 
@@ -122,6 +133,14 @@ pub struct EquilibrateOptions {
     pub window_critical_steps: f64,
     /// Steps between kinetic-energy samples. Default 10.
     pub check_every: u64,
+    /// Relaxation time tau of a global viscous quench applied during this phase only, in
+    /// critical time steps: after every step the free particles' velocities are multiplied
+    /// by exp(-dt/tau) (a drag -m v / tau). The drag vanishes at rest, so it does not move
+    /// the equilibria; without it particles held by bridges alone (no contact, hence no
+    /// dashpot) oscillate undamped and the kinetic energy of a 300-particle REV stays near
+    /// 1e-5 E_cap. Default `Some(50.0)`; `None`: no quench. (Cundall's local damping,
+    /// [`crate::sim::NumericalDamping`], was tried here and made the wet REV noisier, not quieter.)
+    pub quench_critical_steps: Option<f64>,
 }
 
 impl Default for EquilibrateOptions {
@@ -131,6 +150,7 @@ impl Default for EquilibrateOptions {
             max_time: 1e-4,
             window_critical_steps: 20.0,
             check_every: 10,
+            quench_critical_steps: Some(50.0),
         }
     }
 }
@@ -173,13 +193,42 @@ pub fn equilibrate<C: ContactLaw, W: Wetting>(
             requirement: "at least 1",
         });
     }
+    if let Some(q) = options.quench_critical_steps {
+        require_positive("equilibrate.quench_critical_steps", q)?;
+    }
+    run_to_rest(sim, options)
+}
+
+/// Multiplies the free particles' velocities by `factor`.
+fn quench<C: ContactLaw, W: Wetting>(sim: &mut Simulation<C, W>, factor: f64) {
+    let p = &mut sim.particles;
+    for i in 0..p.len() {
+        if let Motion::Free = p.motion[i] {
+            p.velocity[i] = p.velocity[i] * factor;
+            p.angular_velocity[i] = p.angular_velocity[i] * factor;
+        }
+    }
+}
+
+fn run_to_rest<C: ContactLaw, W: Wetting>(
+    sim: &mut Simulation<C, W>,
+    options: &EquilibrateOptions,
+) -> Result<Equilibrium, EngineError> {
     let window = options.window_critical_steps * sim.time_step_check().critical;
     let (t0, s0) = (sim.time, sim.step);
     let mut below_since: Option<f64> = None;
     let mut converged = false;
     let (mut ke, mut threshold);
+    let factor = options
+        .quench_critical_steps
+        .map(|q| (-sim.dt / (q * sim.time_step_check().critical)).exp());
     loop {
-        sim.run(options.check_every)?;
+        for _ in 0..options.check_every {
+            sim.advance()?;
+            if let Some(f) = factor {
+                quench(sim, f);
+            }
+        }
         ke = sim.particles.kinetic_energy();
         threshold = options.relative_threshold * capillary_energy_scale(sim);
         if ke < threshold || (threshold == 0.0 && ke == 0.0) {
@@ -246,7 +295,10 @@ impl Layers {
     ///
     /// Errors: `thickness` not positive, a box periodic in z, an empty layer, or layers that
     /// overlap (thickness over half the box height).
-    pub fn fix<C: ContactLaw, W: Wetting>(sim: &mut Simulation<C, W>, thickness: f64) -> Result<Self, EngineError> {
+    pub fn fix<C: ContactLaw, W: Wetting>(
+        sim: &mut Simulation<C, W>,
+        thickness: f64,
+    ) -> Result<Self, EngineError> {
         require_positive("tensile.layer_thickness", thickness)?;
         if sim.domain.periodic[2] {
             return Err(EngineError::InvalidSetup(

@@ -91,6 +91,7 @@ fn wet(law: LinearLaw, formation: Formation) -> CapillaryStage<LinearLaw> {
             contact_angle: 0.0,
             formation,
             volume: VolumeRule::PerBridge(1e-12),
+            viscous_damping: 0.0,
         },
     )
     .unwrap()
@@ -552,6 +553,7 @@ fn non_finite_state_stops_the_run_with_particle_ids() {
             contact_angle: 0.0,
             formation: Formation::Condensation { cutoff_ratio: 0.3 },
             volume: VolumeRule::PerBridge(1e-12),
+            viscous_damping: 0.0,
         },
     )
     .unwrap();
@@ -911,6 +913,7 @@ fn pull_off_with_willett_numeric_follows_the_closed_form(#[case] v_star: f64) {
             contact_angle: 0.0,
             formation: Formation::Condensation { cutoff_ratio: 0.3 },
             volume: VolumeRule::PerBridge(volume),
+            viscous_damping: 0.0,
         },
     )
     .unwrap();
@@ -947,4 +950,48 @@ fn pull_off_with_willett_numeric_follows_the_closed_form(#[case] v_star: f64) {
         at > s_c && at <= s_c + 2.0 * v * dt * (1.0 + 1e-9),
         "ruptured at {at}, s_c {s_c}"
     );
+}
+
+/// Viscous bridge damping resists the separation: on a pair separating at 2 v the bridge
+/// pulls with the law's force plus c 2 v.
+#[test]
+fn viscous_bridge_damping_adds_c_times_the_separation_speed() {
+    let law = LinearLaw {
+        f0: 1e-4,
+        rupture: 0.1 * R,
+    };
+    let c = 2e-3;
+    let v = 1e-3;
+    let spheres = [
+        Sphere::at_rest(Vec3::new(-R - 0.005 * R, 0.0, 0.0), R, RHO),
+        Sphere::at_rest(Vec3::new(R + 0.005 * R, 0.0, 0.0), R, RHO),
+    ];
+    let mut particles = Particles::new(&spheres).unwrap();
+    let left = particles.add_group(Vec3::new(-v, 0.0, 0.0));
+    let right = particles.add_group(Vec3::new(v, 0.0, 0.0));
+    particles.set_kinematic(0, left).unwrap();
+    particles.set_kinematic(1, right).unwrap();
+    let stage = CapillaryStage::new(
+        law,
+        CapillaryParams {
+            surface_tension: 0.072,
+            contact_angle: 0.0,
+            formation: Formation::Condensation { cutoff_ratio: 0.3 },
+            volume: VolumeRule::PerBridge(1e-12),
+            viscous_damping: c,
+        },
+    )
+    .unwrap();
+    let mut sim = Simulation::new(particles, open_box(0.1), linear(1.0), stage, settings(1e-5)).unwrap();
+    for _ in 0..100 {
+        sim.advance().unwrap();
+        let e = sim.wetting.evaluations()[0];
+        let expected = law.force(e.gap) + c * 2.0 * v;
+        // Rounding only.
+        assert!(
+            (sim.particles.force[0].x - expected).abs() < 1e-12 * expected,
+            "{} vs {expected}",
+            sim.particles.force[0].x
+        );
+    }
 }

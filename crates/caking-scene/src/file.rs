@@ -152,6 +152,8 @@ pub struct CapillaryTable {
     pub volume: Option<f64>,
     /// Saturation degree nu [-] spread equally over the initial bridges.
     pub saturation: Option<f64>,
+    /// Viscous bridge damping [N s/m] (default 0: off, as in the seed).
+    pub viscous_damping: Option<f64>,
 }
 
 /// `[gravity]`.

@@ -282,6 +282,7 @@ impl Scene {
                     contact_angle: theta.to_radians(),
                     formation,
                     volume,
+                    viscous_damping: c.viscous_damping.unwrap_or(0.0),
                 };
                 params.validate().map_err(|e| engine_error(path, text, e))?;
                 Some(WetChoice { law, params })

@@ -1,0 +1,366 @@
+//! The REV protocol (distribute_liquid, equilibrate, tensile) on small REVs from
+//! caking-packing, and the stress measures on a layer pair whose answer is known.
+//!
+//! References: liquid conservation nu V_pores (the definition, physics.md section 7); the
+//! number of pairs within 0.3 R counted by brute force here; the layer pair's force is
+//! N F(s) with F from the toroidal law (tested against the seed and physics.md in
+//! caking-capillary), its stress N F / A and its Love-Weber stress N F (2R + s) / V by
+//! hand; at static equilibrium the force balance of every slab makes the measures equal.
+
+use std::f64::consts::PI;
+
+use caking_capillary::toroidal::Toroidal;
+use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome};
+use caking_engine::protocol::{
+    distribute_liquid, equilibrate, measure, tensile, EquilibrateOptions, Layers, TensileOptions,
+};
+use caking_engine::{
+    CapillaryParams, CapillaryStage, Composed, Coulomb, Domain, Formation, LinearSpringDashpot, Particles,
+    Settings, Simulation, Sphere, Vec3, VolumeRule, Wetting,
+};
+use caking_packing::{pack, PackRequest, SizeDistribution};
+
+/// The seed's REV particle (section 3.2).
+const R: f64 = 2.285e-6;
+const RHO: f64 = 1500.0;
+const GAMMA: f64 = 0.072;
+/// 0.08 of the tangential critical step pi sqrt((2/7) m* / K_n) = 3.3e-8 s (physics.md 6).
+const DT: f64 = 5e-9;
+
+type Rev = Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<Toroidal>>;
+
+fn params(saturation: f64) -> CapillaryParams {
+    CapillaryParams {
+        surface_tension: GAMMA,
+        contact_angle: 0.0,
+        formation: Formation::Condensation { cutoff_ratio: 0.3 },
+        volume: VolumeRule::Saturation(saturation),
+        viscous_damping: 0.0,
+    }
+}
+
+fn contact() -> Composed<LinearSpringDashpot, Coulomb> {
+    Composed {
+        normal: LinearSpringDashpot::new(100.0, 1.0).unwrap(),
+        tangential: Coulomb::new(0.3, 2.0 / 7.0, 1.0).unwrap(),
+    }
+}
+
+fn settings() -> Settings {
+    Settings {
+        dt: DT,
+        skin: None,
+        gravity: None,
+        damping: None,
+        walls: vec![],
+        threads: 1,
+        energy: false,
+    }
+}
+
+/// A packing of `n` spheres at porosity 0.5, periodic in x and y, walls in z (so the box
+/// is open in z for the engine), wetted at `saturation`.
+fn rev(n: usize, saturation: f64, seed: u64) -> Rev {
+    let request = PackRequest {
+        count: n,
+        porosity: 0.5,
+        sizes: SizeDistribution::Mono { radius: R },
+        periodic: [true, true, false],
+        seed,
+    };
+    let (packing, _) = pack(&request, &mut |_| {}).unwrap();
+    let d = packing.domain();
+    let domain = Domain::new(
+        Vec3::new(d.min[0], d.min[1], d.min[2]),
+        Vec3::new(d.max[0], d.max[1], d.max[2]),
+        [true, true, false],
+    )
+    .unwrap();
+    let spheres: Vec<Sphere> = packing
+        .centres()
+        .iter()
+        .zip(packing.radii())
+        .map(|(c, &r)| Sphere::at_rest(Vec3::new(c[0], c[1], c[2]), r, RHO))
+        .collect();
+    let particles = Particles::new(&spheres).unwrap();
+    let stage = CapillaryStage::new(Toroidal::boundary(), params(saturation)).unwrap();
+    Simulation::new(particles, domain, contact(), stage, settings()).unwrap()
+}
+
+/// Pairs with gap <= 0.3 R, counted over all pairs with the minimum image in x and y.
+fn brute_force_pairs(sim: &Rev) -> usize {
+    let p = &sim.particles;
+    let l = sim.domain.lengths();
+    let mut count = 0;
+    for i in 0..p.len() {
+        for j in i + 1..p.len() {
+            let mut d = p.position[j] - p.position[i];
+            d.x -= l.x * (d.x / l.x).round();
+            d.y -= l.y * (d.y / l.y).round();
+            if d.norm() - p.radius[i] - p.radius[j] <= 0.3 * R {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
+#[test]
+fn distribute_liquid_conserves_the_saturation_volume() {
+    let nu = 0.0064 * 4.0;
+    let mut sim = rev(300, 0.0064, 7);
+    let report = distribute_liquid(&mut sim, nu, 0.3).unwrap();
+    let pores = sim.domain.volume() - sim.particles.solid_volume();
+    // Porosity 0.5 is exact by construction in caking-packing: V_pores = V_solid.
+    assert!((pores / sim.particles.solid_volume() - 1.0).abs() < 1e-9);
+    assert_eq!(report.bridges, brute_force_pairs(&sim));
+    // Pairs within 0.3 R but beyond the toroidal rupture gap for V_b rupture at once; the
+    // liquid in bridges plus the released liquid is what was given.
+    let liquid: f64 =
+        sim.wetting.bridges().iter().map(|b| b.volume).sum::<f64>() + sim.wetting.released_liquid();
+    assert_eq!(
+        report.ruptured_at_once + sim.wetting.bridges().len(),
+        report.bridges
+    );
+    assert!((report.liquid / (nu * pores) - 1.0).abs() < 1e-12);
+    // A sum of N_b equal terms: relative rounding ~ N_b eps.
+    assert!(
+        (liquid / (nu * pores) - 1.0).abs() < 1e-12,
+        "{liquid} vs {}",
+        nu * pores
+    );
+    assert!((report.volume_per_bridge * report.bridges as f64 / (nu * pores) - 1.0).abs() < 1e-12);
+    // Re-distributing replaces the bridges, it does not add to them.
+    let again = distribute_liquid(&mut sim, nu, 0.3).unwrap();
+    assert_eq!(again.bridges, report.bridges);
+    assert!((again.liquid / (nu * pores) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn distribute_liquid_rejects_bad_input() {
+    let mut sim = rev(200, 0.0064, 3);
+    assert!(distribute_liquid(&mut sim, 0.0, 0.3).is_err());
+    assert!(distribute_liquid(&mut sim, f64::NAN, 0.3).is_err());
+    // The neighbour search was sized for the 0.3 R cut-off.
+    assert!(distribute_liquid(&mut sim, 0.01, 0.5).is_err());
+}
+
+/// Two square layers of `side x side` spheres (spacing 3R: no bridge inside a layer, gap R >
+/// 0.3 R), the top one at gap `s` above the bottom one: one bridge per column.
+fn layer_pair(side: usize, s: f64, volume: f64) -> (Rev, Layers) {
+    let a = 3.0 * R;
+    let l = side as f64 * a;
+    let h = 2.0 * R + s;
+    let mut spheres = Vec::new();
+    for (k, z) in [2.0 * R, 2.0 * R + h].into_iter().enumerate() {
+        for ix in 0..side {
+            for iy in 0..side {
+                // Shift the top layer a little in x: the bridges are then slightly inclined
+                // only if the shift is non-zero; keep them vertical (shift 0) so F_z = F.
+                let _ = k;
+                spheres.push(Sphere::at_rest(
+                    Vec3::new((ix as f64 + 0.5) * a, (iy as f64 + 0.5) * a, z),
+                    R,
+                    RHO,
+                ));
+            }
+        }
+    }
+    let domain = Domain::new(Vec3::ZERO, Vec3::new(l, l, 4.0 * R + h), [true, true, false]).unwrap();
+    let mut p = params(0.0);
+    p.volume = VolumeRule::PerBridge(volume);
+    let stage = CapillaryStage::new(Toroidal::boundary(), p).unwrap();
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        domain,
+        contact(),
+        stage,
+        settings(),
+    )
+    .unwrap();
+    // Layer thickness 2.5 R: the bottom centres are 2R above the box bottom, the top ones 2R
+    // below its top.
+    let layers = Layers::fix(&mut sim, 2.5 * R).unwrap();
+    (sim, layers)
+}
+
+#[test]
+fn layer_pair_cross_section_equals_reactions_and_hand_stress() {
+    let (side, s, v) = (4, 0.05 * R, 1e-3 * R * R * R);
+    let (mut sim, layers) = layer_pair(side, s, v);
+    assert_eq!(layers.bottom_count, side * side);
+    assert_eq!(layers.top_count, side * side);
+    assert_eq!(sim.wetting.bridges().len(), side * side);
+    // Both layers are kinematic and at rest: running changes nothing.
+    sim.run(10).unwrap();
+    let m = measure(&sim, &layers, 0.0, true);
+    let f = match Toroidal::boundary()
+        .evaluate(&BridgeInput {
+            radius1: R,
+            radius2: R,
+            gap: s,
+            volume: v,
+            contact_angle: 0.0,
+            surface_tension: GAMMA,
+        })
+        .unwrap()
+    {
+        BridgeOutcome::Bridge(b) => b.force,
+        other => panic!("no bridge: {other:?}"),
+    };
+    let n = (side * side) as f64;
+    let area = sim.domain.lengths().x * sim.domain.lengths().y;
+    let expected = n * f / area;
+    // Sums of 16 equal terms: a few ulps.
+    let tol = 1e-12 * expected;
+    assert!(
+        (m.cross_section - expected).abs() < tol,
+        "{} vs {expected}",
+        m.cross_section
+    );
+    assert!((m.cross_section_capillary - expected).abs() < tol);
+    assert!(
+        (m.reaction_top - expected).abs() < tol,
+        "{} vs {expected}",
+        m.reaction_top
+    );
+    assert!((m.reaction_bottom - expected).abs() < tol);
+    let love_weber = n * f * (2.0 * R + s) / sim.domain.volume();
+    assert!((m.love_weber_zz - love_weber).abs() < 1e-12 * love_weber);
+    assert_eq!(m.bridges, side * side);
+    assert!((m.coordination - 1.0).abs() < 1e-15, "one bridge per particle");
+    assert!((m.mean_bridge_force - f).abs() < 1e-12 * f);
+}
+
+#[test]
+fn layer_pair_pulled_apart_ruptures_at_the_law_gap() {
+    // Pulling the top layer: the stress follows N F(s) / A and drops to zero past the
+    // rupture gap of the law.
+    let (s0, v) = (0.02 * R, 1e-3 * R * R * R);
+    let (mut sim, layers) = layer_pair(3, s0, v);
+    let rupture = sim.wetting.bridges()[0].rupture_gap;
+    let opts = TensileOptions {
+        velocity: 0.5,
+        max_displacement_ratio: (rupture - s0) / R + 0.05,
+        stop_below_fraction: None,
+        stop_window_ratio: 0.05,
+        sample_every: 20,
+    };
+    let curve = tensile(&mut sim, &layers, &opts, &mut |_| {}).unwrap();
+    // Toroidal force decreases with the gap: the peak is the first sample.
+    assert_eq!(curve.peak, 0);
+    let last = curve.samples.last().unwrap();
+    assert_eq!(last.bridges, 0);
+    assert_eq!(last.cross_section, 0.0);
+    // The stress is zero once the displacement passes the rupture gap minus the start gap,
+    // within one sampling interval of displacement.
+    let step_d = opts.velocity * DT * opts.sample_every as f64;
+    for smp in &curve.samples {
+        if smp.displacement > rupture - s0 + step_d {
+            assert_eq!(smp.bridges, 0, "at displacement {:e}", smp.displacement);
+        }
+        if smp.displacement < rupture - s0 - step_d {
+            assert_eq!(smp.bridges, 9, "at displacement {:e}", smp.displacement);
+        }
+    }
+    // Liquid conserved: in bridges + released.
+    let total = sim.wetting.released_liquid() + sim.wetting.bridges().iter().map(|b| b.volume).sum::<f64>();
+    assert!((total / (9.0 * v) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn equilibrate_converges_and_the_measures_agree_at_rest() {
+    let mut sim = rev(300, 0.0064 * 4.0, 11);
+    let layers = Layers::fix(&mut sim, 2.0 * R).unwrap();
+    let t = std::time::Instant::now();
+    let eq = equilibrate(&mut sim, &EquilibrateOptions::default()).unwrap();
+    eprintln!("equilibrium: {eq:?} in {:?}", t.elapsed());
+    assert!(eq.converged, "{eq:?}");
+    assert!(eq.kinetic_energy < eq.threshold);
+    let m = measure(&sim, &layers, 0.0, true);
+    eprintln!("{m:?}");
+    // Stress scale: Rumpf's (1 - eps)/pi k F / d^2 with the state's own k and F.
+    let scale = 0.5 / PI * m.coordination * m.mean_bridge_force / (4.0 * R * R);
+    // At rest the net force on each slab is its mass times a residual acceleration; with
+    // KE < 1e-6 E_cap the residual is below 1 % of the scale (measured: see the message).
+    let tol = 0.01 * scale;
+    assert!(
+        (m.cross_section - m.reaction_top).abs() < tol,
+        "{m:?} scale {scale}"
+    );
+    assert!(
+        (m.cross_section - m.reaction_bottom).abs() < tol,
+        "{m:?} scale {scale}"
+    );
+}
+
+#[test]
+fn rev_tensile_rises_peaks_and_softens() {
+    let nu = 0.0064 * 4.0;
+    let mut sim = rev(300, nu, 5);
+    let pores = sim.domain.volume() - sim.particles.solid_volume();
+    let layers = Layers::fix(&mut sim, 2.0 * R).unwrap();
+    let eq = equilibrate(&mut sim, &EquilibrateOptions::default()).unwrap();
+    assert!(eq.converged, "{eq:?}");
+    let t = std::time::Instant::now();
+    let opts = TensileOptions {
+        velocity: 0.05,
+        max_displacement_ratio: 1.5,
+        stop_below_fraction: Some(0.1),
+        stop_window_ratio: 0.05,
+        sample_every: 50,
+    };
+    let curve = tensile(&mut sim, &layers, &opts, &mut |_| {}).unwrap();
+    eprintln!(
+        "tensile: {} steps in {:?}, strength {} Pa at d/R {}",
+        curve.steps,
+        t.elapsed(),
+        curve.strength,
+        curve.peak_sample().displacement_ratio
+    );
+    for s in curve.samples.iter().step_by(10) {
+        eprintln!(
+            "{:.3} {:.1} {:.1} {:.1} {:.1} {} {:.2e}",
+            s.displacement_ratio,
+            s.cross_section,
+            s.reaction_top,
+            s.reaction_bottom,
+            s.love_weber_zz,
+            s.bridges,
+            s.kinetic_energy
+        );
+    }
+    assert!(curve.rises_peaks_softens(0.2, 0.5), "{:?}", curve.peak_sample());
+    let pk = curve.peak_sample();
+    let tol = 0.1 * pk.cross_section;
+    assert!((pk.reaction_top - pk.cross_section).abs() < tol, "{pk:?}");
+    let total = sim.wetting.released_liquid() + sim.wetting.bridges().iter().map(|b| b.volume).sum::<f64>();
+    assert!((total / (nu * pores) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn explore_ke() {
+    for damp in [None, Some(0.5)] {
+        let mut sim = rev(300, 0.0064 * 4.0, 11);
+        let _layers = Layers::fix(&mut sim, 2.0 * R).unwrap();
+        sim.damping = damp.map(|c| caking_engine::NumericalDamping { coefficient: c });
+        for k in 0..20 {
+            sim.run(500).unwrap();
+            let o = sim.observe();
+            eprintln!(
+                "{damp:?} step {} KE {:.3e} contacts {} bridges {} Ecap {:.3e} maxv {:.3e}",
+                (k + 1) * 500,
+                o.kinetic_energy,
+                o.contacts,
+                o.bridges,
+                caking_engine::protocol::capillary_energy_scale(&sim),
+                sim.particles
+                    .velocity
+                    .iter()
+                    .map(|v| v.norm())
+                    .fold(0.0, f64::max)
+            );
+        }
+    }
+    panic!();
+}

@@ -1,0 +1,144 @@
+//! Scene files: parsing errors with lines, particle sources, lowering to stages.
+
+use std::path::PathBuf;
+
+use caking_scene::{load, SceneError};
+
+fn write(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("caking-scene-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p
+}
+
+const BASE: &str = r#"[simulation]
+dt = 2e-9
+steps = 10
+
+[domain]
+min = [-1e-5, -1e-5, -1e-5]
+max = [1e-5, 1e-5, 1e-5]
+
+[particles]
+density = 1500.0
+spheres = [ { position = [-2.3e-6, 0.0, 0.0], radius = 2.285e-6 }, { position = [2.3e-6, 0.0, 0.0], radius = 2.285e-6 } ]
+
+[contact]
+model = "linear"
+stiffness = 100.0
+"#;
+
+fn line_of(err: &SceneError) -> Option<usize> {
+    match err {
+        SceneError::Parse { line, .. } => Some(*line),
+        SceneError::Invalid { line, .. } => *line,
+        _ => None,
+    }
+}
+
+#[test]
+fn unknown_key_in_an_optional_table_names_its_line() {
+    let text = format!("{BASE}\n[capillary]\nlaw = \"toroidal\"\nvolume = 1e-20\nsurface_tensoin = 0.072\n");
+    let err = load(&write("typo.toml", &text)).expect_err("typo");
+    // Line 20 of the file: BASE has 15 lines, then a blank, [capillary], law, volume.
+    assert_eq!(line_of(&err), Some(20), "{err}");
+    assert!(err.to_string().contains("surface_tensoin"), "{err}");
+}
+
+#[test]
+fn unknown_law_lists_the_known_ones_at_its_line() {
+    let text = format!("{BASE}\n[capillary]\nlaw = \"torodial\"\nvolume = 1e-20\n");
+    let err = load(&write("law.toml", &text)).expect_err("unknown law");
+    assert_eq!(line_of(&err), Some(18), "{err}");
+    assert!(err.to_string().contains("willett-numeric"), "{err}");
+}
+
+#[test]
+fn on_contact_formation_refuses_a_cutoff() {
+    let text = format!("{BASE}\n[capillary]\nlaw = \"rabinovich\"\nformation = \"on-contact\"\ncutoff_ratio = 0.3\nvolume = 1e-20\n");
+    let err = load(&write("cutoff.toml", &text)).expect_err("cutoff with on-contact");
+    assert!(err.to_string().contains("capillary.cutoff_ratio"), "{err}");
+}
+
+#[test]
+fn dry_scene_builds_without_capillary_and_wet_with_it() {
+    let dry = load(&write("dry.toml", BASE))
+        .expect("valid")
+        .build(None)
+        .expect("builds");
+    assert!(dry.schedule().iter().all(|s| !s.contains("capillary")));
+    let wet_text = format!("{BASE}\n[capillary]\nlaw = \"willett-numeric\"\nvolume = 1e-20\n");
+    let wet = load(&write("wet.toml", &wet_text))
+        .expect("valid")
+        .build(None)
+        .expect("builds");
+    assert!(
+        wet.schedule()
+            .contains(&"capillary<willett-numeric, condensation>".to_string()),
+        "{:?}",
+        wet.schedule()
+    );
+    // Gap 0.03 um = 0.013 R <= 0.3 R: one bridge.
+    assert_eq!(wet.bridges().len(), 1);
+}
+
+#[test]
+fn particles_from_a_packing_csv_take_the_box_from_its_metadata() {
+    let csv = "# box_min = 0 0 0\n# box_max = 2e-5 2e-5 2e-5\n# periodic = true true false\nx,y,z,radius\n\
+               5e-6,5e-6,5e-6,2e-6\n1e-5,5e-6,5e-6,2e-6\n";
+    let csv_path = write("pack.csv", csv);
+    let text = BASE
+        .replace("min = [-1e-5, -1e-5, -1e-5]\nmax = [1e-5, 1e-5, 1e-5]\n", "")
+        .replace(
+            "spheres = [ { position = [-2.3e-6, 0.0, 0.0], radius = 2.285e-6 }, { position = [2.3e-6, 0.0, 0.0], radius = 2.285e-6 } ]",
+            "file = \"pack.csv\"",
+        );
+    let scene = load(&csv_path.with_file_name("from-csv.toml").tap_write(&text)).expect("valid");
+    assert_eq!(scene.spheres.len(), 2);
+    assert_eq!(scene.domain.periodic, [true, true, false]);
+    assert_eq!(scene.domain.max.x, 2e-5);
+    assert_eq!(scene.spheres[1].radius, 2e-6);
+}
+
+#[test]
+fn lattice_has_the_requested_porosity() {
+    let text = BASE
+        .replace("min = [-1e-5, -1e-5, -1e-5]\nmax = [1e-5, 1e-5, 1e-5]\n", "")
+        .replace(
+            "spheres = [ { position = [-2.3e-6, 0.0, 0.0], radius = 2.285e-6 }, { position = [2.3e-6, 0.0, 0.0], radius = 2.285e-6 } ]",
+            "\n[particles.lattice]\ncount = [4, 5, 6]\nradius = 2.285e-6\nporosity = 0.5\nseed = 7",
+        );
+    let scene = load(&write("lattice.toml", &text)).expect("valid");
+    assert_eq!(scene.spheres.len(), 120);
+    let solid: f64 = scene
+        .spheres
+        .iter()
+        .map(|s| 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3))
+        .sum();
+    let porosity = 1.0 - solid / scene.domain.volume();
+    // Exact by construction up to rounding.
+    assert!((porosity - 0.5).abs() < 1e-12, "porosity {porosity}");
+    assert_eq!(scene.domain.periodic, [true; 3]);
+    // No two spheres overlap (the jitter stays within the lattice gap).
+    let sim = scene.build(None).expect("builds");
+    assert_eq!(sim.observe().contacts, 0);
+}
+
+#[test]
+fn exactly_one_particle_source() {
+    let text = BASE.replace("density = 1500.0\n", "density = 1500.0\nfile = \"x.csv\"\n");
+    let err = load(&write("two.toml", &text)).expect_err("two sources");
+    assert!(err.to_string().contains("exactly one of"), "{err}");
+}
+
+trait TapWrite {
+    fn tap_write(self, text: &str) -> PathBuf;
+}
+
+impl TapWrite for PathBuf {
+    fn tap_write(self, text: &str) -> PathBuf {
+        std::fs::write(&self, text).expect("write");
+        self
+    }
+}
