@@ -204,8 +204,8 @@ fn quench<C: ContactLaw, W: Wetting>(sim: &mut Simulation<C, W>, factor: f64) {
     let p = &mut sim.particles;
     for i in 0..p.len() {
         if let Motion::Free = p.motion[i] {
-            p.velocity[i] = p.velocity[i] * factor;
-            p.angular_velocity[i] = p.angular_velocity[i] * factor;
+            p.velocity[i] *= factor;
+            p.angular_velocity[i] *= factor;
         }
     }
 }
