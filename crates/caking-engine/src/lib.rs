@@ -31,5 +31,5 @@ pub use domain::Domain;
 pub use dynamics::Dynamics;
 pub use error::EngineError;
 pub use particles::{Motion, Particles, Sphere};
-pub use sim::{NumericalDamping, Settings, Simulation, TimeStepCheck, Wall};
+pub use sim::{NumericalDamping, Servo, Settings, Simulation, TimeStepCheck, Wall};
 pub use vec3::Vec3;

@@ -34,8 +34,24 @@ pub struct Wall {
     pub point: Vec3,
     /// Unit normal pointing into the domain.
     pub normal: Vec3,
-    /// Prescribed velocity [m/s] (zero: fixed).
+    /// Prescribed velocity [m/s] (zero: fixed); for a servo wall, its current velocity.
     pub velocity: Vec3,
+    /// Servo control, if the wall seeks a target force.
+    pub servo: Option<Servo>,
+}
+
+/// A servo-controlled wall: each step its normal velocity is set to
+/// v = clamp(gain (F_target - F), -max_speed, max_speed) along its normal, F the
+/// compressive force the particles exert on it (the usual DEM stress servo, e.g. YADE's
+/// `TriaxialStressController` in its simplest form).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Servo {
+    /// Target compressive force [N] (a target stress times the wall's area).
+    pub target_force: f64,
+    /// Gain [m/(s N)].
+    pub gain: f64,
+    /// Speed limit [m/s].
+    pub max_speed: f64,
 }
 
 impl Wall {
@@ -51,6 +67,18 @@ impl Wall {
             point,
             normal: normal / n,
             velocity,
+            servo: None,
+        })
+    }
+
+    /// A servo wall starting at rest (see [`Servo`]).
+    pub fn servo(point: Vec3, normal: Vec3, servo: Servo) -> Result<Self, EngineError> {
+        require_non_negative("wall.target_force", servo.target_force)?;
+        require_positive("wall.gain", servo.gain)?;
+        require_positive("wall.max_speed", servo.max_speed)?;
+        Ok(Wall {
+            servo: Some(servo),
+            ..Wall::new(point, normal, Vec3::ZERO)?
         })
     }
 }
@@ -314,6 +342,14 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         self.compute_forces()?;
         if self.energy.is_some() {
             self.account_work();
+        }
+        for (w, wall) in self.walls.iter_mut().enumerate() {
+            if let Some(servo) = wall.servo {
+                let compression = -self.wall_force[w].dot(wall.normal);
+                let v = (servo.gain * (servo.target_force - compression))
+                    .clamp(-servo.max_speed, servo.max_speed);
+                wall.velocity = wall.normal * v;
+            }
         }
         self.kick(0.5 * dt);
         Ok(())

@@ -995,3 +995,51 @@ fn viscous_bridge_damping_adds_c_times_the_separation_speed() {
         );
     }
 }
+
+/// A servo wall squeezes a sphere against a fixed wall until it carries its target force;
+/// the sphere then overlaps each wall by F / K.
+#[test]
+fn servo_wall_reaches_its_target_force() {
+    let target = 1e-3;
+    let floor = caking_engine::Wall::new(Vec3::ZERO, Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO).unwrap();
+    let top = caking_engine::Wall::servo(
+        Vec3::new(0.0, 0.0, 2.2 * R),
+        Vec3::new(0.0, 0.0, -1.0),
+        caking_engine::Servo {
+            target_force: target,
+            gain: 1.0,
+            max_speed: 0.01,
+        },
+    )
+    .unwrap();
+    let spheres = [Sphere::at_rest(Vec3::new(0.0, 0.0, 1.0 * R), R, RHO)];
+    let dt = PI * (mass(R) / K).sqrt() / 100.0;
+    let mut sim = Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        open_box(0.1),
+        linear(1.0),
+        NoCapillary,
+        Settings {
+            walls: vec![floor, top],
+            ..settings(dt)
+        },
+    )
+    .unwrap();
+    sim.run(200_000).unwrap();
+    // Compression on each wall: the target (rounding and the servo's residual speed).
+    assert!(
+        (sim.wall_force[1].z - target).abs() < 1e-6 * target,
+        "{:?}",
+        sim.wall_force[1]
+    );
+    assert!(
+        (sim.wall_force[0].z + target).abs() < 1e-6 * target,
+        "{:?}",
+        sim.wall_force[0]
+    );
+    let gap = sim.walls[1].point.z - sim.walls[0].point.z;
+    assert!(
+        (2.0 * R - gap - 2.0 * target / K).abs() < 1e-6 * target / K,
+        "wall gap {gap}"
+    );
+}

@@ -180,8 +180,14 @@ pub struct WallTable {
     pub point: [f64; 3],
     /// Normal pointing into the domain.
     pub normal: [f64; 3],
-    /// Prescribed velocity [m/s] (default 0: fixed).
+    /// Prescribed velocity [m/s] (default 0: fixed; not with `target_force`).
     pub velocity: Option<[f64; 3]>,
+    /// Servo: target compressive force on the wall [N].
+    pub target_force: Option<f64>,
+    /// Servo gain [m/(s N)] (required with `target_force`).
+    pub gain: Option<f64>,
+    /// Servo speed limit [m/s] (required with `target_force`).
+    pub max_speed: Option<f64>,
 }
 
 /// `[[group]]`: particles whose centre lies in a slab move kinematically.

@@ -288,12 +288,31 @@ impl Scene {
                 Some(WetChoice { law, params })
             }
         };
-        let walls = f
-            .walls
-            .iter()
-            .map(|w| Wall::new(v3(w.point), v3(w.normal), v3(w.velocity.unwrap_or([0.0; 3]))))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|e| engine_error(path, text, e))?;
+        let mut walls = Vec::with_capacity(f.walls.len());
+        for w in &f.walls {
+            let wall = match (w.target_force, w.gain, w.max_speed) {
+                (None, None, None) => {
+                    Wall::new(v3(w.point), v3(w.normal), v3(w.velocity.unwrap_or([0.0; 3])))
+                }
+                (Some(target_force), Some(gain), Some(max_speed)) if w.velocity.is_none() => Wall::servo(
+                    v3(w.point),
+                    v3(w.normal),
+                    caking_engine::Servo {
+                        target_force,
+                        gain,
+                        max_speed,
+                    },
+                ),
+                _ => {
+                    return Err(bad(
+                        "wall",
+                        "target_force",
+                        "a servo wall needs target_force, gain and max_speed, and no velocity".into(),
+                    ))
+                }
+            };
+            walls.push(wall.map_err(|e| engine_error(path, text, e))?);
+        }
         let mut groups = Vec::new();
         for g in &f.groups {
             let members: Vec<usize> = if let Some(ids) = &g.ids {
