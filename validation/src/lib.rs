@@ -3,6 +3,8 @@
 //! `target/validation/REPORT.md`, the figures (SVG) and each figure's series (CSV).
 
 pub mod accuracy;
+pub mod fig7;
+pub mod rumpf;
 pub mod bridge_figures;
 pub mod plot;
 pub mod report;
