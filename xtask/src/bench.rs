@@ -1,4 +1,4 @@
-//! `cargo xtask bench [--peers] [--steps N] [--threads 1,2]`: throughput of caking's engine on
+//! `cargo xtask bench [--peers] [--steps N] [--threads 1,2] [--repeat K] [--caking LIST]`: throughput of caking's engine on
 //! the seed's REV, side by side with LIGGGHTS 3.8.0 and YADE 2023.02a on the same packing
 //! (issue 4 item 9, issue 6 item 3).
 //!
@@ -20,7 +20,8 @@
 //! Only the stepping is timed: caking's `Dynamics::run(steps)` (setup, neighbour build and
 //! bridge formation excluded), LIGGGHTS's own "Loop time of" line, YADE's wall time around
 //! `O.run(steps, True)` after one warm-up step. The figure is particle-steps per second,
-//! N_particles x steps / seconds. Nothing here is committed as reference data: timings
+//! N_particles x steps / seconds. `--repeat K` runs everything K times and keeps the fastest
+//! (the least disturbed on a shared machine; every time is recorded). Nothing here is committed as reference data: timings
 //! depend on the machine and its load (the load average is recorded with every run).
 
 mod caking;
@@ -162,6 +163,28 @@ pub struct Measurement {
     pub load_before: String,
     /// `/proc/loadavg` just after the run.
     pub load_after: String,
+    /// Seconds of every repetition (the figure above is the fastest).
+    pub repeats: Vec<f64>,
+}
+
+/// Runs `f` `times` times and keeps the fastest run, recording every time: on a shared
+/// machine the fastest of several runs is the one least disturbed by other load.
+pub fn best_of(times: usize, mut f: impl FnMut() -> Result<Measurement>) -> Result<Measurement> {
+    let mut best: Option<Measurement> = None;
+    let mut all = Vec::new();
+    for k in 0..times.max(1) {
+        let m = f()?;
+        if times > 1 {
+            println!("    repetition {}/{times}: {:.3} s", k + 1, m.seconds);
+        }
+        all.push(m.seconds);
+        if best.as_ref().is_none_or(|b| m.seconds < b.seconds) {
+            best = Some(m);
+        }
+    }
+    let mut m = best.expect("at least one run");
+    m.repeats = all;
+    Ok(m)
 }
 
 impl Measurement {
@@ -197,6 +220,7 @@ struct Options {
     steps: u64,
     threads: Vec<usize>,
     runs: Vec<String>,
+    repeat: usize,
 }
 
 fn parse_args(args: &[String]) -> Result<Options> {
@@ -205,6 +229,7 @@ fn parse_args(args: &[String]) -> Result<Options> {
         steps: BenchScene::default().steps,
         threads: vec![1, 2],
         runs: CAKING_RUNS.iter().map(|s| s.to_string()).collect(),
+        repeat: 1,
     };
     let mut it = args.iter();
     while let Some(a) = it.next() {
@@ -228,6 +253,13 @@ fn parse_args(args: &[String]) -> Result<Options> {
                     bail!("--threads: every count must be at least 1, got {v}");
                 }
             }
+            "--repeat" => {
+                let v = it.next().context("--repeat needs a number")?;
+                o.repeat = v.parse().with_context(|| format!("--repeat: not a number: {v}"))?;
+                if o.repeat == 0 {
+                    bail!("--repeat must be at least 1");
+                }
+            }
             "--caking" => {
                 let v = it
                     .next()
@@ -239,14 +271,14 @@ fn parse_args(args: &[String]) -> Result<Options> {
             }
             "-h" | "--help" => {
                 println!(
-                    "usage: cargo xtask bench [--peers] [--steps N (default 1000)] [--threads 1,2] [--caking washino,toroidal,dry,dry-frictionless]\n\
+                    "usage: cargo xtask bench [--peers] [--steps N (default 1000)] [--threads 1,2] [--repeat K] [--caking washino,toroidal,dry,dry-frictionless]\n\
                      Times caking on the seed's REV (10 000 spheres, bridges on every pair within 0.3 R) and, with\n\
                      --peers, LIGGGHTS 3.8.0 and YADE 2023.02a on the same packing; writes target/bench/peers.json."
                 );
                 std::process::exit(0);
             }
             other => bail!(
-                "unknown argument '{other}'; usage: cargo xtask bench [--peers] [--steps N] [--threads 1,2]"
+                "unknown argument '{other}'; usage: cargo xtask bench [--peers] [--steps N] [--threads 1,2] [--repeat K] [--caking LIST]"
             ),
         }
     }
@@ -296,7 +328,7 @@ pub fn main(args: &[String]) -> Result<()> {
             plan.len(),
             scene.steps
         );
-        let m = caking::run(&scene, &out, &files, law, *threads)?;
+        let m = best_of(opts.repeat, || caking::run(&scene, &out, &files, law, *threads))?;
         println!(
             "    {:.3} s, {:.3e} particle-steps/s ({}), load {}",
             m.seconds, m.particle_steps_per_s, m.detail, m.load_after
@@ -307,7 +339,8 @@ pub fn main(args: &[String]) -> Result<()> {
     // 3. Peers.
     let mut notes: Vec<String> = vec![caking::NOTE.to_string()];
     if opts.peers {
-        let (peer_runs, peer_notes) = peers::run_all(&root, &scene, &out, &files, &opts.threads)?;
+        let (peer_runs, peer_notes) =
+            peers::run_all(&root, &scene, &out, &files, &opts.threads, opts.repeat)?;
         runs.extend(peer_runs);
         notes.extend(peer_notes);
     } else {

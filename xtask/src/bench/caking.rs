@@ -179,6 +179,7 @@ pub fn run(
         ),
         load_before,
         load_after,
+        repeats: Vec::new(),
     }
     .finish())
 }

@@ -25,7 +25,7 @@ use anyhow::{bail, ensure, Context, Result};
 use serde_json::json;
 
 use super::caking::PackingFiles;
-use super::{loadavg, BenchScene, Measurement};
+use super::{best_of, loadavg, BenchScene, Measurement};
 
 /// Metres to centimetres.
 const CM: f64 = 100.0;
@@ -208,6 +208,12 @@ fn liggghts(
     );
     let neighbours = after_eq(&text, "Total # of neighbors").unwrap_or_else(|| "?".into());
     let builds = after_eq(&text, "Neighbor list builds").unwrap_or_else(|| "?".into());
+    let whitelist = if text.contains("not located in any whitelist") {
+        "; LIGGGHTS warns that this model combination is not in its compiled whitelist and runs the generic \
+         version ('increasing runtime by up to 20%')"
+    } else {
+        ""
+    };
     Ok(Measurement {
         code: "LIGGGHTS".into(),
         law: "washino".into(),
@@ -220,13 +226,14 @@ fn liggghts(
         bridges_start: None,
         bridges_end: None,
         detail: format!(
-            "LIGGGHTS {}; neighbour pairs {neighbours}, neighbour list builds {builds}; input {}",
+            "LIGGGHTS {}; neighbour pairs {neighbours}, neighbour list builds {builds}; input {}{whitelist}",
             package_version("liggghts"),
             dir.join("input.in").display()
         ),
         command: format!("(cd {} && {})", dir.display(), shell_line(&argv)),
         load_before,
         load_after,
+        repeats: Vec::new(),
     }
     .finish())
 }
@@ -300,6 +307,7 @@ fn yade(
         command: format!("(cd {} && {})", dir.display(), shell_line(&argv)),
         load_before,
         load_after,
+        repeats: Vec::new(),
     }
     .finish())
 }
@@ -312,6 +320,7 @@ pub fn run_all(
     out: &Path,
     files: &PackingFiles,
     threads: &[usize],
+    repeat: usize,
 ) -> Result<(Vec<Measurement>, Vec<String>)> {
     let mut runs = Vec::new();
     let mut notes = vec![
@@ -334,7 +343,7 @@ pub fn run_all(
             continue;
         }
         println!("[LIGGGHTS] {t} rank(s), {} steps ...", scene.steps);
-        let m = liggghts(root, scene, out, files, t)?;
+        let m = best_of(repeat, || liggghts(root, scene, out, files, t))?;
         println!(
             "    {:.3} s (process {:.1} s), {:.3e} particle-steps/s ({}), load {}",
             m.seconds, m.total_seconds, m.particle_steps_per_s, m.detail, m.load_after
@@ -343,7 +352,7 @@ pub fn run_all(
     }
     for &t in threads {
         println!("[YADE] -j{t}, {} steps ...", scene.steps);
-        let m = yade(root, scene, out, files, t)?;
+        let m = best_of(repeat, || yade(root, scene, out, files, t))?;
         println!(
             "    {:.3} s (process {:.1} s), {:.3e} particle-steps/s, bridges {:?} -> {:?} ({}), load {}",
             m.seconds,
