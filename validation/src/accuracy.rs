@@ -20,8 +20,9 @@ pub const GRID_VOLUMES: [f64; 10] = [
 /// Contact angles of the grid [deg] (issue 2).
 pub const GRID_THETAS: [f64; 3] = [0.0, 20.0, 40.0];
 /// Gaps of the grid as fractions of the exact rupture gap, contact to just before rupture.
-pub const GRID_GAP_FRACTIONS: [f64; 14] = [
-    0.0, 0.02, 0.05, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95, 0.99,
+pub const GRID_GAP_FRACTIONS: [f64; 25] = [
+    0.0, 0.01, 0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8,
+    0.85, 0.9, 0.95, 0.98, 0.99, 0.995,
 ];
 
 /// One exact reference point of the grid.
