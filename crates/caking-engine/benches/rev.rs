@@ -7,6 +7,9 @@
 //! The packing is a jittered simple cubic lattice (20 x 20 x 25): ~3 bridges per particle,
 //! the seed's REV has ~3.3 (peers.md). Run: `cargo bench -p caking-engine --bench rev`.
 
+// criterion's macros generate undocumented functions.
+#![allow(missing_docs)]
+
 use std::f64::consts::PI;
 
 use caking_capillary::closed_form::WillettNumeric;

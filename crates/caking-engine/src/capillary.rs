@@ -358,7 +358,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             }
             if !new.is_empty() {
                 self.bridges.extend(new);
-                self.bridges.sort_by(|a, b| (a.i, a.j).cmp(&(b.i, b.j)));
+                self.bridges.sort_by_key(|b| (b.i, b.j));
                 self.adjacency = Adjacency::build(particles.len(), &self.bridge_pairs());
             }
         }

@@ -170,6 +170,7 @@ pub trait TangentialModel: Send + Sync + Clone {
     /// Tangential force on i [N] for tangential relative velocity `tangential_velocity`
     /// [m/s], normal force magnitude `normal_force` [N], normal tangent stiffness
     /// `normal_stiffness` [N/m]; updates the history.
+    #[allow(clippy::too_many_arguments)]
     fn force(
         &self,
         history: &mut Self::History,
@@ -199,6 +200,7 @@ impl TangentialModel for Off {
         "off"
     }
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn force(&self, _: &mut (), _: Vec3, _: Vec3, _: f64, _: f64, _: f64, _: f64) -> Vec3 {
         Vec3::ZERO
     }
@@ -247,6 +249,7 @@ impl TangentialModel for Coulomb {
         "coulomb"
     }
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn force(
         &self,
         history: &mut Vec3,

@@ -58,7 +58,7 @@ impl Wall {
     /// A validated wall (the normal is normalised).
     pub fn new(point: Vec3, normal: Vec3, velocity: Vec3) -> Result<Self, EngineError> {
         let n = normal.norm();
-        if !(n.is_finite() && n > 0.0) || !point.is_finite() || !velocity.is_finite() {
+        if !(n.is_finite() && n > 0.0 && point.is_finite() && velocity.is_finite()) {
             return Err(EngineError::InvalidSetup(format!(
                 "wall: point {point:?}, normal {normal:?} and velocity {velocity:?} must be finite, normal non-zero"
             )));
@@ -373,6 +373,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
 
     /// Adds this step's work: the displacement of the step is v(t + dt/2) dt (the velocity
     /// is still the half-step one here).
+    #[allow(clippy::needless_range_loop)]
     fn account_work(&mut self) {
         let new = self.capillary_forces();
         let p = &self.particles;

@@ -74,6 +74,9 @@ pub struct Scene {
     pub checkpoint_every: u64,
 }
 
+/// Box corners and periodicity a particle source may define.
+type FileBox = (Option<[f64; 3]>, Option<[f64; 3]>, Option<[bool; 3]>);
+
 fn v3(a: [f64; 3]) -> Vec3 {
     Vec3::from_array(a)
 }
@@ -107,7 +110,7 @@ impl Scene {
                 "give exactly one of `spheres`, `file` or `[particles.lattice]`".into(),
             ));
         }
-        let mut file_box: (Option<[f64; 3]>, Option<[f64; 3]>, Option<[bool; 3]>) = (None, None, None);
+        let mut file_box: FileBox = (None, None, None);
         let spheres: Vec<Sphere> = if let Some(list) = &f.particles.spheres {
             list.iter()
                 .map(|s| Sphere {
@@ -138,7 +141,7 @@ impl Scene {
                     ),
                 ));
             }
-            if l.count.iter().any(|&c| c == 0) {
+            if l.count.contains(&0) {
                 return Err(bad(
                     "particles.lattice",
                     "count",
