@@ -318,15 +318,15 @@ impl Layers {
         let top_group = p.add_group(Vec3::ZERO);
         let mut role = vec![Role::Free; p.len()];
         let (mut nb, mut nt) = (0, 0);
-        for i in 0..p.len() {
+        for (i, r) in role.iter_mut().enumerate() {
             let z = p.position[i].z;
             if z - z_bottom <= thickness {
                 p.set_kinematic(i, bottom_group)?;
-                role[i] = Role::Bottom;
+                *r = Role::Bottom;
                 nb += 1;
             } else if z_top - z <= thickness {
                 p.set_kinematic(i, top_group)?;
-                role[i] = Role::Top;
+                *r = Role::Top;
                 nt += 1;
             }
         }
