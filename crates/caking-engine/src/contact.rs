@@ -305,6 +305,95 @@ pub trait ContactLaw: Send + Sync + Clone {
     fn energy(&self, geometry: &PairGeometry, history: &Self::History) -> f64;
     /// Undamped contact time for this reduced mass and radius [s].
     fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64;
+    /// Whether the law also acts between separated spheres (a compile-time constant: the
+    /// pair loop's branch on it vanishes for laws that do not).
+    const DISTANT: bool = false;
+    /// Largest gap at which the law acts [m] (reported to the neighbour search).
+    fn reach(&self) -> f64 {
+        0.0
+    }
+    /// Attractive force magnitude [N] between spheres at `gap` >= 0 (touching pairs get it
+    /// at gap 0 on top of [`ContactLaw::pair`]).
+    fn distant(&self, _gap: f64, _reduced_radius: f64) -> f64 {
+        0.0
+    }
+}
+
+/// Van der Waals attraction between spheres (Hamaker; Derjaguin approximation):
+/// F = A R* / (6 D^2), R* = R_i R_j / (R_i + R_j), D = max(gap, min_gap), acting for
+/// gap < cutoff (Israelachvili, Intermolecular and Surface Forces, 3rd ed., eq. 13.11 and
+/// table 13.1). For overlapping spheres D = min_gap (the usual saturation at contact,
+/// ~0.4 nm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VanDerWaals {
+    /// Hamaker constant A [J].
+    pub hamaker: f64,
+    /// Saturation distance D_0 [m].
+    pub min_gap: f64,
+    /// Range [m].
+    pub cutoff: f64,
+}
+
+impl VanDerWaals {
+    /// A validated model (all three positive, cutoff > min_gap).
+    pub fn new(hamaker: f64, min_gap: f64, cutoff: f64) -> Result<Self, EngineError> {
+        let v = Self {
+            hamaker: require_positive("van_der_waals.hamaker", hamaker)?,
+            min_gap: require_positive("van_der_waals.min_gap", min_gap)?,
+            cutoff: require_positive("van_der_waals.cutoff", cutoff)?,
+        };
+        if cutoff <= min_gap {
+            return Err(EngineError::InvalidParameter {
+                name: "van_der_waals.cutoff".into(),
+                value: cutoff,
+                requirement: "greater than van_der_waals.min_gap",
+            });
+        }
+        Ok(v)
+    }
+}
+
+/// A contact law `L` with van der Waals attraction added (dry caking).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WithVdw<L> {
+    /// The contact law.
+    pub contact: L,
+    /// The attraction.
+    pub vdw: VanDerWaals,
+}
+
+impl<L: ContactLaw> ContactLaw for WithVdw<L> {
+    type History = L::History;
+    type Arm = L::Arm;
+    const DISTANT: bool = true;
+    fn describe(&self) -> String {
+        format!("{} + van-der-waals", self.contact.describe())
+    }
+    #[inline]
+    fn pair(&self, g: &PairGeometry, history: &mut Self::History, dt: f64) -> (Vec3, Vec3) {
+        self.contact.pair(g, history, dt)
+    }
+    #[inline]
+    fn wall(&self, overlap: f64, normal_speed: f64, mass: f64, radius: f64) -> f64 {
+        self.contact.wall(overlap, normal_speed, mass, radius)
+    }
+    fn energy(&self, g: &PairGeometry, history: &Self::History) -> f64 {
+        self.contact.energy(g, history)
+    }
+    fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64 {
+        self.contact.contact_time(reduced_mass, reduced_radius)
+    }
+    fn reach(&self) -> f64 {
+        self.vdw.cutoff
+    }
+    #[inline]
+    fn distant(&self, gap: f64, reduced_radius: f64) -> f64 {
+        if gap >= self.vdw.cutoff {
+            return 0.0;
+        }
+        let d = gap.max(self.vdw.min_gap);
+        self.vdw.hamaker * reduced_radius / (6.0 * d * d)
+    }
 }
 
 /// A normal model composed with a tangential model.

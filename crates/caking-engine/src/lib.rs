@@ -26,7 +26,7 @@ pub mod sim;
 pub mod vec3;
 
 pub use capillary::{CapillaryParams, CapillaryStage, Formation, NoCapillary, VolumeRule, Wetting};
-pub use contact::{Composed, ContactLaw, Coulomb, Hertz, LinearSpringDashpot, Off};
+pub use contact::{Composed, ContactLaw, Coulomb, Hertz, LinearSpringDashpot, Off, VanDerWaals, WithVdw};
 pub use domain::Domain;
 pub use dynamics::Dynamics;
 pub use error::EngineError;

@@ -65,12 +65,15 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             if !pf.touching() {
                 continue;
             }
-            contacts += 1;
             let (i, j) = (i as usize, j as usize);
             let l = self.domain.min_image(p.position[j] - p.position[i]);
             add(-pf.force, l);
             let dist = l.norm();
             let (ri, rj) = (p.radius[i], p.radius[j]);
+            if ri + rj <= dist {
+                continue; // a force at a distance (van der Waals): no contact
+            }
+            contacts += 1;
             let g = PairGeometry {
                 normal: l / dist,
                 overlap: ri + rj - dist,

@@ -228,7 +228,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             Some(s) => require_non_negative("simulation.skin", s)?,
             None => 0.1 * r_max,
         };
-        let range = wetting.range(r_max);
+        let range = wetting.range(r_max).max(contact.reach());
         let reach = 2.0 * r_max + range + skin;
         let len = domain.lengths();
         for a in 0..3 {
@@ -441,8 +441,15 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                     let dist2 = d.norm2();
                     let sum = ri + rj;
                     if dist2 >= sum * sum {
-                        *out = PairForce::<C::Arm>::default();
                         *hist = C::History::default();
+                        *out = PairForce::<C::Arm>::default();
+                        if C::DISTANT {
+                            let dist = dist2.sqrt();
+                            let f = law.distant(dist - sum, ri * rj / sum);
+                            if f != 0.0 {
+                                out.force = d * (f / dist);
+                            }
+                        }
                         return;
                     }
                     let dist = dist2.sqrt();
@@ -461,7 +468,10 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                         reduced_mass: mi * mj / (mi + mj),
                         reduced_radius: ri * rj / sum,
                     };
-                    let (force, tangential) = law.pair(&g, hist, dt);
+                    let (mut force, tangential) = law.pair(&g, hist, dt);
+                    if C::DISTANT {
+                        force += normal * law.distant(0.0, g.reduced_radius);
+                    }
                     *out = PairForce {
                         force,
                         arm: C::Arm::from_arm(normal.cross(tangential)),

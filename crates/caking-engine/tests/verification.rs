@@ -1043,3 +1043,41 @@ fn servo_wall_reaches_its_target_force() {
         "wall gap {gap}"
     );
 }
+
+/// Van der Waals: between two spheres held at a gap the force is A R* / (6 s^2) (Hamaker,
+/// Derjaguin), zero past the cut-off, and the search range covers the cut-off.
+#[rstest]
+#[case(0.5e-9, true)]
+#[case(2e-9, true)]
+#[case(20e-9, false)]
+fn van_der_waals_force_at_a_gap(#[case] gap: f64, #[case] inside: bool) {
+    let r = 2.285e-6;
+    let (a, s0, cutoff) = (1e-19, 0.4e-9, 10e-9);
+    let law = caking_engine::WithVdw {
+        contact: linear(1.0),
+        vdw: caking_engine::VanDerWaals::new(a, s0, cutoff).unwrap(),
+    };
+    let spheres = [
+        Sphere::at_rest(Vec3::new(-r - 0.5 * gap, 0.0, 0.0), r, 1500.0),
+        Sphere::at_rest(Vec3::new(r + 0.5 * gap, 0.0, 0.0), r, 1500.0),
+    ];
+    let mut particles = Particles::new(&spheres).unwrap();
+    let g = particles.add_group(Vec3::ZERO);
+    particles.set_kinematic(0, g).unwrap();
+    particles.set_kinematic(1, g).unwrap();
+    let sim = Simulation::new(particles, open_box(1e-4), law, NoCapillary, settings(1e-12)).unwrap();
+    assert!(sim.neighbours.range >= cutoff);
+    assert!(sim.schedule().iter().any(|s| s.ends_with("+ van-der-waals")));
+    let expected = if inside {
+        a * (0.5 * r) / (6.0 * gap * gap)
+    } else {
+        0.0
+    };
+    // Rounding only (the gap is a difference of two 2e-6 m positions: 1e-16 / 5e-10).
+    assert!(
+        (sim.particles.force[0].x - expected).abs() <= 1e-6 * expected.max(1e-30),
+        "{} vs {expected}",
+        sim.particles.force[0].x
+    );
+    assert_eq!(sim.observe().contacts, 0);
+}

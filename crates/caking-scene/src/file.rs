@@ -26,6 +26,8 @@ pub struct SceneFile {
     pub gravity: Option<GravityTable>,
     /// Numerical damping for relaxation (absent: none).
     pub numerical_damping: Option<NumericalDampingTable>,
+    /// Van der Waals attraction (absent: none).
+    pub van_der_waals: Option<VanDerWaalsTable>,
     /// Planar walls.
     #[serde(default, rename = "wall")]
     pub walls: Vec<WallTable>,
@@ -162,6 +164,18 @@ pub struct CapillaryTable {
 pub struct GravityTable {
     /// Acceleration [m/s^2].
     pub acceleration: [f64; 3],
+}
+
+/// `[van_der_waals]`: Hamaker attraction F = A R* / (6 D^2), D = max(gap, min_gap).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VanDerWaalsTable {
+    /// Hamaker constant [J].
+    pub hamaker: f64,
+    /// Saturation distance [m] (default 0.4 nm).
+    pub min_gap: Option<f64>,
+    /// Range [m] (default 10 nm).
+    pub cutoff: Option<f64>,
 }
 
 /// `[numerical_damping]`.

@@ -64,6 +64,8 @@ pub struct Scene {
     pub friction: Option<Coulomb>,
     /// Capillary stage, if any.
     pub wet: Option<WetChoice>,
+    /// Van der Waals attraction, if any.
+    pub vdw: Option<caking_engine::VanDerWaals>,
     /// Kinematic groups.
     pub groups: Vec<Group>,
     /// Steps between CSV rows.
@@ -351,6 +353,17 @@ impl Scene {
                 members,
             });
         }
+        let vdw = match &f.van_der_waals {
+            None => None,
+            Some(v) => Some(
+                caking_engine::VanDerWaals::new(
+                    v.hamaker,
+                    v.min_gap.unwrap_or(0.4e-9),
+                    v.cutoff.unwrap_or(10e-9),
+                )
+                .map_err(|e| engine_error(path, text, e))?,
+            ),
+        };
         let steps = f.simulation.steps;
         let out = f.output.clone();
         let csv_every = out
@@ -380,6 +393,7 @@ impl Scene {
             contact,
             friction,
             wet,
+            vdw,
             groups,
             csv_every,
             vtk_every: out.as_ref().and_then(|o| o.vtk_every).unwrap_or(0),
@@ -410,7 +424,7 @@ impl Scene {
             }
         }
         match (self.contact, self.friction) {
-            (ContactChoice::Linear(n), None) => self.finish(
+            (ContactChoice::Linear(n), None) => self.with_vdw(
                 particles,
                 settings,
                 Composed {
@@ -418,7 +432,7 @@ impl Scene {
                     tangential: Off,
                 },
             ),
-            (ContactChoice::Linear(n), Some(t)) => self.finish(
+            (ContactChoice::Linear(n), Some(t)) => self.with_vdw(
                 particles,
                 settings,
                 Composed {
@@ -426,7 +440,7 @@ impl Scene {
                     tangential: t,
                 },
             ),
-            (ContactChoice::Hertz(n), None) => self.finish(
+            (ContactChoice::Hertz(n), None) => self.with_vdw(
                 particles,
                 settings,
                 Composed {
@@ -434,7 +448,7 @@ impl Scene {
                     tangential: Off,
                 },
             ),
-            (ContactChoice::Hertz(n), Some(t)) => self.finish(
+            (ContactChoice::Hertz(n), Some(t)) => self.with_vdw(
                 particles,
                 settings,
                 Composed {
@@ -442,6 +456,18 @@ impl Scene {
                     tangential: t,
                 },
             ),
+        }
+    }
+
+    fn with_vdw<C: ContactLaw + 'static>(
+        &self,
+        particles: Particles,
+        settings: Settings,
+        contact: C,
+    ) -> Result<Box<dyn Dynamics>, SceneError> {
+        match self.vdw {
+            None => self.finish(particles, settings, contact),
+            Some(vdw) => self.finish(particles, settings, caking_engine::WithVdw { contact, vdw }),
         }
     }
 

@@ -142,3 +142,21 @@ impl TapWrite for PathBuf {
         self
     }
 }
+
+#[test]
+fn van_der_waals_table_adds_the_attraction_to_the_contact_stage() {
+    let text = format!("{BASE}\n[van_der_waals]\nhamaker = 1e-19\n");
+    let sim = load(&write("vdw.toml", &text))
+        .expect("valid")
+        .build(None)
+        .expect("builds");
+    assert!(
+        sim.schedule()
+            .iter()
+            .any(|s| s == "contact<linear, off> + van-der-waals"),
+        "{:?}",
+        sim.schedule()
+    );
+    // The default 10 nm cut-off is the search range.
+    assert_eq!(sim.neighbour_range().0, 10e-9);
+}
