@@ -52,6 +52,10 @@ pub struct TensileArgs {
     /// Output folder (tensile.csv is written there).
     #[arg(long, default_value = "tensile-out")]
     out: PathBuf,
+    /// Also write VTK snapshots (particles and bridge network) of the equilibrium before the
+    /// pull (equilibrium.vtu) and of the end state (end.vtu).
+    #[arg(long)]
+    vtk: bool,
 }
 
 /// Runs `caking tensile`.
@@ -127,6 +131,13 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
         eq.threshold,
         eq.time
     );
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))
+        .map_err(CliError::Failure)?;
+    if args.vtk {
+        caking_engine::observe::write_atomic(&args.out.join("equilibrium.vtu"), sim.vtu().as_bytes())
+            .map_err(fail)?;
+    }
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(
         indicatif::ProgressStyle::with_template("{spinner} tensile [{bar:40}] {percent:>3}% {elapsed} {msg}")
@@ -147,9 +158,10 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
     })
     .map_err(fail)?;
     bar.finish_and_clear();
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("creating {}", args.out.display()))
-        .map_err(CliError::Failure)?;
+    if args.vtk {
+        caking_engine::observe::write_atomic(&args.out.join("end.vtu"), sim.vtu().as_bytes())
+            .map_err(fail)?;
+    }
     let path = args.out.join("tensile.csv");
     let mut text = String::from(
         "displacement_ratio,cross_section_pa,cross_section_capillary_pa,reaction_top_pa,reaction_bottom_pa,\

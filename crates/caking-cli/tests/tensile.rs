@@ -55,6 +55,7 @@ fn small_rev_gives_a_strength_and_a_curve() {
         "0.2",
         "--out",
         dir.to_str().unwrap(),
+        "--vtk",
     ]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -66,6 +67,10 @@ fn small_rev_gives_a_strength_and_a_curve() {
     // Physics.md section 8: Rumpf gives 26-57 kPa for the seed's REV; a 200-particle REV
     // with its own k and F lands within a factor 10 of that, and is positive.
     assert!(strength > 2e3 && strength < 6e5, "{strength}");
+    for name in ["equilibrium.vtu", "end.vtu"] {
+        let vtu = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert!(vtu.contains("<VTKFile type=\"UnstructuredGrid\"") && vtu.contains("bridge_force"));
+    }
     let csv = std::fs::read_to_string(dir.join("tensile.csv")).unwrap();
     let mut lines = csv.lines();
     assert!(lines
