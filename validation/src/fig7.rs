@@ -415,9 +415,12 @@ pub fn figure7_section(out: &Path, report: &mut Report, quick: bool) -> Result<(
          (layers of one diameter), dt = {:e} s, toroidal bridges within 0.3 R, K_n = 100 N/m, \
          friction 0.3. Strength = peak of the cross-section stress (the seed's measure); Rumpf \
          with k = 2 N_b / N and the mean bridge force at the peak, porosity {} (the box's). \
-         Nothing is tuned.\n\n\
-         | saturation [%] | DEM peak [Pa] | Rumpf k [Pa] | DEM / Rumpf k | Rumpf eps [Pa] | DEM / Rumpf eps | k | F [N] | bridges formed | ruptured at once | wall time [s] |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|\n",
+         Nothing is tuned. `start` is the stress at zero displacement: the REV equilibrates \
+         between its two fixed layers, so its capillary contraction leaves it in tension \
+         before the pull. `ruptured at once`: pairs within 0.3 R whose gap exceeds the \
+         toroidal rupture gap for the bridge volume (their liquid counts as released).\n\n\
+         | saturation [%] | start [Pa] | DEM peak [Pa] | Rumpf k [Pa] | DEM / Rumpf k | Rumpf eps [Pa] | DEM / Rumpf eps | k | F [N] | bridges formed | ruptured at once | wall time [s] |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|\n",
         cfg.particles,
         RADIUS * 1e6,
         POROSITY,
@@ -430,8 +433,9 @@ pub fn figure7_section(out: &Path, report: &mut Report, quick: bool) -> Result<(
     for run in main {
         let pk = run.curve.peak_sample();
         body.push_str(&format!(
-            "| {:.2} | {} | {} | {:.2} | {} | {:.2} | {:.2} | {} | {} | {} | {:.0} |\n",
+            "| {:.2} | {} | {} | {} | {:.2} | {} | {:.2} | {:.2} | {} | {} | {} | {:.0} |\n",
             100.0 * run.saturation,
+            significant(run.curve.samples[0].cross_section, 4),
             significant(run.curve.strength, 4),
             significant(run.rumpf_k, 4),
             run.curve.strength / run.rumpf_k,
