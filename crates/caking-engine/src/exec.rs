@@ -84,6 +84,16 @@ impl Exec {
         }
     }
 
+    /// Whether `f(i)` holds for some i in 0..n (the answer does not depend on the order).
+    pub fn any<F: Fn(usize) -> bool + Sync + Send>(&self, n: usize, f: F) -> bool {
+        match &self.pool {
+            Some(pool) if n >= SERIAL_BELOW => {
+                pool.install(|| (0..n).into_par_iter().with_min_len(1024).any(f))
+            }
+            _ => (0..n).any(f),
+        }
+    }
+
     /// `(0..n).map(f).collect()`, in parallel when worthwhile (order kept).
     pub fn map<T: Send, F: Fn(usize) -> T + Sync + Send>(&self, n: usize, f: F) -> Vec<T> {
         match &self.pool {

@@ -80,15 +80,15 @@ impl NeighbourList {
     }
 
     /// Whether some particle moved more than skin/2 since the last build.
-    pub fn needs_rebuild(&self, domain: &Domain, positions: &[Vec3]) -> bool {
+    pub fn needs_rebuild(&self, exec: &Exec, domain: &Domain, positions: &[Vec3]) -> bool {
         if self.reference.len() != positions.len() {
             return true;
         }
         let limit2 = 0.25 * self.skin * self.skin;
-        positions
-            .iter()
-            .zip(&self.reference)
-            .any(|(&p, &r)| domain.min_image(p - r).norm2() > limit2)
+        let reference = &self.reference;
+        exec.any(positions.len(), |i| {
+            domain.min_image(positions[i] - reference[i]).norm2() > limit2
+        })
     }
 
     /// Builds the list with a cell grid.

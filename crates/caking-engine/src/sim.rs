@@ -331,9 +331,9 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         let dt = self.dt;
         self.kick(0.5 * dt);
         let p = &mut self.particles;
-        for i in 0..p.len() {
-            p.position[i] = self.domain.wrap(p.position[i] + p.velocity[i] * dt);
-        }
+        let (velocity, domain) = (&p.velocity, &self.domain);
+        self.exec
+            .for_each_mut(&mut p.position, |i, x| *x = domain.wrap(*x + velocity[i] * dt));
         for w in &mut self.walls {
             w.point += w.velocity * dt;
         }
@@ -394,25 +394,28 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
 
     fn kick(&mut self, h: f64) {
         let p = &mut self.particles;
-        for i in 0..p.len() {
-            match p.motion[i] {
-                Motion::Free => {
-                    p.velocity[i] += p.force[i] * (p.inv_mass[i] * h);
-                    p.angular_velocity[i] += p.torque[i] * (p.inv_inertia[i] * h);
+        let (force, torque, motion) = (&p.force, &p.torque, &p.motion);
+        let (inv_mass, inv_inertia, group_velocity) = (&p.inv_mass, &p.inv_inertia, &p.group_velocity);
+        self.exec
+            .for_each_mut2(&mut p.velocity, &mut p.angular_velocity, |i, v, w| {
+                match motion[i] {
+                    Motion::Free => {
+                        *v += force[i] * (inv_mass[i] * h);
+                        *w += torque[i] * (inv_inertia[i] * h);
+                    }
+                    Motion::Kinematic { group } => {
+                        *v = group_velocity[group];
+                        *w = Vec3::ZERO;
+                    }
                 }
-                Motion::Kinematic { group } => {
-                    p.velocity[i] = p.group_velocity[group];
-                    p.angular_velocity[i] = Vec3::ZERO;
-                }
-            }
-        }
+            });
     }
 
     /// Recomputes every force and torque of the current state.
     pub fn compute_forces(&mut self) -> Result<(), EngineError> {
         if self
             .neighbours
-            .needs_rebuild(&self.domain, &self.particles.position)
+            .needs_rebuild(&self.exec, &self.domain, &self.particles.position)
         {
             let old_pairs = std::mem::take(&mut self.neighbours.pairs);
             self.neighbours.build(
@@ -495,9 +498,10 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             }
             self.wall_force[w] = -total;
         }
-        if self.particles.force.iter().any(|f| !f.is_finite())
-            || self.particles.position.iter().any(|x| !x.is_finite())
-        {
+        let (force, position) = (&self.particles.force, &self.particles.position);
+        if self.exec.any(force.len(), |i| {
+            !(force[i].is_finite() && position[i].is_finite())
+        }) {
             let ids: Vec<usize> = (0..self.particles.len())
                 .filter(|&i| !(self.particles.force[i].is_finite() && self.particles.position[i].is_finite()))
                 .take(16)
