@@ -7,9 +7,18 @@
 //! the neighbour search, so no search margin is set by hand.
 //!
 //! Modules: [`vec3`] (the vector type), [`domain`] (box, periodicity), [`particles`]
-//! (state), [`neighbours`] (cell list, Verlet list), [`contact`] (seed eq. 5),
-//! [`capillary`] (seed eq. 6), [`sim`] (the step), [`observe`] (measurements and files),
-//! [`exec`] (deterministic parallelism), [`error`].
+//! (state), [`neighbours`] (cell list, Verlet list), [`contact`] (seed eq. 5, Hertz, van der
+//! Waals), [`capillary`] (seed eq. 6), [`sim`] (the step, walls, servo walls, damping,
+//! energy account), [`observe`] (measurements, CSV rows, VTK, atomic writes),
+//! [`checkpoint`] (versioned checkpoint and restart), [`dynamics`] (an object-safe view
+//! for run-time callers), [`exec`] (deterministic parallelism), [`protocol`] (the REV
+//! protocol of issue 5), [`error`].
+//!
+//! Zero cost: a disabled part is a type, not a flag. [`Off`] (no tangential force) has
+//! history `()` and stores no torque; [`NoCapillary`] is zero-sized and its stage methods
+//! are empty; laws that act only in contact compile the distant-force branch away. The
+//! tests assert the sizes, and `benches/rev.rs` compares the composed dry law with a
+//! hand-written loop.
 
 pub mod capillary;
 pub mod checkpoint;
