@@ -3,11 +3,11 @@
 //! `target/validation/REPORT.md`, the figures (SVG) and each figure's series (CSV).
 
 pub mod accuracy;
-pub mod fig7;
-pub mod rumpf;
 pub mod bridge_figures;
+pub mod fig7;
 pub mod plot;
 pub mod report;
+pub mod rumpf;
 pub mod stated_values;
 pub mod table;
 
@@ -334,6 +334,7 @@ pub fn run_validate(args: &[String]) -> Result<()> {
     let mut report = Report::default();
     bridge_figures_section(&out, &mut report)?;
     accuracy_section(&root, &out, &options, &mut report)?;
+    fig7::figure7_section(&out, &mut report, !options.full)?;
     let preamble = format!(
         "Written by `cargo xtask validate{}` in {:.0} s. Figures are SVG beside this file; every \
          figure's series is CSV in its folder.",
