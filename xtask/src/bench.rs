@@ -151,6 +151,16 @@ pub struct Measurement {
     pub particle_steps_per_s: f64,
     /// Wall time of the whole process or call, setup included [s].
     pub total_seconds: f64,
+    /// CPU time [s], all threads: caking's stepping only; a peer's whole process (setup
+    /// included: a few per cent for LIGGGHTS, the Python start-up and bridge formation for
+    /// YADE), all ranks and threads.
+    pub cpu_seconds: f64,
+    /// `cpu_seconds` over the wall time it covers: the cores the run actually got (on a
+    /// loaded machine below the thread count).
+    pub cpu_share: f64,
+    /// Particle-steps per CPU-second: on one thread, a rate that load disturbs less than
+    /// the wall-clock one (it still includes cache and memory-bandwidth contention).
+    pub particle_steps_per_cpu_s: f64,
     /// Bridges (or wet interactions) before the timed steps, where known.
     pub bridges_start: Option<usize>,
     /// Bridges after the timed steps, where known.
@@ -190,7 +200,15 @@ pub fn best_of(times: usize, mut f: impl FnMut() -> Result<Measurement>) -> Resu
 impl Measurement {
     /// Fills `particle_steps_per_s` from the other fields.
     pub fn finish(mut self) -> Self {
-        self.particle_steps_per_s = self.particles as f64 * self.steps as f64 / self.seconds.max(1e-12);
+        let work = self.particles as f64 * self.steps as f64;
+        self.particle_steps_per_s = work / self.seconds.max(1e-12);
+        self.particle_steps_per_cpu_s = work / self.cpu_seconds.max(1e-12);
+        let wall = if self.code == "caking" {
+            self.seconds
+        } else {
+            self.total_seconds
+        };
+        self.cpu_share = self.cpu_seconds / wall.max(1e-12);
         self
     }
 }
@@ -200,6 +218,22 @@ pub fn loadavg() -> String {
     std::fs::read_to_string("/proc/loadavg")
         .map(|s| s.trim().to_string())
         .unwrap_or_default()
+}
+
+/// CPU time of this process so far (user + system, all threads) [s], from /proc/self/stat
+/// (fields 14 and 15, in clock ticks of 1/100 s on Linux); 0 where unreadable.
+pub fn process_cpu_seconds() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else {
+        return 0.0;
+    };
+    // The command name (field 2) is in parentheses and may hold spaces: split after it.
+    let Some(rest) = stat.rsplit_once(')').map(|(_, r)| r) else {
+        return 0.0;
+    };
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    // rest starts at field 3, so utime (14) and stime (15) are at 11 and 12.
+    let tick = |k: usize| f.get(k).and_then(|v| v.parse::<f64>().ok()).unwrap_or(0.0);
+    (tick(11) + tick(12)) / 100.0
 }
 
 /// The workspace root (the parent of `xtask/`).

@@ -142,10 +142,12 @@ pub fn run(
     let before = sim.observe();
     let pairs = sim.candidate_pairs();
     let load_before = loadavg();
+    let cpu = super::process_cpu_seconds();
     let t = Instant::now();
     sim.run(scene.steps)
         .map_err(|e| anyhow!("caking {law}, {threads} thread(s): {e}"))?;
     let seconds = t.elapsed().as_secs_f64();
+    let cpu_seconds = super::process_cpu_seconds() - cpu;
     let load_after = loadavg();
     let after = sim.observe();
     let wet = law != "dry" && law != "dry-frictionless";
@@ -158,6 +160,9 @@ pub fn run(
         seconds,
         particle_steps_per_s: 0.0,
         total_seconds: total.elapsed().as_secs_f64(),
+        cpu_seconds,
+        cpu_share: 0.0,
+        particle_steps_per_cpu_s: 0.0,
         bridges_start: wet.then_some(before.bridges),
         bridges_end: wet.then_some(after.bridges),
         detail: format!(

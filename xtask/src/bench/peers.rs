@@ -84,10 +84,16 @@ fn fill(template: &str, values: &[(&str, String)]) -> Result<String> {
 }
 
 /// Runs `argv` in `dir`, keeps stdout+stderr in `dir/<log>`, fails with the tail on error.
-fn run_in(dir: &Path, argv: &[String], env: &[(&str, &str)], log: &str) -> Result<(String, f64)> {
+/// Returns the output, the wall time and the CPU time of the process tree [s] (bash's
+/// `times`: user and system time of the waited-for children, all ranks and threads).
+fn run_in(dir: &Path, argv: &[String], env: &[(&str, &str)], log: &str) -> Result<(String, f64, f64)> {
     let t = Instant::now();
-    let mut cmd = Command::new(&argv[0]);
-    cmd.args(&argv[1..]).current_dir(dir);
+    let mut cmd = Command::new("bash");
+    cmd.arg("-c")
+        .arg("\"$@\"; rc=$?; echo CHILD_TIMES >&2; times >&2; exit $rc")
+        .arg("bench")
+        .args(argv)
+        .current_dir(dir);
     for (k, v) in env {
         cmd.env(k, v);
     }
@@ -105,7 +111,23 @@ fn run_in(dir: &Path, argv: &[String], env: &[(&str, &str)], log: &str) -> Resul
         let tail = lines[lines.len().saturating_sub(20)..].join("\n");
         bail!("`{}` failed in {}:\n{tail}", argv.join(" "), dir.display());
     }
-    Ok((s, secs))
+    Ok((s.clone(), secs, child_cpu(&s)))
+}
+
+/// Seconds of a `times` field such as `1m2.345s`.
+fn minutes_seconds(field: &str) -> Option<f64> {
+    let (m, s) = field.strip_suffix('s')?.split_once('m')?;
+    Some(m.parse::<f64>().ok()? * 60.0 + s.parse::<f64>().ok()?)
+}
+
+/// The children's user + system time from the two `times` lines after `CHILD_TIMES`
+/// (the first line is the shell's own, the second its children's); 0 if absent.
+fn child_cpu(text: &str) -> f64 {
+    let Some(pos) = text.rfind("CHILD_TIMES") else {
+        return 0.0;
+    };
+    let children = text[pos..].lines().nth(2).unwrap_or("");
+    children.split_whitespace().filter_map(minutes_seconds).sum()
 }
 
 fn shell_line(argv: &[String]) -> String {
@@ -192,7 +214,7 @@ fn liggghts(
     let load_before = loadavg();
     // Shared-memory single copy fails in some containers; the plain copy path is the same speed
     // for this size of message.
-    let (text, total) = run_in(
+    let (text, total, cpu_seconds) = run_in(
         &dir,
         &argv,
         &[("OMPI_MCA_btl_vader_single_copy_mechanism", "none")],
@@ -223,6 +245,9 @@ fn liggghts(
         seconds: secs,
         particle_steps_per_s: 0.0,
         total_seconds: total,
+        cpu_seconds,
+        cpu_share: 0.0,
+        particle_steps_per_cpu_s: 0.0,
         bridges_start: None,
         bridges_end: None,
         detail: format!(
@@ -276,7 +301,7 @@ fn yade(
         .map(String::from)
         .to_vec();
     let load_before = loadavg();
-    let (text, total) = run_in(&dir, &argv, &[], &format!("stdout_{threads}.txt"))?;
+    let (text, total, cpu_seconds) = run_in(&dir, &argv, &[], &format!("stdout_{threads}.txt"))?;
     let load_after = loadavg();
     let line = text
         .lines()
@@ -295,6 +320,9 @@ fn yade(
         seconds: num("seconds")?,
         particle_steps_per_s: 0.0,
         total_seconds: total,
+        cpu_seconds,
+        cpu_share: 0.0,
+        particle_steps_per_cpu_s: 0.0,
         bridges_start: count("bridges_start"),
         bridges_end: count("bridges_end"),
         detail: format!(
@@ -376,6 +404,12 @@ mod tests {
     fn loop_time_line_is_parsed() {
         let log = "x\nLoop time of 4.5 on 2 procs for 1000 steps with 10000 atoms\n\nPair  | 3.9\n";
         assert_eq!(parse_loop_time(log).unwrap(), (4.5, 2, 1000, 10000));
+    }
+
+    #[test]
+    fn child_times_are_summed() {
+        let out = "x\nCHILD_TIMES\n0m0.001s 0m0.002s\n1m2.500s 0m0.500s\n";
+        assert!((child_cpu(out) - 63.0).abs() < 1e-12);
     }
 
     #[test]

@@ -53,6 +53,15 @@ fn ratio(runs: &[Measurement], m: &Measurement) -> Option<f64> {
     find(runs, "LIGGGHTS", "washino", m.threads).map(|l| m.particle_steps_per_s / l.particle_steps_per_s)
 }
 
+/// caking's rate per CPU-second over LIGGGHTS's, one thread against one rank only (where
+/// CPU time stands for undisturbed wall time).
+fn cpu_ratio(runs: &[Measurement], m: &Measurement) -> Option<f64> {
+    if m.code != "caking" || m.threads != 1 {
+        return None;
+    }
+    find(runs, "LIGGGHTS", "washino", 1).map(|l| m.particle_steps_per_cpu_s / l.particle_steps_per_cpu_s)
+}
+
 fn opt(v: Option<f64>, digits: usize) -> String {
     v.map_or("-".into(), |x| format!("{x:.digits$}"))
 }
@@ -61,12 +70,23 @@ fn opt(v: Option<f64>, digits: usize) -> String {
 pub fn print_table(runs: &[Measurement]) {
     println!();
     println!(
-        "{:<9} {:<17} {:>7} {:>6} {:>9} {:>14} {:>12} {:>9} {:>8}",
-        "code", "law", "threads", "steps", "seconds", "particle-st/s", "vs LIGGGHTS", "speed-up", "bridges"
+        "{:<9} {:<17} {:>7} {:>6} {:>9} {:>14} {:>12} {:>9} {:>8} {:>9} {:>14} {:>9}",
+        "code",
+        "law",
+        "threads",
+        "steps",
+        "seconds",
+        "particle-st/s",
+        "vs LIGGGHTS",
+        "speed-up",
+        "bridges",
+        "CPU share",
+        "p-st/CPU-s",
+        "CPU ratio"
     );
     for m in runs {
         println!(
-            "{:<9} {:<17} {:>7} {:>6} {:>9.3} {:>14.3e} {:>12} {:>9} {:>8}",
+            "{:<9} {:<17} {:>7} {:>6} {:>9.3} {:>14.3e} {:>12} {:>9} {:>8} {:>9.2} {:>14.3e} {:>9}",
             m.code,
             m.law,
             m.threads,
@@ -75,10 +95,17 @@ pub fn print_table(runs: &[Measurement]) {
             m.particle_steps_per_s,
             opt(ratio(runs, m), 2),
             opt(speedup(runs, m), 2),
-            m.bridges_start.map_or("-".into(), |b| b.to_string())
+            m.bridges_start.map_or("-".into(), |b| b.to_string()),
+            m.cpu_share,
+            m.particle_steps_per_cpu_s,
+            opt(cpu_ratio(runs, m), 2)
         );
     }
-    println!("(threads: MPI ranks for LIGGGHTS; vs LIGGGHTS: caking's rate over LIGGGHTS washino at the same count)");
+    println!(
+        "(threads: MPI ranks for LIGGGHTS; vs LIGGGHTS: caking's wall-clock rate over LIGGGHTS washino at the same \
+         count; CPU share: cores the run got (CPU time / wall time; peers: whole process); CPU ratio: the same \
+         ratio per CPU-second, 1 thread only, less sensitive to other load)"
+    );
     for law in ["washino", "toroidal"] {
         let r1 = find(runs, "caking", law, 1).and_then(|m| ratio(runs, m));
         let s2 = find(runs, "caking", law, 2).and_then(|m| speedup(runs, m));
@@ -117,13 +144,16 @@ pub fn write_json(
             let mut v = serde_json::to_value(m).expect("a Measurement serialises");
             v["ratio_to_liggghts_same_threads"] = json!(ratio(runs, m));
             v["speedup_vs_1_thread"] = json!(speedup(runs, m));
+            v["cpu_ratio_to_liggghts_1_thread"] = json!(cpu_ratio(runs, m));
             v
         })
         .collect();
     let target = |law: &str| {
         let r1 = find(runs, "caking", law, 1).and_then(|m| ratio(runs, m));
         let s2 = find(runs, "caking", law, 2).and_then(|m| speedup(runs, m));
+        let c1 = find(runs, "caking", law, 1).and_then(|m| cpu_ratio(runs, m));
         json!({
+            "cpu_ratio_1_thread": c1,
             "ratio_1_thread": r1, "ratio_target": TARGET_RATIO, "ratio_met": r1.map(|r| r >= TARGET_RATIO),
             "speedup_2_threads": s2, "speedup_target": TARGET_SPEEDUP, "speedup_met": s2.map(|s| s >= TARGET_SPEEDUP),
         })
