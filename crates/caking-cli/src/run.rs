@@ -108,6 +108,14 @@ pub fn check_main(args: CheckArgs) -> Result<(), CliError> {
     let o = sim.observe();
     println!("contacts: {}", o.contacts);
     println!("bridges: {} (liquid {:.4e} m^3)", o.bridges, o.liquid_in_bridges);
+    let rupture = sim.bridges().iter().map(|b| b.rupture_gap).fold(0.0, f64::max);
+    if o.bridges > 0 {
+        println!(
+            "bridge rupture gap: up to {:.4e} m ({:.3} R_max; bridges are tracked in their own list, so this              needs no search range)",
+            rupture,
+            rupture / r_max
+        );
+    }
     println!("walls: {}", sim.walls().len());
     println!(
         "steps: {} ({:.4e} s simulated)",
