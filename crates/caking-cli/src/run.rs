@@ -111,7 +111,7 @@ pub fn check_main(args: CheckArgs) -> Result<(), CliError> {
     let rupture = sim.bridges().iter().map(|b| b.rupture_gap).fold(0.0, f64::max);
     if o.bridges > 0 {
         println!(
-            "bridge rupture gap: up to {:.4e} m ({:.3} R_max; bridges are tracked in their own list, so this              needs no search range)",
+            "bridge rupture gap: up to {:.4e} m ({:.3} R_max; bridges live in their own list: no search range)",
             rupture,
             rupture / r_max
         );
