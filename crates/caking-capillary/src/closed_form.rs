@@ -180,7 +180,10 @@ pub fn weigert(
     let beta = (volume / (0.12 * ca * ct * (2.0 * r).powi(3)))
         .powf(1.0 / 4.0)
         .asin();
-    let r1 = (2.0 * r * (1.0 - beta.cos()) + a) / (2.0 * (beta + contact_angle).cos());
+    // 1 - cos(beta) written as 2 sin^2(beta / 2): no cancellation at small beta (tiny
+    // volumes), where YADE's literal form cost up to 13712 ulps against yade-mpfr150.
+    let one_minus_cos = 2.0 * (0.5 * beta).sin().powi(2);
+    let r1 = (2.0 * r * one_minus_cos + a) / (2.0 * (beta + contact_angle).cos());
     let r2 = r * beta.sin() + r1 * ((beta + contact_angle).sin() - 1.0);
     let pk = surface_tension * (1.0 / r1 - 1.0 / r2);
     let force = PI / 4.0 * (2.0 * r).powi(2) * beta.sin().powi(2) * pk
@@ -204,8 +207,12 @@ pub fn weigert_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, sur
 fn rabinovich_terms(radius: f64, h: f64, volume: f64) -> (f64, f64) {
     let x = 2.0 * volume / (PI * radius * h * h);
     if h > 0.0 && x.is_finite() {
-        let dsp = h / 2.0 * (-1.0 + (1.0 + x).sqrt());
-        let alpha = (h / radius * (-1.0 + (1.0 + x).sqrt())).sqrt();
+        // sqrt(1 + x) - 1 written as x / (1 + sqrt(1 + x)): the same value without the
+        // cancellation that YADE's literal form suffers at small x (tiny volumes near
+        // rupture), which cost up to 2261 ulps against yade-mpfr150.
+        let root_minus_one = x / (1.0 + (1.0 + x).sqrt());
+        let dsp = h / 2.0 * root_minus_one;
+        let alpha = (h / radius * root_minus_one).sqrt();
         (h / (2.0 * dsp), alpha)
     } else {
         let alpha0 = (2.0 * volume / (PI * radius)).sqrt().sqrt() / radius.sqrt();
