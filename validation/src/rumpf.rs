@@ -2,8 +2,10 @@
 //! the seed's ref. [13]; physics.md section 8), with the coordination number k and the mean
 //! bond force F taken from a simulation.
 //!
-//!     sigma_t = ((1 - eps) / pi) k F / d^2          (k form)
-//!     sigma_t = ((1 - eps) / eps) F / d^2           (eps form, with k eps ~ pi)
+//! ```text
+//! sigma_t = ((1 - eps) / pi) k F / d^2          (k form)
+//! sigma_t = ((1 - eps) / eps) F / d^2           (eps form, with k eps ~ pi)
+//! ```
 //!
 //! eps the porosity, d the particle diameter. Pa with F in N and d in m.
 
