@@ -5,6 +5,7 @@
 pub mod accuracy;
 pub mod bridge_figures;
 pub mod fig7;
+pub mod peers;
 pub mod plot;
 pub mod report;
 pub mod rumpf;
@@ -334,6 +335,7 @@ pub fn run_validate(args: &[String]) -> Result<()> {
     let mut report = Report::default();
     bridge_figures_section(&out, &mut report)?;
     accuracy_section(&root, &out, &options, &mut report)?;
+    peers::peer_section(&root, &out, &mut report)?;
     fig7::figure7_section(&out, &mut report, !options.full)?;
     let preamble = format!(
         "Written by `cargo xtask validate{}` in {:.0} s. Figures are SVG beside this file; every \

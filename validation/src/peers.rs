@@ -1,0 +1,517 @@
+//! Report section "Peer codes": the project's closed-form bridge laws against the committed
+//! YADE 2023.02a and LIGGGHTS 3.8.0 outputs in `reference-data/` (see its README), case by
+//! case, with the tolerance, the largest error found and a force-gap plot of YADE's curves.
+//!
+//! The same comparisons, with the same tolerances, are asserted by
+//! `validation/tests/peer_pairs.rs`; this module only reads the committed CSVs, so it runs
+//! in well under a second and needs no peer installed.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use anyhow::{anyhow, bail, Context, Result};
+use caking_capillary::closed_form::{
+    Easo, Lambert, Rabinovich, Soulie, Washino, Weigert, WillettAnalytic, WillettNumeric,
+};
+use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome, NoBridgeReason};
+
+use crate::plot::{self, Curve, PlotSpec};
+use crate::report::{Check, Report};
+use crate::table::Table;
+
+/// Relative tolerance against YADE's double pair curves (issue 6): both sides evaluate the
+/// same closed form in f64 from the same doubles, so only rounding can differ (a few ulps
+/// times the formula's cancellation, ~1e-12 at worst); a wrong coefficient or convention
+/// shows at 1e-4 or more. Same value as in `tests/peer_pairs.rs`.
+pub const YADE_REL_TOL: f64 = 1e-9;
+
+/// Relative tolerance on YADE's rupture distance `sCrit` (`pow(x, 1/3.0)` against `cbrt`:
+/// a few ulps). Same value as in `tests/peer_pairs.rs`.
+pub const RUPTURE_REL_TOL: f64 = 1e-14;
+
+/// Relative tolerance against LIGGGHTS (issue 6): the cgs run converted to SI and its own
+/// operation order cost ~1e-15; 1e-6 is the issue's figure. Same as in `tests/peer_pairs.rs`.
+pub const LIGGGHTS_REL_TOL: f64 = 1e-6;
+
+/// Ulps allowed per unit of condition number against yade-mpfr150 ("a few ulps where f64
+/// allows": ~0.5 ulp per correctly rounded operation of a dozen-operation formula). Same
+/// as in `tests/peer_pairs.rs`.
+pub const HARD_ULPS_PER_COND: f64 = 8.0;
+
+/// Tolerance on the collision overlap, as a fraction of v/w_d (time discretisation
+/// O(w dt), w0 dt = 0.0052). Same as in `tests/peer_pairs.rs`.
+pub const COLLISION_OVERLAP_TOL: f64 = 3e-3;
+
+/// Relative tolerance on the collision restitution against the clipped analytic value
+/// (same discretisation error). Same as in `tests/peer_pairs.rs`.
+pub const COLLISION_RESTITUTION_TOL: f64 = 5e-3;
+
+/// Outcome of one compared case (one law of one peer data set).
+#[derive(Debug, Clone, Default)]
+pub struct CaseResult {
+    /// Case name (law or data set).
+    pub case: String,
+    /// Rows compared (rupture and out-of-domain rows included).
+    pub rows: usize,
+    /// Largest error found (relative, or ulps / (1 + cond) for the MPFR case).
+    pub worst: f64,
+    /// Where the largest error was found.
+    pub worst_at: String,
+    /// Rows that broke the tolerance or disagreed on the bridge's existence.
+    pub failures: Vec<String>,
+}
+
+impl CaseResult {
+    /// Where the largest error was found, or "bitwise equal everywhere" when it is zero.
+    fn place(&self) -> &str {
+        if self.worst == 0.0 {
+            "bitwise equal everywhere"
+        } else {
+            &self.worst_at
+        }
+    }
+
+    fn new(case: &str) -> Self {
+        Self {
+            case: case.to_string(),
+            ..Self::default()
+        }
+    }
+
+    fn record(&mut self, err: f64, at: impl FnOnce() -> String) {
+        self.rows += 1;
+        // `!(err <= worst)` also catches NaN, which must count as the worst.
+        if err > self.worst || err.is_nan() {
+            self.worst = err;
+            self.worst_at = at();
+        }
+    }
+}
+
+type Row = BTreeMap<String, String>;
+
+/// Rows of a committed CSV under `reference-data/` (comment lines skipped).
+fn rows(root: &Path, rel: &str) -> Result<Vec<Row>> {
+    let path = root.join("reference-data").join(rel);
+    let mut rdr = csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .from_path(&path)
+        .with_context(|| format!("reading {}", path.display()))?;
+    let header: Vec<String> = rdr.headers()?.iter().map(str::to_string).collect();
+    let mut out = Vec::new();
+    for r in rdr.records() {
+        let r = r.with_context(|| format!("record of {}", path.display()))?;
+        out.push(header.iter().cloned().zip(r.iter().map(str::to_string)).collect());
+    }
+    Ok(out)
+}
+
+fn text<'a>(row: &'a Row, col: &str) -> Result<&'a str> {
+    row.get(col)
+        .map(String::as_str)
+        .ok_or_else(|| anyhow!("no column {col}"))
+}
+
+fn num(row: &Row, col: &str) -> Result<f64> {
+    let s = text(row, col)?;
+    match s {
+        "nan" | "NaN" => Ok(f64::NAN),
+        _ => s.parse().map_err(|_| anyhow!("{col}: not a number: {s}")),
+    }
+}
+
+/// The project's law for a YADE `CapillarType`.
+fn yade_law(name: &str) -> Result<Box<dyn BridgeLaw>> {
+    Ok(match name {
+        "Willett_numeric" => Box::new(WillettNumeric),
+        "Willett_analytic" => Box::new(WillettAnalytic),
+        "Weigert" => Box::new(Weigert),
+        "Rabinovich" => Box::new(Rabinovich),
+        "Lambert" => Box::new(Lambert),
+        "Soulie" => Box::new(Soulie),
+        other => bail!("unknown YADE CapillarType {other}"),
+    })
+}
+
+/// The input a peer used for a row: equal spheres, its recorded gap, volume and angle.
+fn input(row: &Row, gap_col: &str) -> Result<BridgeInput> {
+    Ok(BridgeInput::equal(
+        num(row, "radius")?,
+        num(row, gap_col)?,
+        num(row, "bridge_volume")?,
+        num(row, "theta_rad")?,
+        num(row, "surface_tension")?,
+    ))
+}
+
+/// YADE double pair curves, one result per law (relative force error), and the sCrit
+/// comparison over all rows.
+pub fn yade_pairs(root: &Path) -> Result<(Vec<CaseResult>, CaseResult)> {
+    let mut by_law: BTreeMap<String, CaseResult> = BTreeMap::new();
+    let mut scrit = CaseResult::new("sCrit");
+    for row in rows(root, "yade/capillary_pairs/forces.csv")? {
+        let law_name = text(&row, "law")?.to_string();
+        let law = yade_law(&law_name)?;
+        let inp = input(&row, "gap")?;
+        let at = || {
+            format!(
+                "V*={} theta={} deg s={:.3e} m",
+                row["v_star"], row["theta_deg"], inp.gap
+            )
+        };
+        let r = by_law
+            .entry(law_name.clone())
+            .or_insert_with(|| CaseResult::new(&law_name));
+        let f_yade = num(&row, "force")?;
+        match (text(&row, "bridge")?, law.evaluate(&inp)) {
+            ("1", Ok(BridgeOutcome::Bridge(b))) => {
+                let rel = (b.force - f_yade).abs() / f_yade.abs();
+                if !(rel <= YADE_REL_TOL) {
+                    r.failures.push(format!("{law_name} {}: rel {rel:.3e}", at()));
+                }
+                r.record(rel, at);
+            }
+            ("1", Ok(BridgeOutcome::NoBridge(NoBridgeReason::OutsideLawDomain))) if f_yade.is_nan() => {
+                r.rows += 1
+            }
+            ("0", Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture))) => r.rows += 1,
+            (b, o) => r.failures.push(format!(
+                "{law_name} {}: YADE bridge={b} F={f_yade:e}, project {o:?}",
+                at()
+            )),
+        }
+        match law.rupture_gap(&inp) {
+            Ok(Some(s_c)) => {
+                let yade = num(&row, "s_crit")?;
+                let rel = (s_c - yade).abs() / yade;
+                if !(rel <= RUPTURE_REL_TOL) {
+                    scrit.failures.push(format!("{law_name} {}: rel {rel:.3e}", at()));
+                }
+                scrit.record(rel, || format!("{law_name} {}", at()));
+            }
+            other => scrit
+                .failures
+                .push(format!("{law_name} {}: project rupture gap {other:?}", at())),
+        }
+    }
+    Ok((by_law.into_values().collect(), scrit))
+}
+
+/// Units in the last place of `x`.
+fn ulp(x: f64) -> f64 {
+    let x = x.abs();
+    if x == 0.0 {
+        return f64::from_bits(1);
+    }
+    f64::from_bits(x.to_bits() + 1) - x
+}
+
+/// Error in ulps of the reference hi + lo ulp(hi).
+fn ulps_error(project: f64, hi: f64, lo_ulps: f64) -> f64 {
+    if hi == 0.0 {
+        return if project == 0.0 { 0.0 } else { f64::INFINITY };
+    }
+    ((project - hi) / ulp(hi) - lo_ulps).abs()
+}
+
+fn field(i: &mut BridgeInput, p: usize) -> &mut f64 {
+    match p {
+        0 => &mut i.gap,
+        1 => &mut i.volume,
+        2 => &mut i.radius1,
+        3 => &mut i.surface_tension,
+        _ => &mut i.contact_angle,
+    }
+}
+
+/// Sum over the inputs of |d ln F / d ln p| by central differences (relative step 1e-6),
+/// one-sided where a step crosses rupture; infinite where both steps leave the domain.
+fn condition_number(law: &dyn BridgeLaw, input: &BridgeInput, f0: f64) -> f64 {
+    let h = 1e-6;
+    let force = |i: BridgeInput| law.evaluate(&i).map(|o| o.force()).unwrap_or(f64::NAN);
+    let mut cond = 0.0;
+    for p in 0..5 {
+        let (mut lo, mut hi) = (*input, *input);
+        let v = *field(&mut lo, p);
+        if v == 0.0 || f0 == 0.0 {
+            continue;
+        }
+        *field(&mut lo, p) = v * (1.0 - h);
+        *field(&mut hi, p) = v * (1.0 + h);
+        if p == 2 {
+            lo.radius2 = lo.radius1;
+            hi.radius2 = hi.radius1;
+        }
+        let (fl, fh) = (force(lo), force(hi));
+        cond += if fl > 0.0 && fh > 0.0 {
+            ((fh.ln() - fl.ln()) / (2.0 * h)).abs()
+        } else if fl > 0.0 {
+            ((f0.ln() - fl.ln()) / h).abs()
+        } else if fh > 0.0 {
+            ((fh.ln() - f0.ln()) / h).abs()
+        } else {
+            return f64::INFINITY;
+        };
+    }
+    cond
+}
+
+/// yade-mpfr150 hard cases, one result per law; `worst` is ulps / (1 + cond) (the bound is
+/// `HARD_ULPS_PER_COND`), `worst_at` also gives the raw ulps and cond.
+pub fn yade_hard(root: &Path) -> Result<Vec<CaseResult>> {
+    let mut by_law: BTreeMap<String, CaseResult> = BTreeMap::new();
+    for row in rows(root, "yade/capillary_hard/forces.csv")? {
+        let law_name = text(&row, "law")?.to_string();
+        let law = yade_law(&law_name)?;
+        let inp = input(&row, "gap_f64")?;
+        let place = format!(
+            "V*={} theta={} gap {}",
+            row["v_star"], row["theta_deg"], row["gap_spec"]
+        );
+        let r = by_law
+            .entry(law_name.clone())
+            .or_insert_with(|| CaseResult::new(&law_name));
+        match (text(&row, "bridge")?, law.evaluate(&inp)) {
+            ("1", Ok(BridgeOutcome::Bridge(b))) => {
+                let e = ulps_error(b.force, num(&row, "force_f64")?, num(&row, "force_lo_ulps")?);
+                let cond = condition_number(law.as_ref(), &inp, b.force);
+                let ratio = e / (1.0 + cond);
+                if !cond.is_finite() || !(ratio <= HARD_ULPS_PER_COND) {
+                    r.failures
+                        .push(format!("{place}: {e:.1} ulps, condition number {cond:.2}"));
+                }
+                r.record(ratio, || {
+                    format!("{place}: {e:.2} ulps, condition number {cond:.2}")
+                });
+            }
+            ("1", Ok(BridgeOutcome::NoBridge(NoBridgeReason::OutsideLawDomain)))
+                if num(&row, "force")?.is_nan() =>
+            {
+                r.rows += 1
+            }
+            ("0", Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture))) => r.rows += 1,
+            (b, o) => r.failures.push(format!(
+                "{place}: YADE bridge={b} F={}, project {o:?}",
+                row["force"]
+            )),
+        }
+    }
+    Ok(by_law.into_values().collect())
+}
+
+/// A LIGGGHTS pair data set against the project's law (relative force error).
+pub fn liggghts_pairs(root: &Path, rel: &str, law: &dyn BridgeLaw) -> Result<CaseResult> {
+    let mut r = CaseResult::new(law.name());
+    for row in rows(root, rel)? {
+        let inp = input(&row, "gap")?;
+        let at = || format!("content={} s={:.3e} m", row["liquid_content"], inp.gap);
+        let f_peer = num(&row, "force")?;
+        match (text(&row, "bridge")?, law.evaluate(&inp)) {
+            ("1", Ok(BridgeOutcome::Bridge(b))) => {
+                let rel = (b.force - f_peer).abs() / f_peer.abs();
+                if !(rel <= LIGGGHTS_REL_TOL) {
+                    r.failures.push(format!("{}: rel {rel:.3e}", at()));
+                }
+                r.record(rel, at);
+            }
+            ("0", Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture))) => r.rows += 1,
+            (b, o) => r.failures.push(format!(
+                "{}: LIGGGHTS bridge={b} F={f_peer:e}, project {o:?}",
+                at()
+            )),
+        }
+    }
+    Ok(r)
+}
+
+/// Expected row counts (from the case definitions in `reference-data/README.md`).
+const YADE_PAIR_ROWS_PER_LAW: usize = 4 * 2 * 44;
+const LIGGGHTS_ROWS: usize = 4 * 44;
+
+fn fmt_case_rows(results: &[CaseResult], unit: &str) -> String {
+    let mut md = String::new();
+    for r in results {
+        md.push_str(&format!(
+            "| {} | {} | {:.2e}{unit} | {} | {} |\n",
+            r.case,
+            r.rows,
+            r.worst,
+            r.place(),
+            if r.failures.is_empty() { "pass" } else { "**FAIL**" }
+        ));
+    }
+    md
+}
+
+fn detail(r: &CaseResult, unit: &str) -> String {
+    let mut d = format!("{} rows, largest {:.2e}{unit} at {}", r.rows, r.worst, r.place());
+    if !r.failures.is_empty() {
+        d.push_str(&format!(
+            "; {} failures: {}",
+            r.failures.len(),
+            r.failures.iter().take(3).cloned().collect::<Vec<_>>().join("; ")
+        ));
+    }
+    d
+}
+
+/// YADE force-gap curves at V* = 1e-3, theta 0 for a few laws, YADE against the project,
+/// as a CSV and an SVG in `out/peers/`.
+fn yade_plot(root: &Path, out: &Path) -> Result<()> {
+    const LAWS: [&str; 4] = ["Willett_analytic", "Weigert", "Rabinovich", "Soulie"];
+    let mut table = Table::new(&["law_index", "gap", "force_yade", "force_caking"]);
+    let mut curves = Vec::new();
+    for (i, name) in LAWS.iter().enumerate() {
+        let law = yade_law(name)?;
+        let (mut yade, mut ours) = (Vec::new(), Vec::new());
+        for row in rows(root, "yade/capillary_pairs/forces.csv")? {
+            if row["law"] != *name
+                || row["v_star"] != "0.001"
+                || row["theta_deg"] != "0.0"
+                || row["bridge"] != "1"
+            {
+                continue;
+            }
+            let inp = input(&row, "gap")?;
+            let f = law.evaluate(&inp).map(|o| o.force()).unwrap_or(f64::NAN);
+            let fy = num(&row, "force")?;
+            table.push(vec![i as f64, inp.gap, fy, f]);
+            yade.push((inp.gap / inp.radius1, fy));
+            ours.push((inp.gap / inp.radius1, f));
+        }
+        if yade.is_empty() {
+            bail!("no YADE rows for {name} at V* = 0.001, theta 0");
+        }
+        curves.push(Curve {
+            label: format!("{name} (YADE)"),
+            points: yade,
+            dashed: false,
+            colour: i,
+        });
+        curves.push(Curve {
+            label: format!("{name} (caking)"),
+            points: ours,
+            dashed: true,
+            colour: i,
+        });
+    }
+    table.write_csv(&out.join("peers/yade_pairs.csv"))?;
+    plot::line_plot(
+        &out.join("peers/yade_pairs.svg"),
+        &PlotSpec {
+            title: "YADE 2023.02a pair curves vs caking, V* = 1e-3, theta = 0",
+            x_label: "gap s / R",
+            y_label: "capillary force [N]",
+            x_log: true,
+            y_log: true,
+        },
+        &curves,
+    )
+}
+
+/// Adds the "Peer codes" checks and section to `report`, writing `out/peers/`.
+pub fn peer_section(root: &Path, out: &Path, report: &mut Report) -> Result<()> {
+    eprintln!("[validate] peer codes (committed reference-data)");
+    let (pairs, scrit) = yade_pairs(root)?;
+    let hard = yade_hard(root)?;
+    let easo = liggghts_pairs(root, "liggghts/easo_pairs/forces.csv", &Easo)?;
+    let washino = liggghts_pairs(root, "liggghts/washino_pairs/forces.csv", &Washino)?;
+
+    let mut checks = Vec::new();
+    for r in &pairs {
+        checks.push(Check::new(
+            format!(
+                "YADE pairs, {}: force at YADE's inputs, rel. tol. {YADE_REL_TOL:.0e}",
+                r.case
+            ),
+            r.failures.is_empty() && r.rows == YADE_PAIR_ROWS_PER_LAW,
+            detail(r, ""),
+        ));
+    }
+    checks.push(Check::new(
+        format!("YADE sCrit vs the project's Willett rupture rule, rel. tol. {RUPTURE_REL_TOL:.0e}"),
+        scrit.failures.is_empty() && scrit.rows == 6 * YADE_PAIR_ROWS_PER_LAW,
+        detail(&scrit, ""),
+    ));
+    for r in &hard {
+        checks.push(Check::new(
+            format!(
+                "yade-mpfr150, {}: f64 force within {HARD_ULPS_PER_COND} x (1 + cond) ulps",
+                r.case
+            ),
+            r.failures.is_empty(),
+            detail(r, " ulps/(1+cond)"),
+        ));
+    }
+    let hard_rows: usize = hard.iter().map(|r| r.rows).sum();
+    checks.push(Check::new(
+        "yade-mpfr150: every hard case compared",
+        hard_rows == 391,
+        format!("{hard_rows} of 391 rows"),
+    ));
+    for (r, name) in [(&easo, "easo"), (&washino, "washino")] {
+        checks.push(Check::new(
+            format!("LIGGGHTS {name} pairs: force at LIGGGHTS's inputs, rel. tol. {LIGGGHTS_REL_TOL:.0e}"),
+            r.failures.is_empty() && r.rows == LIGGGHTS_ROWS,
+            detail(r, ""),
+        ));
+    }
+    report.checks(checks);
+
+    yade_plot(root, out)?;
+
+    let mut md = String::from(
+        "The project's closed-form laws evaluated at the inputs each peer recorded (its gap, \
+         its radians, the bridge volume it used) and compared with the peer's force; data \
+         committed in `reference-data/` (see its README for how each case was produced). The \
+         same comparisons are asserted by `cargo test -p caking-validation --test peer_pairs`.\n\n\
+         ### YADE 2023.02a, double (`yade/capillary_pairs`)\n\n\
+         Six `CapillarType`s x V* in {1e-5, 1e-3, 1e-2, 5e-2} x theta in {0, 20} deg x 44 gaps \
+         (the last past rupture, where the project must say \"beyond rupture\").\n\n",
+    );
+    md.push_str(&format!(
+        "Tolerance: relative {YADE_REL_TOL:.0e} on the force (same formula in f64 on both sides); \
+         {RUPTURE_REL_TOL:.0e} on sCrit.\n\n| law | rows | largest rel. error | at | result |\n|---|---|---|---|---|\n"
+    ));
+    md.push_str(&fmt_case_rows(&pairs, ""));
+    md.push_str(&fmt_case_rows(std::slice::from_ref(&scrit), ""));
+    md.push_str(
+        "\n![YADE pair curves](peers/yade_pairs.svg)\n\nSolid: YADE; dashed: caking (they lie on \
+         top of each other). Series: `peers/yade_pairs.csv` (law_index into Willett_analytic, \
+         Weigert, Rabinovich, Soulie).\n\n\
+         ### YADE 2023.02a, 150-bit MPFR (`yade/capillary_hard`)\n\n\
+         Hard points (gaps 1e-12 .. 1e-3 R and 0.5 .. 1.001 s_c, V* 1e-9 .. 1e-2, Weigert at \
+         V* = 0.3 outside its domain): the project's f64 force against the ~45-digit value, in \
+         ulps, divided by (1 + cond) where cond = sum |d ln F / d ln p| over the inputs.\n\n",
+    );
+    md.push_str(&format!(
+        "Tolerance: {HARD_ULPS_PER_COND} ulps per (1 + cond).\n\n| law | rows | largest ulps / (1 + cond) | at | result |\n|---|---|---|---|---|\n"
+    ));
+    md.push_str(&fmt_case_rows(&hard, ""));
+    md.push_str(&format!(
+        "\n### LIGGGHTS 3.8.0 (`liggghts/easo_pairs`, `liggghts/washino_pairs`)\n\n\
+         `easo/capillary/viscous` and `washino/capillary/viscous` in cgs, converted to SI, 4 \
+         liquid contents x 44 gaps. Tolerance: relative {LIGGGHTS_REL_TOL:.0e}.\n\n\
+         | law | rows | largest rel. error | at | result |\n|---|---|---|---|---|\n"
+    ));
+    md.push_str(&fmt_case_rows(&[easo, washino], ""));
+    report.section("Peer codes: YADE and LIGGGHTS", &md);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn peer_section_passes_on_the_committed_data_and_writes_its_plot() {
+        let root = crate::workspace_root();
+        let out = std::env::temp_dir().join(format!("caking-peers-{}", std::process::id()));
+        let mut report = Report::default();
+        peer_section(&root, &out, &mut report).expect("peer section");
+        assert_eq!(report.failures(), 0, "peer checks failed");
+        assert!(out.join("peers/yade_pairs.svg").is_file());
+        assert!(out.join("peers/yade_pairs.csv").is_file());
+        let _ = std::fs::remove_dir_all(&out);
+    }
+}
