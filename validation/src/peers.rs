@@ -324,6 +324,107 @@ pub fn liggghts_pairs(root: &Path, rel: &str, law: &dyn BridgeLaw) -> Result<Cas
     Ok(r)
 }
 
+/// Parameters line `# mass=.. kn_pair=.. cn_pair=..` of a collision file.
+fn collision_params(root: &Path, rel: &str) -> Result<BTreeMap<String, f64>> {
+    let path = root.join("reference-data").join(rel);
+    let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let first = text.lines().next().ok_or_else(|| anyhow!("{rel}: empty"))?;
+    first
+        .trim_start_matches('#')
+        .split_whitespace()
+        .map(|kv| {
+            let (k, v) = kv
+                .split_once('=')
+                .ok_or_else(|| anyhow!("{rel}: not k=v: {kv}"))?;
+            Ok((
+                k.to_string(),
+                v.parse().map_err(|_| anyhow!("{rel}: {k}: not a number: {v}"))?,
+            ))
+        })
+        .collect()
+}
+
+/// One peer's head-on collision against the analytic damped oscillator.
+#[derive(Debug, Clone)]
+pub struct CollisionResult {
+    /// Data set.
+    pub case: String,
+    /// Steps in contact compared (until the analytic force reaches zero).
+    pub steps: usize,
+    /// Largest |overlap - analytic| / (v / w_d).
+    pub overlap_error: f64,
+    /// The peer's restitution coefficient.
+    pub restitution: f64,
+    /// The analytic restitution with the force clipped at zero.
+    pub restitution_exact: f64,
+}
+
+/// Both collision cases: the largest relative difference of mass, K and C between the
+/// peers, and each trajectory against the analytic oscillator (overlap
+/// x(t) = (v/w_d) exp(-zeta w0 t) sin(w_d t) while k x + c x' > 0; restitution from the
+/// clipped solution, t* by bisection).
+pub fn collisions(root: &Path) -> Result<(f64, Vec<CollisionResult>)> {
+    const Y: &str = "yade/collision_viscel/collision.csv";
+    const L: &str = "liggghts/collision_hooke/collision.csv";
+    let y = collision_params(root, Y)?;
+    let l = collision_params(root, L)?;
+    let mut param_diff = 0.0f64;
+    for k in ["mass", "kn_pair", "cn_pair"] {
+        let (a, b) = (
+            *y.get(k).ok_or_else(|| anyhow!("{Y}: no {k}"))?,
+            *l.get(k).ok_or_else(|| anyhow!("{L}: no {k}"))?,
+        );
+        param_diff = param_diff.max((a - b).abs() / b);
+    }
+    let (m, k, c) = (l["mass"], l["kn_pair"], l["cn_pair"]);
+    let m_eff = m / 2.0;
+    let w0 = (k / m_eff).sqrt();
+    let zeta = c / (2.0 * (k * m_eff).sqrt());
+    let wd = w0 * (1.0 - zeta * zeta).sqrt();
+    let mut results = Vec::new();
+    for path in [L, Y] {
+        let data = rows(root, path)?;
+        let first = data.first().ok_or_else(|| anyhow!("{path}: no rows"))?;
+        let v = num(first, "v1")? - num(first, "v2")?;
+        let state = |t: f64| {
+            let x = v / wd * (-zeta * w0 * t).exp() * (wd * t).sin();
+            let xd = v * (-zeta * w0 * t).exp() * ((wd * t).cos() - zeta * w0 / wd * (wd * t).sin());
+            (x, xd)
+        };
+        let (mut worst, mut steps) = (0.0f64, 0);
+        for r in &data {
+            let t = num(r, "time")?;
+            let (x, xd) = state(t);
+            if t > 0.0 && k * x + c * xd <= 0.0 {
+                break;
+            }
+            let e = (num(r, "overlap")? - x).abs() / (v / wd);
+            worst = if e.is_nan() { f64::NAN } else { worst.max(e) };
+            steps += 1;
+        }
+        let last = data.last().ok_or_else(|| anyhow!("{path}: no rows"))?;
+        let restitution = (num(last, "v2")? - num(last, "v1")?) / v;
+        let (mut a, mut b) = (0.5 * std::f64::consts::PI / wd, std::f64::consts::PI / wd);
+        for _ in 0..200 {
+            let mid = 0.5 * (a + b);
+            let (x, xd) = state(mid);
+            if k * x + c * xd > 0.0 {
+                a = mid;
+            } else {
+                b = mid;
+            }
+        }
+        results.push(CollisionResult {
+            case: path.to_string(),
+            steps,
+            overlap_error: worst,
+            restitution,
+            restitution_exact: -state(a).1 / v,
+        });
+    }
+    Ok((param_diff, results))
+}
+
 /// Expected row counts (from the case definitions in `reference-data/README.md`).
 const YADE_PAIR_ROWS_PER_LAW: usize = 4 * 2 * 44;
 const LIGGGHTS_ROWS: usize = 4 * 44;
@@ -456,6 +557,27 @@ pub fn peer_section(root: &Path, out: &Path, report: &mut Report) -> Result<()> 
             detail(r, ""),
         ));
     }
+    let (param_diff, colls) = collisions(root)?;
+    checks.push(Check::new(
+        "YADE and LIGGGHTS collisions pose the same problem (mass, K, C within 1e-13)",
+        param_diff < 1e-13,
+        format!("largest relative difference {param_diff:.2e}"),
+    ));
+    for cr in &colls {
+        let e_rel = (cr.restitution - cr.restitution_exact).abs() / cr.restitution_exact;
+        checks.push(Check::new(
+            format!(
+                "{}: overlap within {COLLISION_OVERLAP_TOL:.0e} of v/w_d of the analytic oscillator, \
+                 restitution within {COLLISION_RESTITUTION_TOL:.0e}",
+                cr.case
+            ),
+            cr.steps > 400 && cr.overlap_error <= COLLISION_OVERLAP_TOL && e_rel <= COLLISION_RESTITUTION_TOL,
+            format!(
+                "{} steps in contact, overlap error {:.2e}, restitution {:.6} vs {:.6} (rel {e_rel:.2e})",
+                cr.steps, cr.overlap_error, cr.restitution, cr.restitution_exact
+            ),
+        ));
+    }
     report.checks(checks);
 
     yade_plot(root, out)?;
@@ -495,6 +617,30 @@ pub fn peer_section(root: &Path, out: &Path, report: &mut Report) -> Result<()> 
          | law | rows | largest rel. error | at | result |\n|---|---|---|---|---|\n"
     ));
     md.push_str(&fmt_case_rows(&[easo, washino], ""));
+    md.push_str(&format!(
+        "\n### Head-on collision (`yade/collision_viscel`, `liggghts/collision_hooke`)\n\n\
+         Two free spheres, linear spring-dashpot K = 100 N/m, restitution 0.5 unclipped, \
+         dt = 1e-10 s. Both peers' mass, K and C agree to {param_diff:.1e}. Each trajectory \
+         against the analytic damped oscillator until its force reaches zero; tolerances \
+         {COLLISION_OVERLAP_TOL:.0e} of v/w_d on the overlap and {COLLISION_RESTITUTION_TOL:.0e} \
+         relative on the restitution (time discretisation, w0 dt = 0.0052).\n\n\
+         | peer | steps in contact | largest overlap error / (v/w_d) | restitution | analytic (clipped) | result |\n\
+         |---|---|---|---|---|---|\n"
+    ));
+    for cr in &colls {
+        let e_rel = (cr.restitution - cr.restitution_exact).abs() / cr.restitution_exact;
+        let ok =
+            cr.steps > 400 && cr.overlap_error <= COLLISION_OVERLAP_TOL && e_rel <= COLLISION_RESTITUTION_TOL;
+        md.push_str(&format!(
+            "| {} | {} | {:.2e} | {:.6} | {:.6} | {} |\n",
+            cr.case,
+            cr.steps,
+            cr.overlap_error,
+            cr.restitution,
+            cr.restitution_exact,
+            if ok { "pass" } else { "**FAIL**" }
+        ));
+    }
     report.section("Peer codes: YADE and LIGGGHTS", &md);
     Ok(())
 }
@@ -512,6 +658,9 @@ mod tests {
         assert_eq!(report.failures(), 0, "peer checks failed");
         assert!(out.join("peers/yade_pairs.svg").is_file());
         assert!(out.join("peers/yade_pairs.csv").is_file());
-        let _ = std::fs::remove_dir_all(&out);
+        // CAKING_KEEP_PEERS=1 keeps the written files for a look at the plot.
+        if std::env::var_os("CAKING_KEEP_PEERS").is_none() {
+            let _ = std::fs::remove_dir_all(&out);
+        }
     }
 }
