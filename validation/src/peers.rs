@@ -433,10 +433,14 @@ fn fmt_case_rows(results: &[CaseResult], unit: &str) -> String {
     let mut md = String::new();
     for r in results {
         md.push_str(&format!(
-            "| {} | {} | {:.2e}{unit} | {} | {} |\n",
+            "| {} | {} | {}{unit} | {} | {} |\n",
             r.case,
             r.rows,
-            r.worst,
+            if r.worst == 0.0 {
+                "0".to_string()
+            } else {
+                format!("{:.2e}", r.worst)
+            },
             r.place(),
             if r.failures.is_empty() { "pass" } else { "**FAIL**" }
         ));
@@ -445,7 +449,11 @@ fn fmt_case_rows(results: &[CaseResult], unit: &str) -> String {
 }
 
 fn detail(r: &CaseResult, unit: &str) -> String {
-    let mut d = format!("{} rows, largest {:.2e}{unit} at {}", r.rows, r.worst, r.place());
+    let mut d = if r.worst == 0.0 {
+        format!("{} rows, bitwise equal everywhere", r.rows)
+    } else {
+        format!("{} rows, largest {:.2e}{unit} at {}", r.rows, r.worst, r.worst_at)
+    };
     if !r.failures.is_empty() {
         d.push_str(&format!(
             "; {} failures: {}",

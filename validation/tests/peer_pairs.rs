@@ -472,3 +472,17 @@ fn peer_collisions_pose_the_same_problem() {
         assert!(rel <= 5e-3, "{path}: restitution {e_peer} vs {e_clip}");
     }
 }
+
+#[test]
+fn the_validation_report_uses_these_tolerances() {
+    // `cargo xtask validate` reports the same comparisons (validation/src/peers.rs): its
+    // tolerances must be the ones asserted here, or the report would pass what CI fails.
+    use caking_validation::peers;
+    assert_eq!(peers::YADE_REL_TOL, YADE_REL_TOL);
+    assert_eq!(peers::RUPTURE_REL_TOL, RUPTURE_REL_TOL);
+    assert_eq!(peers::LIGGGHTS_REL_TOL, LIGGGHTS_REL_TOL);
+    assert_eq!(peers::HARD_ULPS_PER_COND, HARD_ULPS_PER_COND);
+    // The collision tolerances are inline in `peer_collisions_pose_the_same_problem`.
+    assert_eq!(peers::COLLISION_OVERLAP_TOL, 3e-3);
+    assert_eq!(peers::COLLISION_RESTITUTION_TOL, 5e-3);
+}
