@@ -80,12 +80,17 @@ impl CaseResult {
 
     fn record(&mut self, err: f64, at: impl FnOnce() -> String) {
         self.rows += 1;
-        // `!(err <= worst)` also catches NaN, which must count as the worst.
+        // A NaN error must count as the worst.
         if err > self.worst || err.is_nan() {
             self.worst = err;
             self.worst_at = at();
         }
     }
+}
+
+/// `x <= bound`, false for NaN (so a NaN error counts as a failure).
+fn within(x: f64, bound: f64) -> bool {
+    x <= bound
 }
 
 type Row = BTreeMap<String, String>;
@@ -166,7 +171,7 @@ pub fn yade_pairs(root: &Path) -> Result<(Vec<CaseResult>, CaseResult)> {
         match (text(&row, "bridge")?, law.evaluate(&inp)) {
             ("1", Ok(BridgeOutcome::Bridge(b))) => {
                 let rel = (b.force - f_yade).abs() / f_yade.abs();
-                if !(rel <= YADE_REL_TOL) {
+                if !within(rel, YADE_REL_TOL) {
                     r.failures.push(format!("{law_name} {}: rel {rel:.3e}", at()));
                 }
                 r.record(rel, at);
@@ -184,7 +189,7 @@ pub fn yade_pairs(root: &Path) -> Result<(Vec<CaseResult>, CaseResult)> {
             Ok(Some(s_c)) => {
                 let yade = num(&row, "s_crit")?;
                 let rel = (s_c - yade).abs() / yade;
-                if !(rel <= RUPTURE_REL_TOL) {
+                if !within(rel, RUPTURE_REL_TOL) {
                     scrit.failures.push(format!("{law_name} {}: rel {rel:.3e}", at()));
                 }
                 scrit.record(rel, || format!("{law_name} {}", at()));
@@ -276,7 +281,7 @@ pub fn yade_hard(root: &Path) -> Result<Vec<CaseResult>> {
                 let e = ulps_error(b.force, num(&row, "force_f64")?, num(&row, "force_lo_ulps")?);
                 let cond = condition_number(law.as_ref(), &inp, b.force);
                 let ratio = e / (1.0 + cond);
-                if !cond.is_finite() || !(ratio <= HARD_ULPS_PER_COND) {
+                if !cond.is_finite() || !within(ratio, HARD_ULPS_PER_COND) {
                     r.failures
                         .push(format!("{place}: {e:.1} ulps, condition number {cond:.2}"));
                 }
@@ -309,7 +314,7 @@ pub fn liggghts_pairs(root: &Path, rel: &str, law: &dyn BridgeLaw) -> Result<Cas
         match (text(&row, "bridge")?, law.evaluate(&inp)) {
             ("1", Ok(BridgeOutcome::Bridge(b))) => {
                 let rel = (b.force - f_peer).abs() / f_peer.abs();
-                if !(rel <= LIGGGHTS_REL_TOL) {
+                if !within(rel, LIGGGHTS_REL_TOL) {
                     r.failures.push(format!("{}: rel {rel:.3e}", at()));
                 }
                 r.record(rel, at);
