@@ -400,11 +400,18 @@ fn liggghts_rupture(input: &BridgeInput) -> Result<f64, CapillaryError> {
     RuptureRule::Lian.gap(input.volume, input.effective_radius(), input.contact_angle)
 }
 
-macro_rules! yade_law {
-    ($(#[$doc:meta])* $name:ident, $law_name:literal, $force:expr) => {
+/// One closed-form law: a unit struct whose `BridgeLaw` impl combines a force formula,
+/// a rupture rule and a minimum bond volume through [`closed_form_outcome`].
+macro_rules! closed_form_law {
+    ($(#[$doc:meta])* $name:ident, $law_name:literal, $rupture:expr, $min_volume:expr, $force:expr) => {
         $(#[$doc])*
         #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
         pub struct $name;
+
+        impl $name {
+            const FORCE: fn(&BridgeInput) -> (f64, Option<f64>, Option<f64>) = $force;
+            const RUPTURE: fn(&BridgeInput) -> Result<f64, CapillaryError> = $rupture;
+        }
 
         impl BridgeLaw for $name {
             fn name(&self) -> &'static str {
@@ -413,14 +420,29 @@ macro_rules! yade_law {
 
             fn rupture_gap(&self, input: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
                 input.validate()?;
-                yade_rupture(input).map(Some)
+                Self::RUPTURE(input).map(Some)
             }
 
             fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
-                let f: fn(&BridgeInput) -> (f64, Option<f64>, Option<f64>) = $force;
-                closed_form_outcome(input, yade_rupture(input), 0.0, || f(input))
+                closed_form_outcome(input, Self::RUPTURE(input), $min_volume, || Self::FORCE(input))
+            }
+
+            fn evaluate_below_rupture(
+                &self,
+                input: &BridgeInput,
+                rupture_gap: f64,
+                _hint: &mut f64,
+            ) -> Result<BridgeOutcome, CapillaryError> {
+                closed_form_outcome(input, Ok(rupture_gap), $min_volume, || Self::FORCE(input))
             }
         }
+    };
+}
+
+/// A YADE ViscElCap law: YADE's rupture rule, no minimum volume.
+macro_rules! yade_law {
+    ($(#[$doc:meta])* $name:ident, $law_name:literal, $force:expr) => {
+        closed_form_law!($(#[$doc])* $name, $law_name, yade_rupture, 0.0, $force);
     };
 }
 
@@ -495,66 +517,26 @@ yade_law!(
     }
 );
 
-/// LIGGGHTS `easo/capillary/viscous` capillary force as LIGGGHTS 3.8.0 computes it
-/// ([`easo_force`]), with the Lian rupture rule ([`crate::rupture::lian`]) and LIGGGHTS's
-/// minimum bond volume ([`LIGGGHTS_MIN_BOND_VOLUME`], in cgs). One contact angle, used
-/// as is (see the module's note on LIGGGHTS's `0.5 theta_i theta_j`).
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Easo;
+closed_form_law!(
+    /// LIGGGHTS `easo/capillary/viscous` capillary force as LIGGGHTS 3.8.0 computes it
+    /// ([`easo_force`]), with the Lian rupture rule ([`crate::rupture::lian`]) and LIGGGHTS's
+    /// minimum bond volume ([`LIGGGHTS_MIN_BOND_VOLUME`], in cgs). One contact angle, used
+    /// as is (see the module's note on LIGGGHTS's `0.5 theta_i theta_j`).
+    Easo,
+    "easo",
+    liggghts_rupture,
+    LIGGGHTS_MIN_BOND_VOLUME,
+    |i| (easo_force(i.radius1, i.radius2, i.gap, i.volume, i.contact_angle, i.surface_tension), None, None)
+);
 
-impl BridgeLaw for Easo {
-    fn name(&self) -> &'static str {
-        "easo"
-    }
-
-    fn rupture_gap(&self, input: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
-        input.validate()?;
-        liggghts_rupture(input).map(Some)
-    }
-
-    fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
-        closed_form_outcome(input, liggghts_rupture(input), LIGGGHTS_MIN_BOND_VOLUME, || {
-            let f = easo_force(
-                input.radius1,
-                input.radius2,
-                input.gap,
-                input.volume,
-                input.contact_angle,
-                input.surface_tension,
-            );
-            (f, None, None)
-        })
-    }
-}
-
-/// LIGGGHTS `washino/capillary/viscous` capillary force as LIGGGHTS 3.8.0 computes it
-/// ([`washino_force`]: Rabinovich with R_eff = R1 R2 / (R1 + R2)), with the Lian rupture
-/// rule ([`crate::rupture::lian`]) and LIGGGHTS's minimum bond volume. At s = 0 the touching
-/// value 2 pi R_eff gamma cos theta: the force jumps at contact, as in LIGGGHTS.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Washino;
-
-impl BridgeLaw for Washino {
-    fn name(&self) -> &'static str {
-        "washino"
-    }
-
-    fn rupture_gap(&self, input: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
-        input.validate()?;
-        liggghts_rupture(input).map(Some)
-    }
-
-    fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
-        closed_form_outcome(input, liggghts_rupture(input), LIGGGHTS_MIN_BOND_VOLUME, || {
-            let f = washino_force(
-                input.radius1,
-                input.radius2,
-                input.gap,
-                input.volume,
-                input.contact_angle,
-                input.surface_tension,
-            );
-            (f, None, None)
-        })
-    }
-}
+closed_form_law!(
+    /// LIGGGHTS `washino/capillary/viscous` capillary force as LIGGGHTS 3.8.0 computes it
+    /// ([`washino_force`]: Rabinovich with R_eff = R1 R2 / (R1 + R2)), with the Lian rupture
+    /// rule ([`crate::rupture::lian`]) and LIGGGHTS's minimum bond volume. At s = 0 the touching
+    /// value 2 pi R_eff gamma cos theta: the force jumps at contact, as in LIGGGHTS.
+    Washino,
+    "washino",
+    liggghts_rupture,
+    LIGGGHTS_MIN_BOND_VOLUME,
+    |i| (washino_force(i.radius1, i.radius2, i.gap, i.volume, i.contact_angle, i.surface_tension), None, None)
+);

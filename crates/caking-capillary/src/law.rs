@@ -157,6 +157,22 @@ pub trait BridgeLaw: Send + Sync {
         let _ = hint;
         self.evaluate(input)
     }
+
+    /// As [`BridgeLaw::evaluate_warm`] for a caller that already holds this bridge's
+    /// rupture gap `rupture_gap` [m] (the value [`BridgeLaw::rupture_gap`] returned for the
+    /// same radii, volume and contact angle, computed once since the volume is fixed). The
+    /// answer is the same; laws whose `evaluate` re-derives the rupture distance on every
+    /// call (the closed forms: a cube root per call) use the given one instead. This is the
+    /// engine's per-bridge, per-step entry point.
+    fn evaluate_below_rupture(
+        &self,
+        input: &BridgeInput,
+        rupture_gap: f64,
+        hint: &mut f64,
+    ) -> Result<BridgeOutcome, CapillaryError> {
+        let _ = rupture_gap;
+        self.evaluate_warm(input, hint)
+    }
 }
 
 /// A bridge at a prescribed suction (humidity via Kelvin): the liquid volume follows.
@@ -409,5 +425,14 @@ impl BridgeLaw for AnyLaw {
 
     fn evaluate_warm(&self, input: &BridgeInput, hint: &mut f64) -> Result<BridgeOutcome, CapillaryError> {
         dispatch!(self, law => law.evaluate_warm(input, hint))
+    }
+
+    fn evaluate_below_rupture(
+        &self,
+        input: &BridgeInput,
+        rupture_gap: f64,
+        hint: &mut f64,
+    ) -> Result<BridgeOutcome, CapillaryError> {
+        dispatch!(self, law => law.evaluate_below_rupture(input, rupture_gap, hint))
     }
 }

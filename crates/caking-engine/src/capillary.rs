@@ -384,7 +384,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
                 contact_angle: params.contact_angle,
                 surface_tension: params.surface_tension,
             };
-            match law.evaluate_warm(&input, &mut b.hint) {
+            match law.evaluate_below_rupture(&input, b.rupture_gap, &mut b.hint) {
                 Ok(BridgeOutcome::Bridge(f)) => {
                     out.magnitude = f.force;
                     out.force = normal * f.force;
@@ -407,7 +407,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
                 b.volume,
             );
             let mut hint = b.hint;
-            let source = match self.law.evaluate_warm(&input, &mut hint) {
+            let source = match self.law.evaluate_below_rupture(&input, b.rupture_gap, &mut hint) {
                 Err(e) => e,
                 Ok(_) => CapillaryError::NoConvergence {
                     solver: "bridge law",
