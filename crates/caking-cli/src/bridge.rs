@@ -69,9 +69,9 @@ pub struct BridgeArgs {
     /// Sweep: number of gaps, evenly spaced, ends included.
     #[arg(long, default_value_t = 50)]
     points: usize,
-    /// Output format.
-    #[arg(long, value_enum, default_value_t = Format::Table)]
-    format: Format,
+    /// Output format (default: table for one bridge, CSV for a sweep).
+    #[arg(long, value_enum)]
+    format: Option<Format>,
 }
 
 /// One evaluated bridge, as printed.
@@ -242,7 +242,10 @@ pub fn main(args: BridgeArgs) -> Result<(), CliError> {
         .collect::<Result<Vec<_>, _>>()?;
     let sweep = gaps.len() > 1;
     let mut out = std::io::stdout().lock();
-    let written = match args.format {
+    let format = args
+        .format
+        .unwrap_or(if sweep { Format::Csv } else { Format::Table });
+    let written = match format {
         Format::Json if sweep => {
             serde_json::to_writer_pretty(&mut out, &reports).map_err(anyhow::Error::from)
         }
