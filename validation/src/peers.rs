@@ -6,6 +6,8 @@
 //! `validation/tests/peer_pairs.rs`; this module only reads the committed CSVs, so it runs
 //! in well under a second and needs no peer installed.
 
+pub mod engine;
+
 use std::collections::BTreeMap;
 use std::path::Path;
 
