@@ -529,6 +529,18 @@ pub fn tensile<C: ContactLaw, W: Wetting>(
     options: &TensileOptions,
     progress: &mut dyn FnMut(&StressSample),
 ) -> Result<TensileCurve, EngineError> {
+    tensile_observed(sim, layers, options, &mut |s, _| progress(s))
+}
+
+/// [`tensile`], with the simulation passed to `observe` beside each sample (read-only), so
+/// that a caller can snapshot the state at the peak (e.g. [`Simulation::vtu`]) while the
+/// test runs. The first call is at zero displacement.
+pub fn tensile_observed<C: ContactLaw, W: Wetting>(
+    sim: &mut Simulation<C, W>,
+    layers: &Layers,
+    options: &TensileOptions,
+    observe: &mut dyn FnMut(&StressSample, &Simulation<C, W>),
+) -> Result<TensileCurve, EngineError> {
     let v = require_positive("tensile.velocity", options.velocity)?;
     let max_ratio = require_positive("tensile.max_displacement_ratio", options.max_displacement_ratio)?;
     if let Some(f) = options.stop_below_fraction {
@@ -569,7 +581,7 @@ pub fn tensile<C: ContactLaw, W: Wetting>(
     let mut samples = Vec::new();
     let mut first = measure(sim, layers, 0.0, true);
     first.time = 0.0;
-    progress(&first);
+    observe(&first, sim);
     samples.push(first);
     let (mut peak, mut strength) = (0, first.cross_section);
     let mut below_since: Option<f64> = None;
@@ -579,7 +591,7 @@ pub fn tensile<C: ContactLaw, W: Wetting>(
         let d = v * t;
         let mut s = measure(sim, layers, d, true);
         s.time = t;
-        progress(&s);
+        observe(&s, sim);
         samples.push(s);
         if s.cross_section > strength {
             strength = s.cross_section;
@@ -709,4 +721,303 @@ pub fn seed_rev(
         energy: false,
     };
     Simulation::new(particles, domain, contact, stage, settings)
+}
+
+/// What [`distribute_humidity`] did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HumidityReport {
+    /// Relative humidity (water activity) a_w [-].
+    pub humidity: f64,
+    /// Kelvin suction Dp = -(R_g T / V_m) ln a_w [Pa] (seed eq. 2; physics.md section 5).
+    pub suction: f64,
+    /// Kelvin radius r_c = 2 gamma / Dp [m] (infinite at a_w = 1).
+    pub kelvin_radius: f64,
+    /// Pairs with gap <= cut-off; those where no toroidal bridge exists at this suction
+    /// (gap too wide for the meniscus curvature) get none.
+    pub pairs_within_cutoff: usize,
+    /// The liquid placed: `saturation` is the resulting degree, liquid / pore volume, and
+    /// `volume_per_bridge` the mean bridge volume.
+    pub liquid: LiquidReport,
+}
+
+/// Liquid in equilibrium with a humidity `humidity` (a_w in (0, 1]): every pair with gap
+/// s <= `cutoff_ratio` R* gets a bridge of the volume that a toroidal bridge (seed eqs. 1-4)
+/// has at the Kelvin suction Dp = -(R_g T / V_m) ln a_w (seed eq. 2, physics.md section 5)
+/// at its current gap, replacing any bridges the stage had; from then on each bridge keeps
+/// its volume (the seed's fixed-volume rule), so the suction of a stretched bridge drifts
+/// from the Kelvin value as in a fast (undrained) test.
+///
+/// Choices: the toroidal shape gives the volume whatever law the stage evaluates the force
+/// with (the Kelvin volume is a property of the equilibrium meniscus, and the toroidal model
+/// is the seed's); between unequal spheres the equal-sphere solution at the Derjaguin radius
+/// R* = 2 R_i R_j / (R_i + R_j) is used; an overlapping pair (s < 0) is taken at s = 0; R_g T /
+/// V_m comes from `liquid` (its surface tension is not used: the stage's gamma sets the
+/// meniscus). A pair with no toroidal bridge at this suction gets none. At a_w = 1 (zero
+/// suction) every bridge fills its whole condensation window.
+///
+/// Errors: a humidity outside (0, 1], a cut-off as in [`distribute_liquid`], no bridge at all.
+pub fn distribute_humidity<C: ContactLaw, L: BridgeLaw>(
+    sim: &mut Simulation<C, CapillaryStage<L>>,
+    humidity: f64,
+    liquid: &caking_capillary::kelvin::Liquid,
+    cutoff_ratio: f64,
+) -> Result<HumidityReport, EngineError> {
+    use caking_capillary::{BridgeInput, SuctionLaw};
+    if !(humidity.is_finite() && humidity > 0.0 && humidity <= 1.0) {
+        return Err(EngineError::InvalidParameter {
+            name: "distribute_liquid.humidity".into(),
+            value: humidity,
+            requirement: "in (0, 1] (relative humidity as a fraction)",
+        });
+    }
+    require_positive("distribute_liquid.cutoff_ratio", cutoff_ratio)?;
+    let r_max = sim.particles.max_radius();
+    if cutoff_ratio * r_max > sim.neighbours.range * (1.0 + 1e-12) {
+        return Err(EngineError::InvalidParameter {
+            name: "distribute_liquid.cutoff_ratio".into(),
+            value: cutoff_ratio,
+            requirement: "within the neighbour range the simulation was built with (the capillary \
+                          stage's condensation cut-off)",
+        });
+    }
+    let suction = liquid
+        .suction_from_activity(humidity)
+        .map_err(|_| EngineError::InvalidParameter {
+            name: "distribute_liquid.humidity".into(),
+            value: humidity,
+            requirement: "a finite Kelvin suction",
+        })?
+        .max(0.0);
+    let gamma = sim.wetting.params.surface_tension;
+    let theta = sim.wetting.params.contact_angle;
+    let kelvin_radius = if suction > 0.0 {
+        2.0 * gamma / suction
+    } else {
+        f64::INFINITY
+    };
+    sim.compute_forces()?;
+    let shape = caking_capillary::toroidal::Toroidal::boundary();
+    let p = &sim.particles;
+    let mut bridges = Vec::new();
+    let mut within = 0;
+    for &(i, j) in &sim.neighbours.pairs {
+        let (iu, ju) = (i as usize, j as usize);
+        let (ri, rj) = (p.radius[iu], p.radius[ju]);
+        let r_star = 2.0 * ri * rj / (ri + rj);
+        let d = sim.domain.min_image(p.position[ju] - p.position[iu]);
+        let gap = d.norm() - ri - rj;
+        if gap > cutoff_ratio * r_star {
+            continue;
+        }
+        within += 1;
+        let bridge = shape
+            .at_suction(r_star, gap.max(0.0), suction, theta, gamma)
+            .map_err(|source| EngineError::BridgeLaw { i: iu, j: ju, source })?;
+        let Some(b) = bridge else { continue };
+        let input = BridgeInput {
+            radius1: ri,
+            radius2: rj,
+            gap: 0.0,
+            volume: b.volume,
+            contact_angle: theta,
+            surface_tension: gamma,
+        };
+        let rupture = sim
+            .wetting
+            .law
+            .rupture_gap(&input)
+            .map_err(|source| EngineError::BridgeLaw { i: iu, j: ju, source })?
+            .unwrap_or(f64::INFINITY);
+        bridges.push(crate::capillary::Bridge {
+            i: i.min(j),
+            j: i.max(j),
+            volume: b.volume,
+            rupture_gap: rupture,
+            hint: f64::NAN,
+        });
+    }
+    if bridges.is_empty() {
+        return Err(EngineError::InvalidSetup(format!(
+            "distribute_liquid: at humidity {humidity} (Kelvin suction {suction:e} Pa) no pair of the {within} \
+             within the cut-off holds a toroidal bridge"
+        )));
+    }
+    bridges.sort_by_key(|b| (b.i, b.j));
+    let formed = bridges.len();
+    let total: f64 = bridges.iter().map(|b| b.volume).sum();
+    let pores = sim.domain.volume() - sim.particles.solid_volume();
+    if pores <= 0.0 {
+        return Err(EngineError::InvalidSetup(format!(
+            "distribute_liquid: pore volume {pores:e} m^3 is not positive (box volume minus solid volume)"
+        )));
+    }
+    sim.wetting.params.formation = Formation::Condensation { cutoff_ratio };
+    let n = sim.particles.len();
+    sim.wetting.restore(bridges, 0.0, n)?;
+    let ruptures = sim.wetting.ruptures;
+    sim.compute_forces()?;
+    Ok(HumidityReport {
+        humidity,
+        suction,
+        kelvin_radius,
+        pairs_within_cutoff: within,
+        liquid: LiquidReport {
+            saturation: total / pores,
+            pore_volume: pores,
+            bridges: formed,
+            volume_per_bridge: total / formed as f64,
+            liquid: total,
+            ruptured_at_once: (sim.wetting.ruptures - ruptures) as usize,
+            liquid_released_at_once: sim.wetting.released_liquid(),
+        },
+    })
+}
+
+/// A wetting stage that the liquid phases can fill: implemented by [`CapillaryStage`] (any
+/// law) and by [`crate::capillary::NoCapillary`], where they are an error (a dry scene has no
+/// bridges to fill).
+pub trait LiquidStage: Wetting + Sized {
+    /// [`distribute_liquid`] on a simulation with this stage.
+    fn distribute_saturation<C: ContactLaw>(
+        sim: &mut Simulation<C, Self>,
+        saturation: f64,
+        cutoff_ratio: f64,
+    ) -> Result<LiquidReport, EngineError>;
+    /// [`distribute_humidity`] on a simulation with this stage.
+    fn distribute_humidity<C: ContactLaw>(
+        sim: &mut Simulation<C, Self>,
+        humidity: f64,
+        liquid: &caking_capillary::kelvin::Liquid,
+        cutoff_ratio: f64,
+    ) -> Result<HumidityReport, EngineError>;
+}
+
+impl<L: BridgeLaw> LiquidStage for CapillaryStage<L> {
+    fn distribute_saturation<C: ContactLaw>(
+        sim: &mut Simulation<C, Self>,
+        saturation: f64,
+        cutoff_ratio: f64,
+    ) -> Result<LiquidReport, EngineError> {
+        distribute_liquid(sim, saturation, cutoff_ratio)
+    }
+    fn distribute_humidity<C: ContactLaw>(
+        sim: &mut Simulation<C, Self>,
+        humidity: f64,
+        liquid: &caking_capillary::kelvin::Liquid,
+        cutoff_ratio: f64,
+    ) -> Result<HumidityReport, EngineError> {
+        distribute_humidity(sim, humidity, liquid, cutoff_ratio)
+    }
+}
+
+fn dry_error() -> EngineError {
+    EngineError::InvalidSetup(
+        "distribute_liquid: the simulation has no capillary stage (a scene needs a [capillary] table)".into(),
+    )
+}
+
+impl LiquidStage for crate::capillary::NoCapillary {
+    fn distribute_saturation<C: ContactLaw>(
+        _: &mut Simulation<C, Self>,
+        _: f64,
+        _: f64,
+    ) -> Result<LiquidReport, EngineError> {
+        Err(dry_error())
+    }
+    fn distribute_humidity<C: ContactLaw>(
+        _: &mut Simulation<C, Self>,
+        _: f64,
+        _: &caking_capillary::kelvin::Liquid,
+        _: f64,
+    ) -> Result<HumidityReport, EngineError> {
+        Err(dry_error())
+    }
+}
+
+/// The protocol phases on a simulation whose types are chosen at run time (the scene
+/// crate's [`Protocol`] object): each method calls the generic function of this module of
+/// the same name.
+pub trait Protocol: crate::dynamics::Dynamics {
+    /// [`distribute_liquid`].
+    fn distribute_saturation(
+        &mut self,
+        saturation: f64,
+        cutoff_ratio: f64,
+    ) -> Result<LiquidReport, EngineError>;
+    /// [`distribute_humidity`].
+    fn distribute_humidity(
+        &mut self,
+        humidity: f64,
+        liquid: &caking_capillary::kelvin::Liquid,
+        cutoff_ratio: f64,
+    ) -> Result<HumidityReport, EngineError>;
+    /// [`equilibrate`].
+    fn equilibrate(&mut self, options: &EquilibrateOptions) -> Result<Equilibrium, EngineError>;
+    /// [`Layers::fix`].
+    fn fix_layers(&mut self, thickness: f64) -> Result<Layers, EngineError>;
+    /// [`tensile_observed`], the simulation seen through [`crate::dynamics::Dynamics`].
+    fn tensile(
+        &mut self,
+        layers: &Layers,
+        options: &TensileOptions,
+        observe: &mut dyn FnMut(&StressSample, &dyn crate::dynamics::Dynamics),
+    ) -> Result<TensileCurve, EngineError>;
+    /// Mean particle radius [m].
+    fn mean_radius(&self) -> f64;
+    /// Liquid in the bridges and liquid released by ruptures [m^3].
+    fn liquid(&self) -> (f64, f64);
+    /// The same simulation as a [`crate::dynamics::Dynamics`] object.
+    fn as_dynamics(&self) -> &dyn crate::dynamics::Dynamics;
+    /// The same simulation, boxed as a [`crate::dynamics::Dynamics`] object.
+    fn into_dynamics(self: Box<Self>) -> Box<dyn crate::dynamics::Dynamics>;
+}
+
+impl<C: ContactLaw + 'static, W: LiquidStage + 'static> Protocol for Simulation<C, W>
+where
+    C::History: crate::checkpoint::HistoryIo,
+{
+    fn distribute_saturation(
+        &mut self,
+        saturation: f64,
+        cutoff_ratio: f64,
+    ) -> Result<LiquidReport, EngineError> {
+        W::distribute_saturation(self, saturation, cutoff_ratio)
+    }
+    fn distribute_humidity(
+        &mut self,
+        humidity: f64,
+        liquid: &caking_capillary::kelvin::Liquid,
+        cutoff_ratio: f64,
+    ) -> Result<HumidityReport, EngineError> {
+        W::distribute_humidity(self, humidity, liquid, cutoff_ratio)
+    }
+    fn equilibrate(&mut self, options: &EquilibrateOptions) -> Result<Equilibrium, EngineError> {
+        equilibrate(self, options)
+    }
+    fn fix_layers(&mut self, thickness: f64) -> Result<Layers, EngineError> {
+        Layers::fix(self, thickness)
+    }
+    fn tensile(
+        &mut self,
+        layers: &Layers,
+        options: &TensileOptions,
+        observe: &mut dyn FnMut(&StressSample, &dyn crate::dynamics::Dynamics),
+    ) -> Result<TensileCurve, EngineError> {
+        tensile_observed(self, layers, options, &mut |s, sim| observe(s, sim))
+    }
+    fn mean_radius(&self) -> f64 {
+        mean_radius(self)
+    }
+    fn liquid(&self) -> (f64, f64) {
+        (
+            self.wetting.bridges().iter().map(|b| b.volume).sum(),
+            self.wetting.released_liquid(),
+        )
+    }
+    fn as_dynamics(&self) -> &dyn crate::dynamics::Dynamics {
+        self
+    }
+    fn into_dynamics(self: Box<Self>) -> Box<dyn crate::dynamics::Dynamics> {
+        self
+    }
 }

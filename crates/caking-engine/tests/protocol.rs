@@ -12,7 +12,8 @@ use std::f64::consts::PI;
 use caking_capillary::toroidal::Toroidal;
 use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome};
 use caking_engine::protocol::{
-    distribute_liquid, equilibrate, measure, tensile, EquilibrateOptions, Layers, TensileOptions,
+    distribute_humidity, distribute_liquid, equilibrate, measure, tensile, EquilibrateOptions, Layers,
+    TensileOptions,
 };
 use caking_engine::{
     CapillaryParams, CapillaryStage, Composed, Coulomb, Domain, Formation, LinearSpringDashpot, Particles,
@@ -331,4 +332,105 @@ fn rev_tensile_rises_peaks_and_softens() {
     assert!((pk.reaction_top - pk.cross_section).abs() < tol, "{pk:?}");
     let total = sim.wetting.released_liquid() + sim.wetting.bridges().iter().map(|b| b.volume).sum::<f64>();
     assert!((total / (nu * pores) - 1.0).abs() < 1e-12);
+}
+
+/// Two spheres of radius R on the x axis at gap `s`, in a closed box, no bridge yet.
+fn pair(s: f64) -> Rev {
+    let spheres = [
+        Sphere::at_rest(Vec3::new(-R - 0.5 * s, 0.0, 0.0), R, RHO),
+        Sphere::at_rest(Vec3::new(R + 0.5 * s, 0.0, 0.0), R, RHO),
+    ];
+    let domain = Domain::new(
+        Vec3::new(-10.0 * R, -10.0 * R, -10.0 * R),
+        Vec3::new(10.0 * R, 10.0 * R, 10.0 * R),
+        [false; 3],
+    )
+    .unwrap();
+    let mut p = params(0.0);
+    p.volume = VolumeRule::PerBridge(1e-3 * 4.0 / 3.0 * PI * R.powi(3));
+    let stage = CapillaryStage::new(Toroidal::boundary(), p).unwrap();
+    Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        domain,
+        contact(),
+        stage,
+        settings(),
+    )
+    .unwrap()
+}
+
+/// The Kelvin suction by hand (physics.md section 5: R_g = 8.314462618 J/(mol K),
+/// T = 298.15 K, V_m = 1.8069e-5 m^3/mol).
+fn kelvin_suction(humidity: f64) -> f64 {
+    -8.314462618 * 298.15 / 1.8069e-5 * humidity.ln()
+}
+
+/// physics.md section 5: for R = 2.285 um, a_w = 0.99 gives u* = 43.8 and a contact bridge
+/// of V* = 4.6e-4 (exact meniscus); a_w = 0.999: u* = 4.36, V* = 1.4e-2.
+#[rstest::rstest]
+// The toroidal meniscus is the seed's approximation of the exact one: its contact volume
+// at a given suction lies within a few per cent of the exact one at these volumes; 10 %
+// bounds that and the two-figure reference values.
+#[case(0.99, 4.6e-4, 0.1)]
+#[case(0.999, 1.4e-2, 0.1)]
+fn humidity_gives_the_kelvin_contact_volume(#[case] humidity: f64, #[case] v_star: f64, #[case] tol: f64) {
+    let mut sim = pair(0.0);
+    let water = caking_capillary::kelvin::Liquid::water_25c();
+    let r = distribute_humidity(&mut sim, humidity, &water, 0.3).unwrap();
+    assert!(
+        (r.suction / kelvin_suction(humidity) - 1.0).abs() < 1e-12,
+        "{r:?}"
+    );
+    // u* = Dp R / gamma with the physics.md gamma 0.07197 (the REV stage uses 0.072).
+    assert!((r.suction * R / 0.07197 / (if humidity == 0.99 { 43.8 } else { 4.36 }) - 1.0).abs() < 2e-3);
+    assert_eq!(r.liquid.bridges, 1);
+    let v = sim.wetting.bridges()[0].volume / (4.0 / 3.0 * PI * R.powi(3));
+    eprintln!(
+        "a_w {humidity}: V* = {v:.4e} (physics.md {v_star:e}), u* = {}",
+        r.suction * R / GAMMA
+    );
+    assert!((v / v_star - 1.0).abs() < tol, "V* = {v} vs {v_star}");
+}
+
+#[test]
+fn humidity_bridges_sit_at_the_kelvin_suction_and_wide_gaps_stay_dry() {
+    let water = caking_capillary::kelvin::Liquid::water_25c();
+    // physics.md section 5 / caking-capillary's suction tests: u* = 43.8 (a_w = 0.99) has no
+    // toroidal bridge at s = 0.1 R, u* = 4.36 (0.999) has one.
+    let mut dry = pair(0.1 * R);
+    assert!(distribute_humidity(&mut dry, 0.99, &water, 0.3).is_err());
+    let mut wet = pair(0.1 * R);
+    let r = distribute_humidity(&mut wet, 0.999, &water, 0.3).unwrap();
+    assert_eq!((r.pairs_within_cutoff, r.liquid.bridges), (1, 1));
+    // Every bridge of a REV: its volume, solved back to a filling angle at its gap, gives the
+    // Kelvin suction (volume -> angle is a different solve from suction -> angle).
+    let mut sim = rev(250, 0.01, 9);
+    let r = distribute_humidity(&mut sim, 0.999, &water, 0.3).unwrap();
+    eprintln!("{r:?}");
+    assert!(
+        r.liquid.bridges > 100 && r.liquid.bridges <= r.pairs_within_cutoff,
+        "{r:?}"
+    );
+    let p = &sim.particles;
+    let target = kelvin_suction(0.999);
+    for b in sim.wetting.bridges() {
+        let (i, j) = (b.i as usize, b.j as usize);
+        let d = sim.domain.min_image(p.position[j] - p.position[i]);
+        let gap = (d.norm() - 2.0 * R).max(0.0);
+        let psi = caking_capillary::toroidal::filling_angle(R, gap, b.volume, 0.0)
+            .unwrap()
+            .expect("a bridge");
+        let u = caking_capillary::toroidal::suction(R, gap, psi, 0.0, GAMMA);
+        // Both solves converge to ~1e-14 in the angle; the suction is steep in psi near the
+        // window's edge, so 1e-6 relative.
+        assert!((u / target - 1.0).abs() < 1e-6, "gap {gap:e}: {u} vs {target}");
+    }
+    let total: f64 =
+        sim.wetting.bridges().iter().map(|b| b.volume).sum::<f64>() + sim.wetting.released_liquid();
+    assert!((total / r.liquid.liquid - 1.0).abs() < 1e-12);
+    assert!((r.liquid.saturation * r.liquid.pore_volume / r.liquid.liquid - 1.0).abs() < 1e-12);
+    for bad in [0.0, -0.5, 1.01, f64::NAN] {
+        let e = distribute_humidity(&mut sim, bad, &water, 0.3).unwrap_err();
+        assert!(e.to_string().contains("humidity"), "{e}");
+    }
 }
