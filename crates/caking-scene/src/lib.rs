@@ -11,6 +11,7 @@
 pub mod file;
 mod lower;
 mod particles_csv;
+pub mod phases;
 
 use std::path::{Path, PathBuf};
 
@@ -91,10 +92,82 @@ pub fn locate_key(text: &str, table: &str, key: &str) -> Option<usize> {
     None
 }
 
+/// The line where `key` is set inside the `index`-th (0-based) `[[table]]` array entry.
+pub fn locate_nth_key(text: &str, table: &str, index: usize, key: &str) -> Option<usize> {
+    let header = format!("[[{table}]]");
+    let mut seen: Option<usize> = None;
+    let mut inside = false;
+    for (k, raw) in text.lines().enumerate() {
+        let line = raw.split('#').next().unwrap_or("").trim();
+        if line.starts_with('[') {
+            inside = line.replace(' ', "") == header && {
+                let n = seen.map_or(0, |s| s + 1);
+                seen = Some(n);
+                n == index
+            };
+            continue;
+        }
+        if inside {
+            if let Some((lhs, _)) = line.split_once('=') {
+                if lhs.trim() == key {
+                    return Some(k + 1);
+                }
+            }
+        }
+    }
+    None
+}
+
+/// The line of the `index`-th (0-based) `[[table]]` header.
+pub fn locate_nth_table(text: &str, table: &str, index: usize) -> Option<usize> {
+    let header = format!("[[{table}]]");
+    text.lines()
+        .enumerate()
+        .filter(|(_, l)| l.split('#').next().unwrap_or("").trim().replace(' ', "") == header)
+        .nth(index)
+        .map(|(k, _)| k + 1)
+}
+
+/// Inside an array of tables (`[[phase]]`, whose entries are parsed through a tagged enum)
+/// the parser's span covers the whole array; for an unknown field or variant the offending
+/// key or value is found inside that span.
+fn refine_span(text: &str, span: std::ops::Range<usize>, message: &str) -> Option<usize> {
+    let quoted = |prefix: &str| {
+        let rest = message.strip_prefix(prefix)?;
+        let end = rest.find('`')?;
+        Some(rest[..end].to_string())
+    };
+    let region = text.get(span.clone())?;
+    let mut offset = span.start;
+    for line in region.split_inclusive('\n') {
+        let t = line.trim_start();
+        let code = t.split('#').next().unwrap_or("");
+        if let Some(field) = quoted("unknown field `") {
+            if code.split_once('=').is_some_and(|(lhs, _)| lhs.trim() == field) {
+                return Some(offset + line.len() - t.len());
+            }
+        } else if let Some(variant) = quoted("unknown variant `") {
+            if code
+                .split_once('=')
+                .is_some_and(|(_, rhs)| rhs.trim().trim_matches('"') == variant)
+            {
+                return Some(offset + line.len() - t.len());
+            }
+        } else {
+            return None;
+        }
+        offset += line.len();
+    }
+    None
+}
+
 /// Reads and parses a scene file (no validation of values yet: see [`Scene::from_file`]).
 pub fn parse(path: &Path, text: &str) -> Result<file::SceneFile, SceneError> {
     toml::from_str(text).map_err(|e| {
-        let (line, column) = e.span().map_or((1, 1), |s| line_col(text, s.start));
+        let (line, column) = e.span().map_or((1, 1), |s| {
+            let start = refine_span(text, s.clone(), e.message()).unwrap_or(s.start);
+            line_col(text, start)
+        });
         SceneError::Parse {
             path: path.display().to_string(),
             line,

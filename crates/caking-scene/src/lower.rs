@@ -5,14 +5,16 @@ use std::path::{Path, PathBuf};
 
 use caking_capillary::law::AnyLaw;
 use caking_capillary::LawKind;
+use caking_engine::protocol::Protocol;
 use caking_engine::{
     CapillaryParams, CapillaryStage, Composed, ContactLaw, Coulomb, Domain, Dynamics, EngineError, Formation,
     Hertz, LinearSpringDashpot, NoCapillary, NumericalDamping, Off, Particles, Settings, Simulation, Sphere,
-    Vec3, VolumeRule, Wall,
+    Vec3, VolumeRule, Wall, Wetting,
 };
 use rand::{Rng, SeedableRng};
 
-use crate::file::SceneFile;
+use crate::file::{PackingTable, SceneFile};
+use crate::phases::Phase;
 use crate::{locate_key, read_particles_csv, SceneError};
 
 /// The normal contact model chosen by `[contact] model`.
@@ -56,8 +58,10 @@ pub struct Scene {
     pub domain: Domain,
     /// Engine settings.
     pub settings: Settings,
-    /// Steps to run.
+    /// Steps to run without phases (`[simulation] steps`; 0 with phases).
     pub steps: u64,
+    /// Protocol phases in order (empty: run `steps`).
+    pub phases: Vec<Phase>,
     /// Normal model.
     pub contact: ContactChoice,
     /// Friction, if any.
@@ -75,6 +79,10 @@ pub struct Scene {
     /// Steps between checkpoints (0: none).
     pub checkpoint_every: u64,
 }
+
+/// Volume over R_max^3 of the bridges a stage is built with when a distribute_liquid phase
+/// gives the liquid; they are removed before the first step.
+const PLACEHOLDER_VOLUME_STAR: f64 = 1e-4;
 
 /// Box corners and periodicity a particle source may define.
 type FileBox = (Option<[f64; 3]>, Option<[f64; 3]>, Option<[bool; 3]>);
@@ -104,12 +112,14 @@ impl Scene {
             f.particles.spheres.is_some(),
             f.particles.file.is_some(),
             f.particles.lattice.is_some(),
+            f.particles.packing.is_some(),
         ];
         if sources.iter().filter(|&&s| s).count() != 1 {
             return Err(bad(
                 "particles",
                 "spheres",
-                "give exactly one of `spheres`, `file` or `[particles.lattice]`".into(),
+                "give exactly one of `spheres`, `file`, `[particles.lattice]` or `[particles.packing]`"
+                    .into(),
             ));
         }
         let mut file_box: FileBox = (None, None, None);
@@ -127,6 +137,18 @@ impl Scene {
             pf.positions
                 .iter()
                 .zip(&pf.radii)
+                .map(|(&x, &r)| Sphere::at_rest(v3(x), r, density))
+                .collect()
+        } else if let Some(pk) = &f.particles.packing {
+            let periodic = f.domain.periodic.unwrap_or([true; 3]);
+            let packing =
+                generate_packing(pk, periodic).map_err(|(key, m)| bad("particles.packing", key, m))?;
+            let d = packing.domain();
+            file_box = (Some(d.min), Some(d.max), Some(periodic));
+            packing
+                .centres()
+                .iter()
+                .zip(packing.radii())
                 .map(|(&x, &r)| Sphere::at_rest(v3(x), r, density))
                 .collect()
         } else {
@@ -228,12 +250,13 @@ impl Scene {
             Some(t) => Some(
                 Coulomb::new(
                     t.coefficient,
-                    t.stiffness_ratio.unwrap_or(1.0),
+                    t.stiffness_ratio.unwrap_or(2.0 / 7.0),
                     t.damping_ratio.unwrap_or(1.0),
                 )
                 .map_err(|e| engine_error(path, text, e))?,
             ),
         };
+        let r_max = spheres.iter().map(|s| s.radius).fold(0.0, f64::max);
         let wet = match &f.capillary {
             None => None,
             Some(c) => {
@@ -263,7 +286,29 @@ impl Scene {
                         ))
                     }
                 };
+                let distributes = f
+                    .phases
+                    .iter()
+                    .any(|p| matches!(p, crate::file::PhaseTable::DistributeLiquid(_)));
                 let volume = match (c.volume, c.saturation) {
+                    (Some(_), _) | (_, Some(_)) if distributes => {
+                        let key = if c.volume.is_some() {
+                            "volume"
+                        } else {
+                            "saturation"
+                        };
+                        return Err(bad(
+                            "capillary",
+                            key,
+                            "not used with a distribute_liquid phase, which gives the liquid: remove it"
+                                .into(),
+                        ));
+                    }
+                    // No liquid before the distribute_liquid phase: the stage is built with a
+                    // placeholder volume and its bridges removed at once (see `finish`).
+                    (None, None) if distributes => {
+                        VolumeRule::PerBridge(PLACEHOLDER_VOLUME_STAR * r_max.powi(3))
+                    }
                     (Some(v), None) => VolumeRule::PerBridge(v),
                     (None, Some(s)) => VolumeRule::Saturation(s),
                     _ => {
@@ -364,15 +409,39 @@ impl Scene {
                 .map_err(|e| engine_error(path, text, e))?,
             ),
         };
-        let steps = f.simulation.steps;
         let out = f.output.clone();
-        let csv_every = out
-            .as_ref()
-            .and_then(|o| o.csv_every)
-            .unwrap_or((steps / 100).max(1));
-        if csv_every == 0 {
+        let csv_given = out.as_ref().and_then(|o| o.csv_every);
+        if csv_given == Some(0) {
             return Err(bad("output", "csv_every", "must be >= 1".into()));
         }
+        let steps = match (f.simulation.steps, f.phases.is_empty()) {
+            (Some(s), true) => s,
+            (None, true) => {
+                return Err(bad(
+                    "simulation",
+                    "steps",
+                    "missing: give [simulation] steps, or [[phase]] tables".into(),
+                ))
+            }
+            (Some(_), false) => {
+                return Err(bad(
+                    "simulation",
+                    "steps",
+                    "not used with [[phase]] tables: give a phase with kind = \"run\" and steps instead"
+                        .into(),
+                ))
+            }
+            (None, false) => 0,
+        };
+        let csv_every = csv_given.unwrap_or((steps / 100).max(1));
+        let mean_radius = spheres.iter().map(|s| s.radius).sum::<f64>() / spheres.len().max(1) as f64;
+        let phases = crate::phases::lower_phases(
+            &f,
+            &domain,
+            mean_radius,
+            csv_given,
+            &|n: usize, key: &str, m: String| invalid_phase(path, text, n, key, m),
+        )?;
         Ok(Scene {
             path: path.to_path_buf(),
             text: text.to_string(),
@@ -390,6 +459,7 @@ impl Scene {
                 energy: f.simulation.energy.unwrap_or(false),
             },
             steps,
+            phases,
             contact,
             friction,
             wet,
@@ -412,6 +482,11 @@ impl Scene {
 
     /// Builds the simulation with `threads` (overriding the scene's) worker threads.
     pub fn build(&self, threads: Option<usize>) -> Result<Box<dyn Dynamics>, SceneError> {
+        Ok(self.build_protocol(threads)?.into_dynamics())
+    }
+
+    /// Builds the simulation as a [`Protocol`] object, which also runs the phases.
+    pub fn build_protocol(&self, threads: Option<usize>) -> Result<Box<dyn Protocol>, SceneError> {
         let mut settings = self.settings.clone();
         if let Some(t) = threads {
             settings.threads = t;
@@ -464,7 +539,7 @@ impl Scene {
         particles: Particles,
         settings: Settings,
         contact: C,
-    ) -> Result<Box<dyn Dynamics>, SceneError> {
+    ) -> Result<Box<dyn Protocol>, SceneError> {
         match self.vdw {
             None => self.finish(particles, settings, contact),
             Some(vdw) => self.finish(particles, settings, caking_engine::WithVdw { contact, vdw }),
@@ -476,21 +551,34 @@ impl Scene {
         particles: Particles,
         settings: Settings,
         contact: C,
-    ) -> Result<Box<dyn Dynamics>, SceneError> {
-        let sim: Box<dyn Dynamics> = match &self.wet {
+    ) -> Result<Box<dyn Protocol>, SceneError> {
+        let sim: Box<dyn Protocol> = match &self.wet {
             None => Box::new(
                 Simulation::new(particles, self.domain, contact, NoCapillary, settings)
                     .map_err(|e| self.engine(e))?,
             ),
             Some(w) => {
                 let stage = CapillaryStage::new(AnyLaw::new(w.law), w.params).map_err(|e| self.engine(e))?;
-                Box::new(
-                    Simulation::new(particles, self.domain, contact, stage, settings)
-                        .map_err(|e| self.engine(e))?,
-                )
+                let mut sim = Simulation::new(particles, self.domain, contact, stage, settings)
+                    .map_err(|e| self.engine(e))?;
+                if self.liquid_from_phase() {
+                    let n = sim.particles.len();
+                    sim.wetting
+                        .restore(Vec::new(), 0.0, n)
+                        .map_err(|e| self.engine(e))?;
+                    sim.compute_forces().map_err(|e| self.engine(e))?;
+                }
+                Box::new(sim)
             }
         };
         Ok(sim)
+    }
+
+    /// Whether a distribute_liquid phase gives the liquid (the stage starts without bridges).
+    pub fn liquid_from_phase(&self) -> bool {
+        self.phases
+            .iter()
+            .any(|p| matches!(p, Phase::DistributeLiquid { .. }))
     }
 
     fn engine(&self, e: EngineError) -> SceneError {
@@ -501,6 +589,59 @@ impl Scene {
     pub fn error_at(&self, table: &str, key: &str, message: impl Into<String>) -> SceneError {
         self.invalid(table, key, message)
     }
+}
+
+/// An error about `key` of the `index`-th (0-based) `[[phase]]` table.
+fn invalid_phase(path: &Path, text: &str, index: usize, key: &str, message: String) -> SceneError {
+    SceneError::Invalid {
+        path: path.display().to_string(),
+        line: crate::locate_nth_key(text, "phase", index, key),
+        key: format!("phase[{}].{key}", index + 1),
+        message,
+    }
+}
+
+/// Generates the `[particles.packing]` packing; errors name the key.
+fn generate_packing(
+    t: &PackingTable,
+    periodic: [bool; 3],
+) -> Result<caking_packing::Packing, (&'static str, String)> {
+    use caking_packing::{PackRequest, PackingError, SizeDistribution};
+    let sizes = match (t.radius, t.radius_min, t.radius_max, t.median, t.sigma) {
+        (Some(radius), None, None, None, None) => SizeDistribution::Mono { radius },
+        (None, Some(min), Some(max), None, None) => SizeDistribution::Uniform { min, max },
+        (None, None, None, Some(median), Some(sigma)) => SizeDistribution::LogNormal { median, sigma },
+        _ => {
+            return Err((
+                "radius",
+                "give `radius` (monosized), or `radius_min` and `radius_max` (uniform), or `median` and \
+                 `sigma` (log-normal)"
+                    .into(),
+            ))
+        }
+    };
+    let request = PackRequest {
+        count: t.count,
+        porosity: t.porosity,
+        sizes,
+        periodic,
+        seed: t.seed,
+    };
+    caking_packing::pack(&request, &mut |_| {})
+        .map(|(p, _)| p)
+        .map_err(|e| {
+            let key = match &e {
+                PackingError::InvalidParameter { name, .. } => match *name {
+                    "porosity" => "porosity",
+                    "count" => "count",
+                    "radius" | "min" | "max" | "median" | "sigma" => "radius",
+                    _ => "count",
+                },
+                PackingError::Jammed { .. } => "porosity",
+                _ => "count",
+            };
+            (key, format!("caking-packing: {e}"))
+        })
 }
 
 fn invalid_in(path: &Path, text: &str, table: &str, key: &str, message: impl Into<String>) -> SceneError {

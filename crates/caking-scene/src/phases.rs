@@ -1,0 +1,375 @@
+//! The scene's protocol phases (`[[phase]]` tables, issue 5): validated values, run in order
+//! by the CLI through [`caking_engine::protocol::Protocol`].
+//!
+//! ```toml
+//! [[phase]]
+//! kind = "distribute_liquid"   # liquid into bridges within the [capillary] cut-off
+//! saturation = 0.0064          # nu = liquid / pore volume; or: humidity = 0.8 (Kelvin)
+//!
+//! [[phase]]
+//! kind = "equilibrate"         # until KE < kinetic_energy_ratio x N_b F R
+//! kinetic_energy_ratio = 1e-6
+//! max_time = 1e-4              # s
+//!
+//! [[phase]]
+//! kind = "tensile"             # bottom layer fixed, top layer pulled up
+//! layer_thickness_radii = 2.0
+//! velocity = 0.1               # m/s
+//! displacement_radii = 0.6
+//!
+//! [[phase]]
+//! kind = "run"                 # plain steps with the [output] series
+//! steps = 1000
+//! ```
+//!
+//! Humidity: `distribute_liquid` with `humidity = a_w` gives each pair within the cut-off
+//! the volume of a toroidal bridge at the Kelvin suction Dp = -(R_g T / V_m) ln a_w (seed
+//! eq. 2) at its gap when the phase runs, then keeps that volume fixed (the seed's rule);
+//! see [`caking_engine::protocol::distribute_humidity`].
+
+use std::fmt;
+
+use caking_capillary::kelvin::Liquid;
+use caking_engine::protocol::{EquilibrateOptions, TensileOptions};
+
+/// Where a `distribute_liquid` phase takes its liquid from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum LiquidSource {
+    /// Saturation degree nu [-], spread equally over the bridges (the seed).
+    Saturation(f64),
+    /// Relative humidity a_w [-] and the liquid for the Kelvin equation.
+    Humidity {
+        /// a_w in (0, 1].
+        humidity: f64,
+        /// Molar volume and temperature (the surface tension is the stage's).
+        liquid: Liquid,
+    },
+}
+
+/// A validated protocol phase.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Phase {
+    /// Fill the bridges.
+    DistributeLiquid {
+        /// Saturation or humidity.
+        source: LiquidSource,
+        /// Cut-off gap over R* (from `[capillary] cutoff_ratio`).
+        cutoff_ratio: f64,
+    },
+    /// Run to rest.
+    Equilibrate {
+        /// Engine options.
+        options: EquilibrateOptions,
+        /// Whether the time limit is an error.
+        require_converged: bool,
+    },
+    /// The tensile test.
+    Tensile {
+        /// Layer thickness over the mean radius [-].
+        layer_thickness_radii: f64,
+        /// Engine options.
+        options: TensileOptions,
+    },
+    /// Plain steps.
+    Run {
+        /// Steps.
+        steps: u64,
+        /// Steps between CSV rows.
+        csv_every: u64,
+    },
+}
+
+impl Phase {
+    /// The kind as written in the scene.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Phase::DistributeLiquid { .. } => "distribute_liquid",
+            Phase::Equilibrate { .. } => "equilibrate",
+            Phase::Tensile { .. } => "tensile",
+            Phase::Run { .. } => "run",
+        }
+    }
+}
+
+impl fmt::Display for Phase {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Phase::DistributeLiquid {
+                source: LiquidSource::Saturation(nu),
+                cutoff_ratio,
+            } => write!(
+                f,
+                "distribute_liquid: saturation {nu} (nu V_pores spread equally over the pairs with gap <= \
+                 {cutoff_ratio} R*), volume fixed per bridge"
+            ),
+            Phase::DistributeLiquid {
+                source: LiquidSource::Humidity { humidity, liquid },
+                cutoff_ratio,
+            } => {
+                let dp = -liquid.pressure_scale() * humidity.ln();
+                write!(
+                    f,
+                    "distribute_liquid: humidity {humidity} (Kelvin suction {dp:.4e} Pa at {} K): each pair with \
+                     gap <= {cutoff_ratio} R* gets the toroidal volume at that suction, volume then fixed",
+                    liquid.temperature
+                )
+            }
+            Phase::Equilibrate {
+                options: o,
+                require_converged,
+            } => {
+                write!(
+                    f,
+                    "equilibrate: until KE < {:e} N_b F R for {} critical steps (sampled every {} steps), at most \
+                     {:e} s ({})",
+                    o.relative_threshold,
+                    o.window_critical_steps,
+                    o.check_every,
+                    o.max_time,
+                    if *require_converged {
+                        "error if not reached"
+                    } else {
+                        "warning if not reached"
+                    }
+                )?;
+                match o.quench_critical_steps {
+                    Some(q) => write!(f, "; velocity quench tau = {q} critical steps"),
+                    None => write!(f, "; no quench"),
+                }
+            }
+            Phase::Tensile {
+                layer_thickness_radii,
+                options: o,
+            } => {
+                write!(
+                    f,
+                    "tensile: layers {layer_thickness_radii} R thick, top layer at {:e} m/s up to {} R, sample every {} \
+                     steps",
+                    o.velocity, o.max_displacement_ratio, o.sample_every
+                )?;
+                if let Some(s) = o.stop_below_fraction {
+                    write!(
+                        f,
+                        ", ends early below {s} of the peak for {} R",
+                        o.stop_window_ratio
+                    )?;
+                }
+                Ok(())
+            }
+            Phase::Run { steps, csv_every } => write!(f, "run: {steps} steps (CSV every {csv_every})"),
+        }
+    }
+}
+
+/// A phase error: `(phase index, key, message)` to the scene's error.
+pub(crate) type PhaseError<'a> = &'a dyn Fn(usize, &str, String) -> crate::SceneError;
+
+fn positive(bad: PhaseError, n: usize, key: &str, v: f64) -> Result<f64, crate::SceneError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(v)
+    } else {
+        Err(bad(n, key, format!("must be finite and > 0, got {v}")))
+    }
+}
+
+/// Validates the `[[phase]]` tables of `f` (box `domain`, particles of `mean_radius`).
+pub(crate) fn lower_phases(
+    f: &crate::file::SceneFile,
+    domain: &caking_engine::Domain,
+    mean_radius: f64,
+    csv_every: Option<u64>,
+    bad: PhaseError,
+) -> Result<Vec<Phase>, crate::SceneError> {
+    use crate::file::PhaseTable;
+    let mut out = Vec::with_capacity(f.phases.len());
+    let mut tensile_at: Option<usize> = None;
+    for (n, t) in f.phases.iter().enumerate() {
+        let phase = match t {
+            PhaseTable::DistributeLiquid(d) => {
+                let Some(cap) = &f.capillary else {
+                    return Err(bad(
+                        n,
+                        "kind",
+                        "distribute_liquid needs a [capillary] table (the bridge law)".into(),
+                    ));
+                };
+                if cap.formation.as_deref().unwrap_or("condensation") != "condensation" {
+                    return Err(bad(
+                        n,
+                        "kind",
+                        "distribute_liquid needs [capillary] formation = \"condensation\" (it fills the pairs \
+                         within the cut-off)"
+                            .into(),
+                    ));
+                }
+                let cutoff_ratio = cap.cutoff_ratio.unwrap_or(0.3);
+                let source = match (d.saturation, d.humidity) {
+                    (Some(nu), None) => {
+                        if !(nu.is_finite() && nu > 0.0 && nu < 1.0) {
+                            return Err(bad(n, "saturation", format!("must be in (0, 1), got {nu}")));
+                        }
+                        for (key, v) in [("temperature", d.temperature), ("molar_volume", d.molar_volume)] {
+                            if v.is_some() {
+                                return Err(bad(n, key, "only with `humidity` (the Kelvin equation)".into()));
+                            }
+                        }
+                        LiquidSource::Saturation(nu)
+                    }
+                    (None, Some(a)) => {
+                        if !(a.is_finite() && a > 0.0 && a <= 1.0) {
+                            return Err(bad(
+                                n,
+                                "humidity",
+                                format!("must be in (0, 1] (a fraction, not per cent), got {a}"),
+                            ));
+                        }
+                        let water = Liquid::water_25c();
+                        let temperature =
+                            positive(bad, n, "temperature", d.temperature.unwrap_or(water.temperature))?;
+                        let molar_volume = positive(
+                            bad,
+                            n,
+                            "molar_volume",
+                            d.molar_volume.unwrap_or(water.molar_volume),
+                        )?;
+                        let gamma = cap.surface_tension.unwrap_or(0.072);
+                        let liquid = Liquid::new(gamma, molar_volume, temperature)
+                            .map_err(|e| bad(n, "humidity", e.to_string()))?;
+                        LiquidSource::Humidity { humidity: a, liquid }
+                    }
+                    _ => {
+                        return Err(bad(
+                            n,
+                            "saturation",
+                            "give exactly one of `saturation` or `humidity`".into(),
+                        ))
+                    }
+                };
+                Phase::DistributeLiquid { source, cutoff_ratio }
+            }
+            PhaseTable::Equilibrate(e) => {
+                let d = EquilibrateOptions::default();
+                let relative_threshold = positive(
+                    bad,
+                    n,
+                    "kinetic_energy_ratio",
+                    e.kinetic_energy_ratio.unwrap_or(d.relative_threshold),
+                )?;
+                let max_time = positive(bad, n, "max_time", e.max_time.unwrap_or(d.max_time))?;
+                let window_critical_steps = positive(
+                    bad,
+                    n,
+                    "window_critical_steps",
+                    e.window_critical_steps.unwrap_or(d.window_critical_steps),
+                )?;
+                let check_every = e.check_every.unwrap_or(d.check_every);
+                if check_every == 0 {
+                    return Err(bad(n, "check_every", "must be >= 1".into()));
+                }
+                let quench_critical_steps = match (e.quench.unwrap_or(true), e.quench_critical_steps) {
+                    (true, q) => Some(positive(
+                        bad,
+                        n,
+                        "quench_critical_steps",
+                        q.or(d.quench_critical_steps).unwrap_or(50.0),
+                    )?),
+                    (false, None) => None,
+                    (false, Some(_)) => {
+                        return Err(bad(
+                            n,
+                            "quench_critical_steps",
+                            "given with quench = false".into(),
+                        ))
+                    }
+                };
+                Phase::Equilibrate {
+                    options: EquilibrateOptions {
+                        relative_threshold,
+                        max_time,
+                        window_critical_steps,
+                        check_every,
+                        quench_critical_steps,
+                    },
+                    require_converged: e.require_converged.unwrap_or(false),
+                }
+            }
+            PhaseTable::Tensile(t) => {
+                if let Some(first) = tensile_at {
+                    return Err(bad(
+                        n,
+                        "kind",
+                        format!(
+                            "a second tensile phase (the first is phase {}): one per scene",
+                            first + 1
+                        ),
+                    ));
+                }
+                tensile_at = Some(n);
+                if domain.periodic[2] {
+                    return Err(bad(
+                        n,
+                        "kind",
+                        "the tensile test needs a box open along z ([domain] periodic = [.., .., false]): its \
+                         layers are the box's bottom and top"
+                            .into(),
+                    ));
+                }
+                let velocity = positive(bad, n, "velocity", t.velocity)?;
+                let displacement = positive(bad, n, "displacement_radii", t.displacement_radii)?;
+                let thickness = positive(
+                    bad,
+                    n,
+                    "layer_thickness_radii",
+                    t.layer_thickness_radii.unwrap_or(2.0),
+                )?;
+                let height = domain.lengths().z;
+                if 2.0 * thickness * mean_radius >= height {
+                    return Err(bad(
+                        n,
+                        "layer_thickness_radii",
+                        format!(
+                            "{thickness} R = {:e} m: two layers do not fit in the box height {height:e} m",
+                            thickness * mean_radius
+                        ),
+                    ));
+                }
+                let sample_every = t.sample_every.unwrap_or(50);
+                if sample_every == 0 {
+                    return Err(bad(n, "sample_every", "must be >= 1".into()));
+                }
+                if let Some(s) = t.stop_below_fraction {
+                    if !(s.is_finite() && s > 0.0 && s < 1.0) {
+                        return Err(bad(
+                            n,
+                            "stop_below_fraction",
+                            format!("must be in (0, 1), got {s}"),
+                        ));
+                    }
+                }
+                let stop_window_ratio =
+                    positive(bad, n, "stop_window_radii", t.stop_window_radii.unwrap_or(0.05))?;
+                Phase::Tensile {
+                    layer_thickness_radii: thickness,
+                    options: TensileOptions {
+                        velocity,
+                        max_displacement_ratio: displacement,
+                        stop_below_fraction: t.stop_below_fraction,
+                        stop_window_ratio,
+                        sample_every,
+                    },
+                }
+            }
+            PhaseTable::Run(r) => {
+                if r.steps == 0 {
+                    return Err(bad(n, "steps", "must be >= 1".into()));
+                }
+                Phase::Run {
+                    steps: r.steps,
+                    csv_every: csv_every.unwrap_or((r.steps / 100).max(1)),
+                }
+            }
+        };
+        out.push(phase);
+    }
+    Ok(out)
+}

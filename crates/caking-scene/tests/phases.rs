@@ -1,0 +1,226 @@
+//! `[[phase]]` tables and `[particles.packing]`: parse errors with their lines, validated
+//! values named in the errors, the lowered phase list.
+
+use std::path::PathBuf;
+
+use caking_scene::phases::{LiquidSource, Phase};
+use caking_scene::{load, SceneError};
+
+/// Writes `text` to a fresh file (tests run in parallel: every call gets its own name).
+fn write(name: &str, text: &str) -> PathBuf {
+    static COUNT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = COUNT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let name = format!("{k}-{name}");
+    let dir = std::env::temp_dir().join(format!("caking-scene-phases-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let p = dir.join(name);
+    std::fs::write(&p, text).expect("write");
+    p
+}
+
+fn line_of(err: &SceneError) -> Option<usize> {
+    match err {
+        SceneError::Parse { line, .. } => Some(*line),
+        SceneError::Invalid { line, .. } => *line,
+        _ => None,
+    }
+}
+
+/// A small REV: 60 spheres from caking-packing, periodic in x and y, open in z, wet.
+const REV: &str = r#"[simulation]
+dt = 2.5e-9
+
+[domain]
+periodic = [true, true, false]
+
+[particles]
+density = 1500.0
+
+[particles.packing]
+count = 60
+radius = 2.285e-6
+porosity = 0.5
+seed = 4
+
+[contact]
+model = "linear"
+stiffness = 100.0
+
+[capillary]
+law = "toroidal"
+
+[[phase]]
+kind = "distribute_liquid"
+saturation = 0.0256
+
+[[phase]]
+kind = "equilibrate"
+max_time = 2e-5
+
+[[phase]]
+kind = "tensile"
+velocity = 0.2
+displacement_radii = 0.3
+"#;
+
+fn line_in(text: &str, needle: &str) -> usize {
+    text.lines().position(|l| l.contains(needle)).expect("needle") + 1
+}
+
+#[test]
+fn three_phases_lower_in_order_with_their_values() {
+    let scene = load(&write("rev.toml", REV)).unwrap();
+    assert_eq!(scene.spheres.len(), 60);
+    assert_eq!(scene.domain.periodic, [true, true, false]);
+    let kinds: Vec<&str> = scene.phases.iter().map(Phase::kind).collect();
+    assert_eq!(kinds, ["distribute_liquid", "equilibrate", "tensile"]);
+    assert_eq!(
+        scene.phases[0],
+        Phase::DistributeLiquid {
+            source: LiquidSource::Saturation(0.0256),
+            cutoff_ratio: 0.3
+        }
+    );
+    let Phase::Tensile {
+        layer_thickness_radii,
+        options,
+    } = &scene.phases[2]
+    else {
+        panic!("{:?}", scene.phases[2])
+    };
+    assert_eq!(
+        (
+            *layer_thickness_radii,
+            options.velocity,
+            options.max_displacement_ratio
+        ),
+        (2.0, 0.2, 0.3)
+    );
+    // The stage starts dry: the phase gives the liquid.
+    let sim = scene.build(None).unwrap();
+    assert_eq!(sim.bridges().len(), 0);
+}
+
+#[test]
+fn misspelled_phase_key_fails_with_its_line() {
+    let text = REV.replace("velocity = 0.2", "velocty = 0.2");
+    let err = load(&write("typo.toml", &text)).expect_err("typo");
+    assert_eq!(line_of(&err), Some(line_in(&text, "velocty")), "{err}");
+    assert!(err.to_string().contains("velocty"), "{err}");
+    let text = REV.replace("kind = \"equilibrate\"", "kind = \"equilibriate\"");
+    let err = load(&write("kind.toml", &text)).expect_err("unknown kind");
+    assert_eq!(line_of(&err), Some(line_in(&text, "equilibriate")), "{err}");
+    assert!(err.to_string().contains("tensile"), "lists the kinds: {err}");
+}
+
+#[rstest::rstest]
+#[case("velocity = 0.2", "velocity = -0.2", "phase[3].velocity", "-0.2")]
+#[case("velocity = 0.2", "velocity = nan", "phase[3].velocity", "NaN")]
+#[case(
+    "displacement_radii = 0.3",
+    "displacement_radii = 0.0",
+    "phase[3].displacement_radii",
+    "0"
+)]
+#[case("saturation = 0.0256", "saturation = 1.5", "phase[1].saturation", "1.5")]
+#[case("saturation = 0.0256", "humidity = 80.0", "phase[1].humidity", "80")]
+#[case(
+    "saturation = 0.0256",
+    "saturation = 0.01\nhumidity = 0.8",
+    "phase[1].saturation",
+    "exactly one"
+)]
+#[case("max_time = 2e-5", "max_time = -1.0", "phase[2].max_time", "-1")]
+#[case(
+    "velocity = 0.2",
+    "velocity = 0.2\nlayer_thickness_radii = 50.0",
+    "phase[3].layer_thickness_radii",
+    "do not fit"
+)]
+#[case(
+    "law = \"toroidal\"",
+    "law = \"toroidal\"\nsaturation = 0.01",
+    "capillary.saturation",
+    "distribute_liquid"
+)]
+#[case(
+    "periodic = [true, true, false]",
+    "periodic = [true, true, true]",
+    "phase[3].kind",
+    "open along z"
+)]
+#[case("dt = 2.5e-9", "dt = 2.5e-9\nsteps = 100", "simulation.steps", "run")]
+fn bad_phase_values_are_named_with_their_line(
+    #[case] from: &str,
+    #[case] to: &str,
+    #[case] key: &str,
+    #[case] needle: &str,
+) {
+    let text = REV.replacen(from, to, 1);
+    let err = load(&write("bad.toml", &text)).expect_err("bad value");
+    let msg = err.to_string();
+    assert!(msg.contains(key) && msg.contains(needle), "{msg}");
+    let SceneError::Invalid { line: Some(line), .. } = err else {
+        panic!("no line: {msg}")
+    };
+    // The line holds the named key (or, for `kind`, the phase's kind line).
+    let short = key.rsplit('.').next().unwrap();
+    assert!(
+        text.lines().nth(line - 1).unwrap().starts_with(short),
+        "line {line} of\n{text}\n{msg}"
+    );
+}
+
+#[test]
+fn second_tensile_phase_and_dry_distribution_are_refused() {
+    let text = format!("{REV}\n[[phase]]\nkind = \"tensile\"\nvelocity = 0.1\ndisplacement_radii = 0.1\n");
+    let err = load(&write("two.toml", &text)).expect_err("two tensile phases");
+    assert!(err.to_string().contains("second tensile"), "{err}");
+    let text = REV.replace("[capillary]\nlaw = \"toroidal\"\n", "");
+    let err = load(&write("dry.toml", &text)).expect_err("dry");
+    assert!(err.to_string().contains("needs a [capillary] table"), "{err}");
+}
+
+#[test]
+fn humidity_phase_carries_the_kelvin_liquid() {
+    let text = REV.replace("saturation = 0.0256", "humidity = 0.8\ntemperature = 293.15");
+    let scene = load(&write("rh.toml", &text)).unwrap();
+    let Phase::DistributeLiquid {
+        source: LiquidSource::Humidity { humidity, liquid },
+        ..
+    } = scene.phases[0]
+    else {
+        panic!("{:?}", scene.phases[0])
+    };
+    assert_eq!(
+        (humidity, liquid.temperature, liquid.molar_volume),
+        (0.8, 293.15, 1.8069e-5)
+    );
+    let text = REV.replace("saturation = 0.0256", "saturation = 0.01\ntemperature = 293.15");
+    let err = load(&write("rh-bad.toml", &text)).expect_err("temperature without humidity");
+    assert!(err.to_string().contains("phase[1].temperature"), "{err}");
+}
+
+#[test]
+fn packing_table_makes_a_random_packing_at_its_porosity() {
+    let scene = load(&write("pk.toml", REV)).unwrap();
+    let l = scene.domain.lengths();
+    let solid: f64 = scene
+        .spheres
+        .iter()
+        .map(|s| 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3))
+        .sum();
+    // caking-packing sizes the box for the porosity exactly (issue 3); rounding only.
+    assert!((1.0 - solid / (l.x * l.y * l.z) - 0.5).abs() < 1e-9);
+    // The same seed gives the same packing, a different one another.
+    let again = load(&write("pk2.toml", REV)).unwrap();
+    assert_eq!(scene.spheres[7].position, again.spheres[7].position);
+    let other = load(&write("pk3.toml", &REV.replace("seed = 4", "seed = 5"))).unwrap();
+    assert_ne!(scene.spheres[7].position, other.spheres[7].position);
+    let err = load(&write(
+        "pk4.toml",
+        &REV.replace("porosity = 0.5", "porosity = 0.1"),
+    ))
+    .expect_err("jams");
+    assert!(err.to_string().contains("particles.packing.porosity"), "{err}");
+}
