@@ -1,173 +1,132 @@
 //! The seed's figure 7: tensile curves of the capillary REV at six saturation degrees
-//! 0.64 % x {1, 2, 4, 8, 12, 20}, the strength against saturation, and Rumpf's strength
-//! from the simulation's own coordination number and mean bridge force (physics.md
-//! sections 7-8; [`crate::rumpf`]). Nothing is tuned to the seed's 30 %.
+//! 0.64 % x {1, 2, 4, 8, 12, 20}, the strength against saturation over several packings
+//! (mean and scatter), and Rumpf's strength from the simulation's own coordination number
+//! and mean bridge force (physics.md sections 7-8; [`crate::rumpf`]). Nothing is tuned to
+//! the seed's 30 %.
 //!
-//! Protocol ([`caking_engine::protocol`]): a caking-packing packing at porosity 0.5,
-//! periodic in x and y, walled in z (the engine's box is then open in z); liquid spread
-//! over the pairs within 0.3 R; layers of one diameter at the bottom and top made
-//! kinematic; equilibrate (KE < 1e-6 N_b F R); pull the top layer at a constant speed. The
-//! quasi-static speed is checked by pulling one saturation at two speeds.
+//! Protocol ([`caking_engine::protocol`], run by [`crate::studies`]): a caking-packing
+//! packing at porosity 0.5, periodic in x and y, walled in z (the engine's box is then
+//! open in z); liquid spread over the pairs within 0.3 R; layers of one diameter at the
+//! bottom and top made kinematic; equilibrate (KE < 1e-6 N_b F R); pull the top layer at a
+//! constant speed. The defaults ([`Fig7Config::quick`]) are chosen from the accuracy/cost
+//! studies ([`crate::studies_report`]), which justify them in the report.
 
 use std::path::Path;
-use std::time::Instant;
 
 use anyhow::{Context, Result};
-use caking_engine::protocol::{
-    distribute_liquid, equilibrate, seed_rev, tensile, EquilibrateOptions, Equilibrium, Layers, LiquidReport,
-    SeedRevParams, TensileCurve, TensileOptions,
-};
-use caking_engine::{Domain, Vec3};
-use caking_packing::{pack, PackRequest, Packing, SizeDistribution};
 
 use crate::plot::{line_plot, Curve, PlotSpec};
 use crate::report::{Check, Report};
+use crate::studies::{mean_std, Job, Law, Outcome, RevOutcome, RevSpec};
+pub use crate::studies::{run_rev_on, seed_packing, POROSITY, RADIUS};
 use crate::table::{significant, Table};
 
-/// The seed's particle radius [m] (section 3.2).
-pub const RADIUS: f64 = 2.285e-6;
-/// The seed's porosity.
-pub const POROSITY: f64 = 0.5;
 /// The seed's reference saturation degree (0.64 %).
 pub const NU_REF: f64 = 0.0064;
 /// Multiples of the reference saturation in figure 7.
 pub const MULTIPLES: [f64; 6] = [1.0, 2.0, 4.0, 8.0, 12.0, 20.0];
+/// Packing seeds of the figure-7 REVs (the first is the one whose curves are plotted and
+/// on which the studies run).
+pub const SEEDS: [u64; 5] = [20261214, 20261215, 20261216, 20261217, 20261218];
+
+/// The default top-layer speed of `cargo xtask validate` [m/s]; see
+/// [`crate::studies_report`] for the evidence (within 2 % of the slowest speed).
+pub const DEFAULT_VELOCITY: f64 = 0.1;
+/// The default time step [s] (0.041 of the critical step); see [`crate::studies_report`].
+pub const DEFAULT_DT: f64 = 2.5e-9;
+/// The default REV size; see [`crate::studies_report`].
+pub const DEFAULT_PARTICLES: usize = 1000;
+/// Packings per saturation by default.
+pub const DEFAULT_SEEDS: usize = 3;
+/// End of every pull, displacement over R [-].
+pub const MAX_DISPLACEMENT_RATIO: f64 = 0.6;
+/// Every pull ends once the stress has stayed below this fraction of its peak for 0.05 R
+/// (softened; the figure-7 check asks for 80 %).
+pub const STOP_BELOW_FRACTION: f64 = 0.7;
 
 /// Settings of one figure-7 study.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fig7Config {
     /// Particles in the REV.
     pub particles: usize,
-    /// Top-layer speed of the six curves [m/s].
+    /// Top-layer speed of the curves [m/s].
     pub velocity: f64,
-    /// Speeds of the convergence check at [`Fig7Config::check_saturation`] [m/s].
-    pub check_velocities: Vec<f64>,
+    /// Time step [s].
+    pub dt: f64,
+    /// Packing seeds; every saturation is run on each.
+    pub seeds: Vec<u64>,
+    /// Speed of the convergence check on the first packing at
+    /// [`Fig7Config::check_saturation`] [m/s].
+    pub check_velocity: f64,
     /// Saturation of the speed check.
     pub check_saturation: f64,
     /// End of each pull, displacement over R.
     pub max_displacement_ratio: f64,
-    /// Packing seed.
-    pub seed: u64,
 }
 
 impl Fig7Config {
-    /// The quick study of `cargo xtask validate`: 1 000 particles at 0.1 m/s (inertial
-    /// number ~3e-3), checked against 0.05 m/s.
+    /// The study of `cargo xtask validate`: [`DEFAULT_PARTICLES`] particles at
+    /// [`DEFAULT_VELOCITY`] and [`DEFAULT_DT`], [`DEFAULT_SEEDS`] packings, checked against
+    /// half the speed.
     pub fn quick() -> Self {
         Fig7Config {
-            particles: 1000,
-            velocity: 0.1,
-            check_velocities: vec![0.05],
+            particles: DEFAULT_PARTICLES,
+            velocity: DEFAULT_VELOCITY,
+            dt: DEFAULT_DT,
+            seeds: SEEDS[..DEFAULT_SEEDS].to_vec(),
+            check_velocity: 0.5 * DEFAULT_VELOCITY,
             check_saturation: 4.0 * NU_REF,
-            max_displacement_ratio: 0.6,
-            seed: 20261214,
+            max_displacement_ratio: MAX_DISPLACEMENT_RATIO,
         }
     }
 
-    /// A larger study: 2 000 particles at 0.05 m/s, checked against 0.1 and 0.025 m/s.
-    pub fn standard() -> Self {
+    /// The paper-speed campaign of `--full`: the seed's 1e-4 m/s on 10 000 particles,
+    /// three packings, checked against 2e-4 m/s.
+    pub fn full() -> Self {
         Fig7Config {
-            particles: 2000,
-            velocity: 0.05,
-            check_velocities: vec![0.1, 0.025],
+            particles: 10_000,
+            velocity: 1e-4,
+            dt: DEFAULT_DT,
+            seeds: SEEDS[..3].to_vec(),
+            check_velocity: 2e-4,
             check_saturation: 4.0 * NU_REF,
-            max_displacement_ratio: 0.8,
-            seed: 20261214,
+            max_displacement_ratio: MAX_DISPLACEMENT_RATIO,
         }
     }
-}
 
-/// One REV pulled at one saturation.
-#[derive(Debug, Clone)]
-pub struct RevRun {
-    /// Saturation degree nu.
-    pub saturation: f64,
-    /// Top-layer speed [m/s].
-    pub velocity: f64,
-    /// Particles.
-    pub particles: usize,
-    /// Liquid distribution.
-    pub liquid: LiquidReport,
-    /// Equilibration.
-    pub equilibrium: Equilibrium,
-    /// The curve.
-    pub curve: TensileCurve,
-    /// Rumpf, k form, with k and F at the peak [Pa].
-    pub rumpf_k: f64,
-    /// Rumpf, eps form, with F at the peak [Pa].
-    pub rumpf_eps: f64,
-    /// Wall-clock time of distribute + equilibrate + pull [s].
-    pub wall_time_s: f64,
-}
+    /// The run of one saturation on one packing.
+    pub fn spec(&self, saturation: f64, seed: u64, velocity: f64) -> RevSpec {
+        RevSpec {
+            particles: self.particles,
+            seed,
+            saturation,
+            velocity,
+            dt: self.dt,
+            law: Law::Toroidal,
+            max_displacement_ratio: self.max_displacement_ratio,
+            stop_below_fraction: Some(STOP_BELOW_FRACTION),
+        }
+    }
 
-/// A packing of the seed's spheres at porosity 0.5, periodic in x and y, walled in z.
-pub fn seed_packing(particles: usize, seed: u64) -> Result<Packing> {
-    let request = PackRequest {
-        count: particles,
-        porosity: POROSITY,
-        sizes: SizeDistribution::Mono { radius: RADIUS },
-        periodic: [true, true, false],
-        seed,
-    };
-    let (p, _) = pack(&request, &mut |_| {}).context("packing the REV")?;
-    Ok(p)
-}
-
-/// Distributes, equilibrates and pulls the REV of `packing` at `saturation`.
-pub fn run_rev(
-    packing: &Packing,
-    saturation: f64,
-    velocity: f64,
-    max_displacement_ratio: f64,
-    progress: &mut dyn FnMut(f64),
-) -> Result<RevRun> {
-    let t = Instant::now();
-    let d = packing.domain();
-    let domain = Domain::new(
-        Vec3::new(d.min[0], d.min[1], d.min[2]),
-        Vec3::new(d.max[0], d.max[1], d.max[2]),
-        [true, true, false],
-    )?;
-    let centres: Vec<Vec3> = packing
-        .centres()
-        .iter()
-        .map(|c| Vec3::new(c[0], c[1], c[2]))
-        .collect();
-    let params = SeedRevParams::default();
-    let mut sim = seed_rev(&centres, packing.radii(), domain, saturation, &params)?;
-    let liquid = distribute_liquid(&mut sim, saturation, params.cutoff_ratio)?;
-    let r = packing.mean_radius();
-    let layers = Layers::fix(&mut sim, 2.0 * r)?;
-    let equilibrium = equilibrate(&mut sim, &EquilibrateOptions::default())?;
-    let options = TensileOptions {
-        velocity,
-        max_displacement_ratio,
-        stop_below_fraction: None,
-        stop_window_ratio: 0.05,
-        sample_every: 50,
-    };
-    let curve = tensile(&mut sim, &layers, &options, &mut |s| {
-        progress(s.displacement_ratio)
-    })?;
-    let pk = curve.peak_sample();
-    let porosity = packing.porosity();
-    let rumpf_k = crate::rumpf::strength_k(porosity, pk.coordination, pk.mean_bridge_force, 2.0 * r)?;
-    let rumpf_eps = crate::rumpf::strength_eps(porosity, pk.mean_bridge_force, 2.0 * r)?;
-    Ok(RevRun {
-        saturation,
-        velocity,
-        particles: packing.len(),
-        liquid,
-        equilibrium,
-        curve,
-        rumpf_k,
-        rumpf_eps,
-        wall_time_s: t.elapsed().as_secs_f64(),
-    })
+    /// Every job of the study: each saturation on each packing, then the speed check.
+    pub fn jobs(&self) -> Vec<Job> {
+        let mut jobs = Vec::new();
+        for &seed in &self.seeds {
+            for m in MULTIPLES {
+                jobs.push(Job::Rev(self.spec(m * NU_REF, seed, self.velocity)));
+            }
+        }
+        jobs.push(Job::Rev(self.spec(
+            self.check_saturation,
+            self.seeds[0],
+            self.check_velocity,
+        )));
+        jobs
+    }
 }
 
 /// The curve of a run as a table (stresses in Pa).
-pub fn curve_table(run: &RevRun) -> Table {
+pub fn curve_table(run: &RevOutcome) -> Table {
     let mut t = Table::new(&[
         "displacement_ratio",
         "cross_section_pa",
@@ -197,57 +156,76 @@ pub fn curve_table(run: &RevRun) -> Table {
     t
 }
 
-/// Runs `jobs` (saturation, velocity) on two worker threads (the machine's cores), each
-/// simulation single-threaded; results in job order.
-fn run_all(packing: &Packing, jobs: &[(f64, f64)], max_ratio: f64) -> Result<Vec<RevRun>> {
-    let next = std::sync::atomic::AtomicUsize::new(0);
-    let results: std::sync::Mutex<Vec<Option<Result<RevRun>>>> =
-        std::sync::Mutex::new((0..jobs.len()).map(|_| None).collect());
-    std::thread::scope(|s| {
-        for _ in 0..2 {
-            s.spawn(|| loop {
-                let k = next.fetch_add(1, std::sync::atomic::Ordering::SeqCst);
-                if k >= jobs.len() {
-                    break;
-                }
-                let (nu, v) = jobs[k];
-                let r = run_rev(packing, nu, v, max_ratio, &mut |_| {});
-                if let Ok(run) = &r {
-                    eprintln!(
-                        "  fig7: nu {:.4} v {} m/s: strength {:.0} Pa, {:.0} s",
-                        nu, v, run.curve.strength, run.wall_time_s
-                    );
-                }
-                results.lock().expect("no panics while holding the lock")[k] = Some(r);
-            });
-        }
-    });
-    results
-        .into_inner()
-        .expect("workers done")
-        .into_iter()
-        .map(|r| r.expect("every job ran"))
+/// One saturation over the packings.
+#[derive(Debug, Clone)]
+pub struct SaturationRow {
+    /// Saturation degree.
+    pub saturation: f64,
+    /// Strength of each packing [Pa], in seed order.
+    pub strengths: Vec<f64>,
+    /// Mean and sample standard deviation of the strength [Pa].
+    pub mean: f64,
+    /// Sample standard deviation [Pa].
+    pub std: f64,
+    /// Means over the packings of Rumpf k form, Rumpf eps form [Pa], k, F [N], wall time
+    /// per run [s].
+    pub rumpf_k: f64,
+    /// See `rumpf_k`.
+    pub rumpf_eps: f64,
+    /// See `rumpf_k`.
+    pub coordination: f64,
+    /// See `rumpf_k`.
+    pub force: f64,
+    /// See `rumpf_k`.
+    pub wall_time_s: f64,
+}
+
+/// Groups the runs (seed-major, six saturations per seed, as [`Fig7Config::jobs`]) by
+/// saturation.
+pub fn saturation_rows(runs: &[&RevOutcome], seeds: usize) -> Vec<SaturationRow> {
+    let mean = |f: &dyn Fn(&RevOutcome) -> f64, m: usize| {
+        (0..seeds).map(|s| f(runs[s * MULTIPLES.len() + m])).sum::<f64>() / seeds as f64
+    };
+    (0..MULTIPLES.len())
+        .map(|m| {
+            let strengths: Vec<f64> = (0..seeds)
+                .map(|s| runs[s * MULTIPLES.len() + m].strength())
+                .collect();
+            let (mu, sd) = mean_std(&strengths);
+            SaturationRow {
+                saturation: runs[m].spec.saturation,
+                strengths,
+                mean: mu,
+                std: sd,
+                rumpf_k: mean(&|r| r.rumpf_k, m),
+                rumpf_eps: mean(&|r| r.rumpf_eps, m),
+                coordination: mean(&|r| r.curve.peak_sample().coordination, m),
+                force: mean(&|r| r.curve.peak_sample().mean_bridge_force, m),
+                wall_time_s: mean(&|r| r.wall_time_s, m),
+            }
+        })
         .collect()
 }
 
-/// Figure 7 with Rumpf: runs the study (quick or standard), writes `out/fig7/strength.csv`,
-/// one curve CSV per saturation, `speed.csv`, the plots, and adds the checks and the
+/// Figure 7 with Rumpf from the outcomes of [`Fig7Config::jobs`] (same order): writes
+/// `out/fig7/strength.csv` (means over the packings), `strength_by_seed.csv`, one curve
+/// CSV per saturation and packing, `speed.csv`, the plots, and adds the checks and the
 /// section to `report`.
-pub fn figure7_section(out: &Path, report: &mut Report, quick: bool) -> Result<()> {
-    let cfg = if quick {
-        Fig7Config::quick()
-    } else {
-        Fig7Config::standard()
-    };
+pub fn figure7_section(
+    out: &Path,
+    report: &mut Report,
+    cfg: &Fig7Config,
+    outcomes: &[Outcome],
+) -> Result<()> {
+    let runs: Vec<&RevOutcome> = outcomes
+        .iter()
+        .map(|o| o.rev().context("figure 7 jobs are tensile runs"))
+        .collect::<Result<_>>()?;
+    let n_seeds = cfg.seeds.len();
+    let (main, checks) = runs.split_at(n_seeds * MULTIPLES.len());
     let dir = out.join("fig7");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    let t0 = Instant::now();
-    let packing = seed_packing(cfg.particles, cfg.seed)?;
-    let pack_s = t0.elapsed().as_secs_f64();
-    let mut jobs: Vec<(f64, f64)> = MULTIPLES.iter().map(|m| (m * NU_REF, cfg.velocity)).collect();
-    jobs.extend(cfg.check_velocities.iter().map(|&v| (cfg.check_saturation, v)));
-    let runs = run_all(&packing, &jobs, cfg.max_displacement_ratio)?;
-    let (main, checks) = runs.split_at(MULTIPLES.len());
+    let rows = saturation_rows(main, n_seeds);
 
     let mut strength = Table::new(&[
         "saturation",
@@ -258,36 +236,68 @@ pub fn figure7_section(out: &Path, report: &mut Report, quick: bool) -> Result<(
         "mean_bridge_force_n",
         "wall_time_s",
     ]);
-    let mut curves = Vec::new();
-    for (k, run) in main.iter().enumerate() {
-        let pk = run.curve.peak_sample();
+    for r in &rows {
         strength.push(vec![
-            run.saturation,
-            run.curve.strength,
+            r.saturation,
+            r.mean,
+            r.rumpf_k,
+            r.rumpf_eps,
+            r.coordination,
+            r.force,
+            r.wall_time_s,
+        ]);
+    }
+    strength.write_csv(&dir.join("strength.csv"))?;
+    let mut by_seed = Table::new(&[
+        "seed",
+        "saturation",
+        "peak_stress_pa",
+        "rumpf_k_pa",
+        "rumpf_eps_pa",
+        "coordination",
+        "mean_bridge_force_n",
+        "peak_displacement_ratio",
+        "wall_time_s",
+    ]);
+    let mut curves = Vec::new();
+    for run in main {
+        let pk = run.curve.peak_sample();
+        by_seed.push(vec![
+            run.spec.seed as f64,
+            run.spec.saturation,
+            run.strength(),
             run.rumpf_k,
             run.rumpf_eps,
             pk.coordination,
             pk.mean_bridge_force,
+            pk.displacement_ratio,
             run.wall_time_s,
         ]);
-        curve_table(run).write_csv(&dir.join(format!("curve_nu_{:.4}.csv", run.saturation)))?;
-        curves.push(Curve {
-            label: format!("nu = {:.2} %", 100.0 * run.saturation),
-            points: run
-                .curve
-                .samples
-                .iter()
-                .map(|s| (s.displacement_ratio, s.cross_section / 1e3))
-                .collect(),
-            dashed: false,
-            colour: k,
-        });
+        let name = if run.spec.seed == cfg.seeds[0] {
+            format!("curve_nu_{:.4}.csv", run.spec.saturation)
+        } else {
+            format!("curve_nu_{:.4}_seed_{}.csv", run.spec.saturation, run.spec.seed)
+        };
+        curve_table(run).write_csv(&dir.join(name))?;
+        if run.spec.seed == cfg.seeds[0] {
+            curves.push(Curve {
+                label: format!("nu = {:.2} %", 100.0 * run.spec.saturation),
+                points: run
+                    .curve
+                    .samples
+                    .iter()
+                    .map(|s| (s.displacement_ratio, s.cross_section / 1e3))
+                    .collect(),
+                dashed: false,
+                colour: curves.len(),
+            });
+        }
     }
-    strength.write_csv(&dir.join("strength.csv"))?;
+    by_seed.write_csv(&dir.join("strength_by_seed.csv"))?;
     line_plot(
         &dir.join("curves.svg"),
         &PlotSpec {
-            title: "Tensile curves (seed fig. 7): cross-section stress",
+            title: "Tensile curves (seed fig. 7): cross-section stress, first packing",
             x_label: "displacement / R",
             y_label: "stress [kPa]",
             x_log: false,
@@ -295,19 +305,21 @@ pub fn figure7_section(out: &Path, report: &mut Report, quick: bool) -> Result<(
         },
         &curves,
     )?;
-    let col = |name: &str| strength.column(name).expect("column exists");
-    let (nu, peak, rk, re) = (
-        col("saturation"),
-        col("peak_stress_pa"),
-        col("rumpf_k_pa"),
-        col("rumpf_eps_pa"),
-    );
-    let series = |label: &str, y: &[f64], dashed: bool, colour: usize| Curve {
-        label: label.into(),
-        points: nu.iter().zip(y).map(|(&x, &y)| (100.0 * x, y / 1e3)).collect(),
+    let series = |label: String, y: &dyn Fn(&SaturationRow) -> f64, dashed: bool, colour: usize| Curve {
+        label,
+        points: rows.iter().map(|r| (100.0 * r.saturation, y(r) / 1e3)).collect(),
         dashed,
         colour,
     };
+    let mut strength_curves = vec![
+        series(format!("DEM, mean of {n_seeds} packings"), &|r| r.mean, false, 0),
+        series("Rumpf, k form".into(), &|r| r.rumpf_k, true, 1),
+        series("Rumpf, eps form".into(), &|r| r.rumpf_eps, true, 2),
+    ];
+    if n_seeds > 1 {
+        strength_curves.push(series("DEM, mean - std".into(), &|r| r.mean - r.std, true, 0));
+        strength_curves.push(series("DEM, mean + std".into(), &|r| r.mean + r.std, true, 0));
+    }
     line_plot(
         &dir.join("strength.svg"),
         &PlotSpec {
@@ -317,65 +329,69 @@ pub fn figure7_section(out: &Path, report: &mut Report, quick: bool) -> Result<(
             x_log: false,
             y_log: false,
         },
-        &[
-            series("DEM (peak cross-section stress)", &peak, false, 0),
-            series("Rumpf, k form", &rk, true, 1),
-            series("Rumpf, eps form", &re, true, 2),
-        ],
+        &strength_curves,
     )?;
 
-    // Speed check: the main speed and the check speeds at one saturation.
+    // Speed check on the first packing.
     let reference = main
         .iter()
-        .find(|r| r.saturation == cfg.check_saturation)
+        .find(|r| r.spec.saturation == cfg.check_saturation && r.spec.seed == cfg.seeds[0])
         .context("the check saturation is one of the six")?;
-    let mut speed = Table::new(&["velocity_m_s", "peak_stress_pa", "inertial_number", "wall_time_s"]);
-    let height = packing.domain().lengths()[2];
-    let inertial = |run: &RevRun| {
-        // I = strain rate x d x sqrt(rho / sigma) (GDR MiDi 2004), sigma the strength.
-        let rate = run.velocity / height;
-        rate * 2.0 * RADIUS * (SeedRevParams::default().density / run.curve.strength.max(1e-30)).sqrt()
-    };
-    let mut speed_rows = vec![reference];
+    let mut speed_rows: Vec<&RevOutcome> = vec![reference];
     speed_rows.extend(checks.iter());
-    speed_rows.sort_by(|a, b| a.velocity.total_cmp(&b.velocity));
+    speed_rows.sort_by(|a, b| a.spec.velocity.total_cmp(&b.spec.velocity));
+    let mut speed = Table::new(&["velocity_m_s", "peak_stress_pa", "inertial_number", "wall_time_s"]);
     for run in &speed_rows {
         speed.push(vec![
-            run.velocity,
-            run.curve.strength,
-            inertial(run),
+            run.spec.velocity,
+            run.strength(),
+            run.inertial_number(),
             run.wall_time_s,
         ]);
     }
     speed.write_csv(&dir.join("speed.csv"))?;
     let slowest = speed_rows[0];
-    let speed_diff = (reference.curve.strength / slowest.curve.strength - 1.0).abs();
+    let speed_diff = (reference.strength() / slowest.strength() - 1.0).abs();
 
     // Checks.
     let mut list = Vec::new();
-    let increasing = peak.windows(2).all(|w| w[1] > w[0]);
+    let means: Vec<f64> = rows.iter().map(|r| r.mean).collect();
     list.push(Check::new(
-        "fig7: strength increases with saturation (six saturations, seed fig. 7)",
-        increasing,
-        peak.iter()
+        format!("fig7: mean strength of {n_seeds} packings increases with saturation (seed fig. 7)"),
+        means.windows(2).all(|w| w[1] > w[0]),
+        means
+            .iter()
             .map(|p| significant(*p, 4))
             .collect::<Vec<_>>()
             .join(" < ")
             + " Pa",
     ));
+    for (s, seed) in cfg.seeds.iter().enumerate() {
+        let own: Vec<f64> = rows.iter().map(|r| r.strengths[s]).collect();
+        list.push(Check::new(
+            format!("fig7: strength of packing {seed} increases with saturation"),
+            own.windows(2).all(|w| w[1] > w[0]),
+            own.iter()
+                .map(|p| significant(*p, 4))
+                .collect::<Vec<_>>()
+                .join(" < ")
+                + " Pa",
+        ));
+    }
     for run in main {
         let pk = run.curve.peak_sample();
         let last = run.curve.samples.last().expect("a curve has samples");
         list.push(Check::new(
             format!(
-                "fig7: curve at nu = {:.2} % rises (by 10 % of the peak), peaks inside and softens (to 80 % of the peak)",
-                100.0 * run.saturation
+                "fig7: curve at nu = {:.2} %, packing {}, rises (by 10 % of the peak), peaks inside and softens (to 80 % of the peak)",
+                100.0 * run.spec.saturation,
+                run.spec.seed
             ),
             run.curve.rises_peaks_softens(0.1, 0.2),
             format!(
                 "start {:.0} Pa, peak {:.0} Pa at d/R = {:.3}, end {:.0} Pa at d/R = {:.3}",
                 run.curve.samples[0].cross_section,
-                run.curve.strength,
+                run.strength(),
                 pk.displacement_ratio,
                 last.cross_section,
                 last.displacement_ratio
@@ -383,8 +399,9 @@ pub fn figure7_section(out: &Path, report: &mut Report, quick: bool) -> Result<(
         ));
         list.push(Check::new(
             format!(
-                "fig7: REV at nu = {:.2} % reached equilibrium (KE < 1e-6 N_b F R)",
-                100.0 * run.saturation
+                "fig7: REV at nu = {:.2} %, packing {}, reached equilibrium (KE < 1e-6 N_b F R)",
+                100.0 * run.spec.saturation,
+                run.spec.seed
             ),
             run.equilibrium.converged,
             format!(
@@ -394,78 +411,127 @@ pub fn figure7_section(out: &Path, report: &mut Report, quick: bool) -> Result<(
         ));
     }
     list.push(Check::new(
+        "fig7: DEM/Rumpf reported for every saturation (finite, positive)",
+        rows.iter()
+            .all(|r| (r.mean / r.rumpf_k).is_finite() && r.mean / r.rumpf_k > 0.0 && r.rumpf_eps > 0.0),
+        rows.iter()
+            .map(|r| format!("{:.2}", r.mean / r.rumpf_k))
+            .collect::<Vec<_>>()
+            .join(", "),
+    ));
+    list.push(Check::new(
         format!(
-            "fig7: strength at {} m/s within 5 % of the slowest speed {} m/s (quasi-static)",
-            reference.velocity, slowest.velocity
+            "fig7: strength at {} m/s within 2 % of {} m/s (quasi-static; the studies' criterion)",
+            reference.spec.velocity, slowest.spec.velocity
         ),
-        speed_diff <= 0.05,
+        speed_diff <= crate::studies_report::CRITERION,
         format!(
-            "{:.0} Pa vs {:.0} Pa: {:.1} %",
-            reference.curve.strength,
-            slowest.curve.strength,
+            "{:.0} Pa vs {:.0} Pa: {:.2} %",
+            reference.strength(),
+            slowest.strength(),
             100.0 * speed_diff
         ),
     ));
     report.checks(list);
 
     // Section.
+    let first = main[0];
     let mut body = format!(
-        "{} particles (R = {} um, porosity {}, periodic in x and y, open in z), one packing \
-         (seed {}) for every saturation, packed in {:.1} s; top layer pulled at {} m/s \
-         (layers of one diameter), dt = {:e} s, toroidal bridges within 0.3 R, K_n = 100 N/m, \
-         friction 0.3. Strength = peak of the cross-section stress (the seed's measure); Rumpf \
-         with k = 2 N_b / N and the mean bridge force at the peak, porosity {} (the box's). \
-         Nothing is tuned. `start` is the stress at zero displacement: the REV equilibrates \
-         between its two fixed layers, so its capillary contraction leaves it in tension \
-         before the pull. `ruptured at once`: pairs within 0.3 R whose gap exceeds the \
-         toroidal rupture gap for the bridge volume (their liquid counts as released).\n\n\
-         | saturation [%] | start [Pa] | DEM peak [Pa] | Rumpf k [Pa] | DEM / Rumpf k | Rumpf eps [Pa] | DEM / Rumpf eps | k | F [N] | bridges formed | ruptured at once | wall time [s] |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "{} particles (R = {} um, porosity {}, periodic in x and y, open in z, box height {:.1} R), \
+         {n_seeds} packings (seeds {:?}), each at every saturation; top layer pulled at {} m/s \
+         (layers of one diameter; inertial number {:.1e} at nu = 2.56 %), dt = {:e} s ({:.3} of the \
+         critical step), toroidal bridges within 0.3 R, K_n = 100 N/m, friction 0.3. These settings \
+         are the defaults chosen from the accuracy/cost studies (next section). Strength = peak of \
+         the cross-section stress (the seed's measure); Rumpf with k = 2 N_b / N and the mean bridge \
+         force at the peak, porosity {} (the box's). Nothing is tuned. The table gives the mean over \
+         the packings; std is the sample standard deviation between packings and `range` their \
+         lowest and highest strength. `start` is the first packing's stress at zero displacement: \
+         the REV equilibrates between its two fixed layers, so its capillary contraction leaves it \
+         in tension before the pull. `ruptured at once` (first packing): pairs within 0.3 R whose \
+         gap exceeds the toroidal rupture gap for the bridge volume (their liquid counts as \
+         released). Wall time: mean per run, one thread each, two runs at a time.\n\n\
+         | saturation [%] | start [Pa] | DEM peak, mean [Pa] | std [Pa] | range [Pa] | Rumpf k [Pa] | DEM / Rumpf k | Rumpf eps [Pa] | DEM / Rumpf eps | k | F [N] | bridges formed | ruptured at once | wall time [s] |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         cfg.particles,
         RADIUS * 1e6,
         POROSITY,
-        cfg.seed,
-        pack_s,
+        first.height / RADIUS,
+        cfg.seeds,
         cfg.velocity,
-        SeedRevParams::default().dt,
-        packing.porosity()
+        reference.inertial_number(),
+        cfg.dt,
+        cfg.dt / first.critical_dt,
+        first.porosity
     );
-    for run in main {
-        let pk = run.curve.peak_sample();
+    for (m, r) in rows.iter().enumerate() {
+        let run0 = main[m];
+        let lo = r.strengths.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = r.strengths.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         body.push_str(&format!(
-            "| {:.2} | {} | {} | {} | {:.2} | {} | {:.2} | {:.2} | {} | {} | {} | {:.0} |\n",
-            100.0 * run.saturation,
-            significant(run.curve.samples[0].cross_section, 4),
-            significant(run.curve.strength, 4),
-            significant(run.rumpf_k, 4),
-            run.curve.strength / run.rumpf_k,
-            significant(run.rumpf_eps, 4),
-            run.curve.strength / run.rumpf_eps,
-            pk.coordination,
-            significant(pk.mean_bridge_force, 4),
-            run.liquid.bridges,
-            run.liquid.ruptured_at_once,
-            run.wall_time_s
+            "| {:.2} | {} | {} | {} | {}-{} | {} | {:.2} | {} | {:.2} | {:.2} | {} | {} | {} | {:.0} |\n",
+            100.0 * r.saturation,
+            significant(run0.curve.samples[0].cross_section, 4),
+            significant(r.mean, 4),
+            significant(r.std, 3),
+            significant(lo, 4),
+            significant(hi, 4),
+            significant(r.rumpf_k, 4),
+            r.mean / r.rumpf_k,
+            significant(r.rumpf_eps, 4),
+            r.mean / r.rumpf_eps,
+            r.coordination,
+            significant(r.force, 4),
+            run0.liquid.bridges,
+            run0.liquid.ruptured_at_once,
+            r.wall_time_s
         ));
     }
-    body.push_str("\nSpeed check (same packing):\n\n| speed [m/s] | peak [Pa] | inertial number | wall time [s] |\n|---|---|---|---|\n");
+    // Scatter against the gain between neighbouring saturations.
+    body.push_str(
+        "\nScatter between packings against the gain between neighbouring saturations (mean \
+         strengths; `resolved` when the gain exceeds twice the standard error of the difference, \
+         sqrt(std_a^2 + std_b^2) / sqrt(packings)):\n\n\
+         | from [%] | to [%] | gain of the mean | std between packings (relative, larger of the two) | resolved |\n|---|---|---|---|---|\n",
+    );
+    for w in rows.windows(2) {
+        let gain = w[1].mean / w[0].mean - 1.0;
+        let rel = (w[0].std / w[0].mean).max(w[1].std / w[1].mean);
+        let se = ((w[0].std.powi(2) + w[1].std.powi(2)) / n_seeds as f64).sqrt();
+        let resolved = n_seeds > 1 && (w[1].mean - w[0].mean) > 2.0 * se;
+        body.push_str(&format!(
+            "| {:.2} | {:.2} | {:+.1} % | {:.1} % | {} |\n",
+            100.0 * w[0].saturation,
+            100.0 * w[1].saturation,
+            100.0 * gain,
+            100.0 * rel,
+            if n_seeds < 2 {
+                "one packing"
+            } else if resolved {
+                "yes"
+            } else {
+                "no"
+            }
+        ));
+    }
+    body.push_str(&format!(
+        "\nSpeed check (packing {}, nu = {:.2} %):\n\n| speed [m/s] | peak [Pa] | inertial number | wall time [s] |\n|---|---|---|---|\n",
+        cfg.seeds[0],
+        100.0 * cfg.check_saturation
+    ));
     for run in &speed_rows {
         body.push_str(&format!(
             "| {} | {} | {:.1e} | {:.0} |\n",
-            run.velocity,
-            significant(run.curve.strength, 4),
-            inertial(run),
+            run.spec.velocity,
+            significant(run.strength(), 4),
+            run.inertial_number(),
             run.wall_time_s
         ));
     }
     body.push_str(
         "\n![tensile curves](fig7/curves.svg)\n\n![strength](fig7/strength.svg)\n\n\
-         Series: `fig7/strength.csv`, `fig7/curve_nu_*.csv`, `fig7/speed.csv`.\n",
+         Series: `fig7/strength.csv` (means over the packings), `fig7/strength_by_seed.csv`, \
+         `fig7/curve_nu_*.csv` (first packing; `_seed_N` for the others), `fig7/speed.csv`.\n",
     );
-    body.push_str(&format!(
-        "\nStudy wall time {:.0} s on 2 workers.\n",
-        t0.elapsed().as_secs_f64()
-    ));
     report.section(
         "Seed figure 7: REV tensile strength against saturation, and Rumpf",
         &body,

@@ -10,6 +10,8 @@ pub mod plot;
 pub mod report;
 pub mod rumpf;
 pub mod stated_values;
+pub mod studies;
+pub mod studies_report;
 pub mod table;
 
 use std::path::{Path, PathBuf};
@@ -38,22 +40,42 @@ pub struct ValidateOptions {
     pub full: bool,
     /// Do not run the criterion bench; use the estimates already under target/criterion.
     pub no_bench: bool,
+    /// Run only these sections (`--only bridges,accuracy,peers,fig7,studies`); empty: all.
+    pub only: Vec<String>,
 }
 
 impl ValidateOptions {
     /// Parses the arguments after `validate`.
     pub fn parse(args: &[String]) -> Result<Self> {
         let mut o = ValidateOptions::default();
-        for a in args {
+        let mut args = args.iter();
+        while let Some(a) = args.next() {
             match a.as_str() {
                 "--full" => o.full = true,
                 "--no-bench" => o.no_bench = true,
-                other => bail!("unknown option '{other}' for validate (known: --full, --no-bench)"),
+                "--only" => {
+                    let list = args.next().context("--only needs a list, e.g. --only fig7,studies")?;
+                    for s in list.split(',') {
+                        if !SECTIONS.contains(&s) {
+                            bail!("unknown section '{s}' for --only (known: {})", SECTIONS.join(", "));
+                        }
+                        o.only.push(s.to_string());
+                    }
+                }
+                other => bail!("unknown option '{other}' for validate (known: --full, --no-bench, --only LIST)"),
             }
         }
         Ok(o)
     }
+
+    /// Whether section `name` (one of [`SECTIONS`]) runs.
+    pub fn runs(&self, name: &str) -> bool {
+        self.only.is_empty() || self.only.iter().any(|s| s == name)
+    }
 }
+
+/// Section names of `--only`.
+pub const SECTIONS: [&str; 5] = ["bridges", "accuracy", "peers", "fig7", "studies"];
 
 /// Curves of a long table grouped by the value of one column.
 fn curves_by(table: &Table, group: usize, x: usize, y: usize, label: impl Fn(f64) -> String) -> Vec<Curve> {
@@ -333,10 +355,18 @@ pub fn run_validate(args: &[String]) -> Result<()> {
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let start = Instant::now();
     let mut report = Report::default();
-    bridge_figures_section(&out, &mut report)?;
-    accuracy_section(&root, &out, &options, &mut report)?;
-    peers::peer_section(&root, &out, &mut report)?;
-    fig7::figure7_section(&out, &mut report, !options.full)?;
+    if options.runs("bridges") {
+        bridge_figures_section(&out, &mut report)?;
+    }
+    if options.runs("accuracy") {
+        accuracy_section(&root, &out, &options, &mut report)?;
+    }
+    if options.runs("peers") {
+        peers::peer_section(&root, &out, &mut report)?;
+    }
+    if options.runs("fig7") || options.runs("studies") {
+        studies_report::rev_sections(&out, &mut report, options.full, !options.runs("studies"))?;
+    }
     let preamble = format!(
         "Written by `cargo xtask validate{}` in {:.0} s. Figures are SVG beside this file; every \
          figure's series is CSV in its folder.",

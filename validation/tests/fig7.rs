@@ -1,10 +1,28 @@
 //! The figure-7 pipeline on a small REV: one packing, two saturations (1x and 20x the
 //! seed's 0.64 %), the strength rises with the liquid (seed fig. 7), Rumpf uses the run's
-//! own k and F, and the curve table holds every sample.
+//! own k and F, and the curve table holds every sample; and the whole figure-7 section on
+//! tiny REVs writes `strength.csv` with exactly the issue's columns.
 
 use std::f64::consts::PI;
 
-use caking_validation::fig7::{curve_table, run_rev, seed_packing, NU_REF, RADIUS};
+use caking_validation::fig7::{
+    curve_table, figure7_section, run_rev_on, seed_packing, Fig7Config, MULTIPLES, NU_REF, RADIUS,
+};
+use caking_validation::report::Report;
+use caking_validation::studies::{run_jobs, Law, RevSpec};
+
+fn spec(particles: usize, seed: u64, saturation: f64) -> RevSpec {
+    RevSpec {
+        particles,
+        seed,
+        saturation,
+        velocity: 0.2,
+        dt: 2.5e-9,
+        law: Law::Toroidal,
+        max_displacement_ratio: 0.3,
+        stop_below_fraction: None,
+    }
+}
 
 #[test]
 fn strength_rises_with_saturation_and_rumpf_uses_the_runs_statistics() {
@@ -12,7 +30,7 @@ fn strength_rises_with_saturation_and_rumpf_uses_the_runs_statistics() {
     let pores = packing.domain().volume() - packing.solid_volume();
     let mut strengths = Vec::new();
     for nu in [NU_REF, 20.0 * NU_REF] {
-        let run = run_rev(&packing, nu, 0.2, 0.3, &mut |_| {}).unwrap();
+        let run = run_rev_on(&packing, &spec(300, 3, nu), &mut |_| {}).unwrap();
         // Liquid given = nu V_pores (the definition of the saturation degree); a sum of
         // equal terms, rounding only.
         assert!((run.liquid.liquid / (nu * pores) - 1.0).abs() < 1e-12);
@@ -39,4 +57,49 @@ fn strength_rises_with_saturation_and_rumpf_uses_the_runs_statistics() {
     }
     // Seed fig. 7: 20 times the liquid gives a stronger REV.
     assert!(strengths[1] > strengths[0], "{strengths:?}");
+}
+
+/// The section on 40-particle REVs (two packings): `strength.csv` has exactly the columns
+/// of issue 5 and one row per saturation holding the mean over the packings; every curve
+/// and the per-packing table are written; the section and its checks are in the report.
+#[test]
+fn figure7_section_writes_the_issue_columns_and_seed_means() {
+    let cfg = Fig7Config {
+        particles: 40,
+        velocity: 0.2,
+        dt: 2.5e-9,
+        seeds: vec![5, 6],
+        check_velocity: 0.1,
+        check_saturation: 4.0 * NU_REF,
+        max_displacement_ratio: 0.4,
+    };
+    let jobs = cfg.jobs();
+    assert_eq!(jobs.len(), 2 * MULTIPLES.len() + 1);
+    let outcomes = run_jobs(&jobs, 2, false).unwrap();
+    let dir = std::env::temp_dir().join(format!("caking-fig7-test-{}", std::process::id()));
+    let mut report = Report::default();
+    figure7_section(&dir, &mut report, &cfg, &outcomes).unwrap();
+    let csv = std::fs::read_to_string(dir.join("fig7/strength.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "saturation,peak_stress_pa,rumpf_k_pa,rumpf_eps_pa,coordination,mean_bridge_force_n,wall_time_s"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), MULTIPLES.len());
+    for (m, row) in rows.iter().enumerate() {
+        // Saturation m of packing s is job s * 6 + m; the row holds the plain mean.
+        let a = outcomes[m].rev().unwrap().strength();
+        let b = outcomes[MULTIPLES.len() + m].rev().unwrap().strength();
+        assert_eq!(row[0], MULTIPLES[m] * NU_REF);
+        // Mean of two numbers, printed by the CSV writer with full precision: rounding only.
+        assert!((row[1] / (0.5 * (a + b)) - 1.0).abs() < 1e-12, "{row:?} {a} {b}");
+        assert!(std::fs::metadata(dir.join(format!("fig7/curve_nu_{:.4}.csv", row[0]))).is_ok());
+        assert!(std::fs::metadata(dir.join(format!("fig7/curve_nu_{:.4}_seed_6.csv", row[0]))).is_ok());
+    }
+    assert!(std::fs::metadata(dir.join("fig7/strength_by_seed.csv")).is_ok());
+    assert!(std::fs::metadata(dir.join("fig7/strength.svg")).is_ok());
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,0 +1,632 @@
+//! REV runs for figure 7 and the four accuracy/cost studies of issue 5: a run is a
+//! [`RevSpec`] (packing size and seed, saturation, wall speed, time step, bridge law), an
+//! energy-balance check is an [`EnergySpec`]; [`run_jobs`] runs a list of them on worker
+//! threads (each simulation single-threaded, independent runs in parallel: the efficient
+//! use of a few cores), longest first, identical jobs once.
+//!
+//! The simulation is the seed's REV ([`caking_engine::protocol::seed_rev`], seed section
+//! 3.2; physics.md sections 6-7) with the bridge law as a parameter: linear spring-dashpot
+//! K_n = 100 N/m at critical damping, Coulomb friction 0.3, condensation within 0.3 R,
+//! water, the time step of the spec. With the toroidal law it is `seed_rev` itself (a test
+//! checks the same bits).
+//!
+//! The studies themselves (tables, plots, the choice of defaults) are in
+//! [`crate::studies_report`].
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+use caking_capillary::closed_form::WillettNumeric;
+use caking_capillary::tabulated::TabulatedExact;
+use caking_capillary::toroidal::Toroidal;
+use caking_capillary::BridgeLaw;
+use caking_engine::protocol::{
+    distribute_liquid, equilibrate, tensile, EquilibrateOptions, Equilibrium, Layers, LiquidReport,
+    SeedRevParams, TensileCurve, TensileOptions,
+};
+use caking_engine::{
+    CapillaryParams, CapillaryStage, Composed, Coulomb, Domain, Formation, LinearSpringDashpot, Particles,
+    Settings, Simulation, Sphere, Vec3, VolumeRule, Wetting,
+};
+use caking_packing::{pack, PackRequest, Packing, SizeDistribution};
+
+/// The seed's particle radius [m] (section 3.2).
+pub const RADIUS: f64 = 2.285e-6;
+/// The seed's porosity.
+pub const POROSITY: f64 = 0.5;
+
+/// The bridge law of a run (the three of the bridge-law study).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Law {
+    /// The seed's toroidal model, boundary force (seed eqs. 1-4).
+    Toroidal,
+    /// The exact Young-Laplace bridge, tabulated and interpolated
+    /// ([`caking_capillary::tabulated`]).
+    Tabulated,
+    /// Willett et al. (2000) numeric fit with Willett's rupture gap, as YADE computes it.
+    WillettNumeric,
+}
+
+impl Law {
+    /// The three laws, in the order the report lists them.
+    pub const ALL: [Law; 3] = [Law::Toroidal, Law::Tabulated, Law::WillettNumeric];
+
+    /// Name as in [`caking_capillary::LawKind`].
+    pub fn name(self) -> &'static str {
+        match self {
+            Law::Toroidal => "toroidal",
+            Law::Tabulated => "tabulated",
+            Law::WillettNumeric => "willett-numeric",
+        }
+    }
+}
+
+/// One REV pulled once: packing, liquid, numerics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RevSpec {
+    /// Particles.
+    pub particles: usize,
+    /// Packing seed.
+    pub seed: u64,
+    /// Saturation degree nu [-].
+    pub saturation: f64,
+    /// Top-layer speed [m/s].
+    pub velocity: f64,
+    /// Time step [s].
+    pub dt: f64,
+    /// Bridge law.
+    pub law: Law,
+    /// End of the pull, displacement over R [-].
+    pub max_displacement_ratio: f64,
+    /// End earlier once softened below this fraction of the peak for 0.05 R
+    /// ([`TensileOptions::stop_below_fraction`]).
+    pub stop_below_fraction: Option<f64>,
+}
+
+/// Steps the equilibration of the seed's REV takes at dt = 2.5e-9 s (measured on 1 000
+/// particles: about 8 000); only used to order the jobs, longest first.
+const EQUILIBRATION_STEPS_AT_REF_DT: f64 = 8000.0;
+/// The time step of that estimate [s].
+const REF_DT: f64 = 2.5e-9;
+
+impl RevSpec {
+    /// Estimated particle-steps of the run (equilibration + pull), for scheduling and for
+    /// the `--full` time estimate.
+    pub fn estimated_cost(&self) -> f64 {
+        let pull = self.max_displacement_ratio * RADIUS / (self.velocity * self.dt);
+        let eq = EQUILIBRATION_STEPS_AT_REF_DT * REF_DT / self.dt;
+        self.particles as f64 * (pull + eq)
+    }
+}
+
+/// A conservative run of a free REV (no layers, no damping, no friction, no quench) for
+/// the energy error of the time step: the bridges pull the spheres together and the
+/// contacts bounce them, with nothing dissipated, so KE + E_elastic - W_capillary must stay
+/// at its initial value; what it gains or loses is the integrator's error.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnergySpec {
+    /// Particles.
+    pub particles: usize,
+    /// Packing seed.
+    pub seed: u64,
+    /// Saturation degree nu [-].
+    pub saturation: f64,
+    /// Time step [s].
+    pub dt: f64,
+    /// Simulated time [s].
+    pub duration: f64,
+}
+
+impl EnergySpec {
+    /// Estimated particle-steps.
+    pub fn estimated_cost(&self) -> f64 {
+        self.particles as f64 * self.duration / self.dt
+    }
+}
+
+/// A job of [`run_jobs`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum Job {
+    /// A tensile run.
+    Rev(RevSpec),
+    /// An energy-balance run.
+    Energy(EnergySpec),
+}
+
+impl Job {
+    /// Estimated particle-steps.
+    pub fn estimated_cost(&self) -> f64 {
+        match self {
+            Job::Rev(s) => s.estimated_cost(),
+            Job::Energy(s) => s.estimated_cost(),
+        }
+    }
+}
+
+/// What a tensile run gave.
+#[derive(Debug, Clone)]
+pub struct RevOutcome {
+    /// The run.
+    pub spec: RevSpec,
+    /// Porosity of the packing's box [-].
+    pub porosity: f64,
+    /// Box height [m].
+    pub height: f64,
+    /// Critical time step pi sqrt(m*/K) of the simulation [s].
+    pub critical_dt: f64,
+    /// Liquid distribution.
+    pub liquid: LiquidReport,
+    /// Equilibration.
+    pub equilibrium: Equilibrium,
+    /// The curve.
+    pub curve: TensileCurve,
+    /// Rumpf, k form, with k and F at the peak [Pa] ([`crate::rumpf::strength_k`]).
+    pub rumpf_k: f64,
+    /// Rumpf, eps form, with F at the peak [Pa] ([`crate::rumpf::strength_eps`]).
+    pub rumpf_eps: f64,
+    /// Wall-clock time of build + distribute + equilibrate + pull [s] (one thread).
+    pub wall_time_s: f64,
+    /// Steps of equilibration + pull.
+    pub steps: u64,
+}
+
+impl RevOutcome {
+    /// Strength: the peak cross-section stress [Pa].
+    pub fn strength(&self) -> f64 {
+        self.curve.strength
+    }
+
+    /// Inertial number of the pull, I = (v / H) d sqrt(rho / sigma) (GDR MiDi 2004) with
+    /// the strain rate v / H of the box height H, d = 2 R and sigma the strength; I << 1e-3
+    /// is the quasi-static regime.
+    pub fn inertial_number(&self) -> f64 {
+        inertial_number(
+            self.spec.velocity,
+            self.height,
+            SeedRevParams::default().density,
+            self.strength(),
+        )
+    }
+}
+
+/// I = (v / H) d sqrt(rho / sigma), d = 2 [`RADIUS`] (GDR MiDi 2004); `sigma` clamped to
+/// 1e-30 Pa so that a zero strength gives a large, finite number.
+pub fn inertial_number(velocity: f64, height: f64, density: f64, sigma: f64) -> f64 {
+    velocity / height * 2.0 * RADIUS * (density / sigma.max(1e-30)).sqrt()
+}
+
+/// What an energy-balance run gave.
+#[derive(Debug, Clone)]
+pub struct EnergyOutcome {
+    /// The run.
+    pub spec: EnergySpec,
+    /// Critical time step [s].
+    pub critical_dt: f64,
+    /// Kinetic + elastic energy at the start [J].
+    pub initial: f64,
+    /// Work of the capillary forces, trapezoidal per step [J].
+    pub work_capillary: f64,
+    /// Kinetic energy at the end [J].
+    pub kinetic: f64,
+    /// Elastic energy at the end [J].
+    pub elastic: f64,
+    /// Largest |E_0 + W - KE - E_el| over the run, sampled every 10 steps, over W at that
+    /// time [-].
+    pub max_relative_error: f64,
+    /// The same at the end [-].
+    pub final_relative_error: f64,
+    /// Bridges that ruptured during the run.
+    pub ruptures: u64,
+    /// Wall-clock time [s].
+    pub wall_time_s: f64,
+}
+
+/// What a job gave.
+#[derive(Debug, Clone)]
+pub enum Outcome {
+    /// A tensile run.
+    Rev(Box<RevOutcome>),
+    /// An energy-balance run.
+    Energy(EnergyOutcome),
+}
+
+impl Outcome {
+    /// The tensile run, if it is one.
+    pub fn rev(&self) -> Option<&RevOutcome> {
+        match self {
+            Outcome::Rev(r) => Some(r),
+            Outcome::Energy(_) => None,
+        }
+    }
+
+    /// The energy run, if it is one.
+    pub fn energy(&self) -> Option<&EnergyOutcome> {
+        match self {
+            Outcome::Energy(e) => Some(e),
+            Outcome::Rev(_) => None,
+        }
+    }
+
+    /// Wall-clock time [s].
+    pub fn wall_time_s(&self) -> f64 {
+        match self {
+            Outcome::Rev(r) => r.wall_time_s,
+            Outcome::Energy(e) => e.wall_time_s,
+        }
+    }
+}
+
+/// The critical time step of the seed's REV, pi sqrt(m*/K_n) with m* = m / 2 the reduced
+/// mass of two equal spheres of [`RADIUS`] and [`SeedRevParams::default`]'s density and
+/// stiffness (physics.md section 6; what `Simulation::time_step_check` reports) [s].
+pub fn critical_step() -> f64 {
+    let p = SeedRevParams::default();
+    let m = p.density * 4.0 / 3.0 * std::f64::consts::PI * RADIUS.powi(3);
+    std::f64::consts::PI * (0.5 * m / p.stiffness).sqrt()
+}
+
+/// Steps between two samples of the tensile curve: about [`SAMPLES`] samples over the
+/// pull, at least every step, at most every 5 000 steps.
+pub fn sample_every(spec: &RevSpec) -> u64 {
+    let steps = spec.max_displacement_ratio * RADIUS / (spec.velocity * spec.dt);
+    ((steps / SAMPLES).round() as u64).clamp(1, 5000)
+}
+
+/// Samples of a full pull (see [`sample_every`]).
+pub const SAMPLES: f64 = 300.0;
+
+/// A packing of the seed's spheres at porosity 0.5, periodic in x and y, walled in z.
+pub fn seed_packing(particles: usize, seed: u64) -> Result<Packing> {
+    let request = PackRequest {
+        count: particles,
+        porosity: POROSITY,
+        sizes: SizeDistribution::Mono { radius: RADIUS },
+        periodic: [true, true, false],
+        seed,
+    };
+    let (p, _) = pack(&request, &mut |_| {}).context("packing the REV")?;
+    Ok(p)
+}
+
+/// The seed REV's contact law and capillary stage type for bridge law `L`.
+pub type Rev<L> = Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<L>>;
+
+/// Builds the seed's REV on `packing` with bridge `law` and time step `dt`, as
+/// [`caking_engine::protocol::seed_rev`] does (same materials, [`SeedRevParams::default`]);
+/// `conservative` switches the dashpots and the friction off (for the energy balance).
+pub fn build_rev<L: BridgeLaw>(
+    packing: &Packing,
+    law: L,
+    saturation: f64,
+    dt: f64,
+    conservative: bool,
+) -> Result<Rev<L>> {
+    let params = SeedRevParams::default();
+    let d = packing.domain();
+    let domain = Domain::new(
+        Vec3::new(d.min[0], d.min[1], d.min[2]),
+        Vec3::new(d.max[0], d.max[1], d.max[2]),
+        [true, true, false],
+    )?;
+    let spheres: Vec<Sphere> = packing
+        .centres()
+        .iter()
+        .zip(packing.radii())
+        .map(|(c, &r)| Sphere::at_rest(Vec3::new(c[0], c[1], c[2]), r, params.density))
+        .collect();
+    let (damping, friction) = if conservative {
+        (0.0, 0.0)
+    } else {
+        (params.damping_ratio, params.friction)
+    };
+    let contact = Composed {
+        normal: LinearSpringDashpot::new(params.stiffness, damping)?,
+        tangential: Coulomb::new(friction, 2.0 / 7.0, damping)?,
+    };
+    let stage = CapillaryStage::new(
+        law,
+        CapillaryParams {
+            surface_tension: params.surface_tension,
+            contact_angle: params.contact_angle,
+            formation: Formation::Condensation {
+                cutoff_ratio: params.cutoff_ratio,
+            },
+            volume: VolumeRule::Saturation(saturation),
+            viscous_damping: 0.0,
+        },
+    )?;
+    let settings = Settings {
+        dt,
+        skin: None,
+        gravity: None,
+        damping: None,
+        walls: vec![],
+        threads: 1,
+        energy: false,
+    };
+    Ok(Simulation::new(
+        Particles::new(&spheres)?,
+        domain,
+        contact,
+        stage,
+        settings,
+    )?)
+}
+
+/// Distributes, equilibrates and pulls `sim` (built on `packing`) as `spec` says.
+fn pull<L: BridgeLaw>(
+    mut sim: Rev<L>,
+    packing: &Packing,
+    spec: &RevSpec,
+    started: Instant,
+    progress: &mut dyn FnMut(f64),
+) -> Result<RevOutcome> {
+    let params = SeedRevParams::default();
+    let liquid = distribute_liquid(&mut sim, spec.saturation, params.cutoff_ratio)?;
+    let r = packing.mean_radius();
+    let layers = Layers::fix(&mut sim, 2.0 * r)?;
+    let step0 = sim.step;
+    let equilibrium = equilibrate(&mut sim, &EquilibrateOptions::default())?;
+    let options = TensileOptions {
+        velocity: spec.velocity,
+        max_displacement_ratio: spec.max_displacement_ratio,
+        stop_below_fraction: spec.stop_below_fraction,
+        stop_window_ratio: 0.05,
+        sample_every: sample_every(spec),
+    };
+    let curve = tensile(&mut sim, &layers, &options, &mut |s| {
+        progress(s.displacement_ratio)
+    })?;
+    let pk = curve.peak_sample();
+    let porosity = packing.porosity();
+    let rumpf_k = crate::rumpf::strength_k(porosity, pk.coordination, pk.mean_bridge_force, 2.0 * r)?;
+    let rumpf_eps = crate::rumpf::strength_eps(porosity, pk.mean_bridge_force, 2.0 * r)?;
+    Ok(RevOutcome {
+        spec: spec.clone(),
+        porosity,
+        height: packing.domain().lengths()[2],
+        critical_dt: sim.time_step_check().critical,
+        liquid,
+        equilibrium,
+        curve,
+        rumpf_k,
+        rumpf_eps,
+        wall_time_s: started.elapsed().as_secs_f64(),
+        steps: sim.step - step0,
+    })
+}
+
+/// Runs one tensile spec on `packing` (which must be `seed_packing(spec.particles,
+/// spec.seed)`; passed in so that callers can share it); `progress` gets the displacement
+/// over R of every sample.
+pub fn run_rev_on(packing: &Packing, spec: &RevSpec, progress: &mut dyn FnMut(f64)) -> Result<RevOutcome> {
+    let t = Instant::now();
+    let nu = spec.saturation;
+    match spec.law {
+        Law::Toroidal => pull(
+            build_rev(packing, Toroidal::boundary(), nu, spec.dt, false)?,
+            packing,
+            spec,
+            t,
+            progress,
+        ),
+        Law::Tabulated => pull(
+            build_rev(packing, TabulatedExact::shared().clone(), nu, spec.dt, false)?,
+            packing,
+            spec,
+            t,
+            progress,
+        ),
+        Law::WillettNumeric => pull(
+            build_rev(packing, WillettNumeric, nu, spec.dt, false)?,
+            packing,
+            spec,
+            t,
+            progress,
+        ),
+    }
+}
+
+/// Packs and runs one tensile spec.
+pub fn run_rev(spec: &RevSpec, progress: &mut dyn FnMut(f64)) -> Result<RevOutcome> {
+    let packing = seed_packing(spec.particles, spec.seed)?;
+    run_rev_on(&packing, spec, progress)
+}
+
+/// Capillary force on every particle [N].
+fn capillary_forces<W: Wetting>(wetting: &W, n: usize) -> Vec<Vec3> {
+    (0..n)
+        .map(|i| {
+            let mut f = Vec3::ZERO;
+            wetting.add_forces(i, &mut f);
+            f
+        })
+        .collect()
+}
+
+/// The energy-balance run of `spec` (toroidal bridges): E_0 + W_capillary - KE - E_elastic
+/// with W summed per step as (F_old + F_new) / 2 . dx (trapezoidal, the integrator's
+/// order), dx the minimum-image displacement of the step. The engine's own account
+/// (`Settings::energy`) is not used: it is never switched on by `Simulation::new` at
+/// present (reported to the engine's owner).
+pub fn run_energy(spec: &EnergySpec) -> Result<EnergyOutcome> {
+    let t = Instant::now();
+    let packing = seed_packing(spec.particles, spec.seed)?;
+    let mut sim = build_rev(&packing, Toroidal::boundary(), spec.saturation, spec.dt, true)?;
+    let params = SeedRevParams::default();
+    distribute_liquid(&mut sim, spec.saturation, params.cutoff_ratio)?;
+    let ruptures0 = sim.wetting.ruptures;
+    let n = sim.particles.len();
+    let o = sim.observe();
+    let initial = o.kinetic_energy + o.elastic_energy;
+    let mut work = 0.0;
+    let mut f_old = capillary_forces(&sim.wetting, n);
+    let steps = (spec.duration / spec.dt).round() as u64;
+    let mut max_rel: f64 = 0.0;
+    for step in 1..=steps {
+        let x_old = sim.particles.position.clone();
+        sim.advance()?;
+        let f_new = capillary_forces(&sim.wetting, n);
+        for i in 0..n {
+            let dx = sim.domain.min_image(sim.particles.position[i] - x_old[i]);
+            work += 0.5 * (f_old[i] + f_new[i]).dot(dx);
+        }
+        f_old = f_new;
+        if step % 10 == 0 || step == steps {
+            let o = sim.observe();
+            let err = (initial + work - o.kinetic_energy - o.elastic_energy).abs();
+            if work > 0.0 {
+                max_rel = max_rel.max(err / work);
+            }
+        }
+    }
+    let o = sim.observe();
+    let err = (initial + work - o.kinetic_energy - o.elastic_energy).abs();
+    Ok(EnergyOutcome {
+        spec: spec.clone(),
+        critical_dt: sim.time_step_check().critical,
+        initial,
+        work_capillary: work,
+        kinetic: o.kinetic_energy,
+        elastic: o.elastic_energy,
+        max_relative_error: max_rel,
+        final_relative_error: if work > 0.0 { err / work } else { f64::INFINITY },
+        ruptures: sim.wetting.ruptures - ruptures0,
+        wall_time_s: t.elapsed().as_secs_f64(),
+    })
+}
+
+/// Runs one job.
+pub fn run_job(job: &Job) -> Result<Outcome> {
+    Ok(match job {
+        Job::Rev(s) => Outcome::Rev(Box::new(run_rev(s, &mut |_| {})?)),
+        Job::Energy(s) => Outcome::Energy(run_energy(s)?),
+    })
+}
+
+/// One line naming a job, for the log.
+pub fn describe(job: &Job) -> String {
+    match job {
+        Job::Rev(s) => format!(
+            "{} particles seed {} nu {:.4} v {:e} m/s dt {:e} s {}",
+            s.particles,
+            s.seed,
+            s.saturation,
+            s.velocity,
+            s.dt,
+            s.law.name()
+        ),
+        Job::Energy(s) => format!(
+            "energy balance {} particles nu {:.4} dt {:e} s for {:e} s",
+            s.particles, s.saturation, s.dt, s.duration
+        ),
+    }
+}
+
+/// Runs `jobs` on `workers` threads, each job single-threaded, the costliest first
+/// ([`Job::estimated_cost`]), identical jobs once; the outcomes come back in the order of
+/// `jobs`. With `log`, a line per finished job goes to stderr. The first error ends the
+/// pool (the jobs already running finish) and is returned.
+pub fn run_jobs(jobs: &[Job], workers: usize, log: bool) -> Result<Vec<Outcome>> {
+    let mut unique: Vec<Job> = Vec::new();
+    let index: Vec<usize> = jobs
+        .iter()
+        .map(|j| match unique.iter().position(|u| u == j) {
+            Some(k) => k,
+            None => {
+                unique.push(j.clone());
+                unique.len() - 1
+            }
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..unique.len()).collect();
+    order.sort_by(|&a, &b| unique[b].estimated_cost().total_cmp(&unique[a].estimated_cost()));
+    let next = AtomicUsize::new(0);
+    let failed = std::sync::atomic::AtomicBool::new(false);
+    let results: Mutex<Vec<Option<Result<Outcome>>>> = Mutex::new((0..unique.len()).map(|_| None).collect());
+    let started = Instant::now();
+    let done = AtomicUsize::new(0);
+    std::thread::scope(|s| {
+        for _ in 0..workers.max(1) {
+            s.spawn(|| loop {
+                if failed.load(Ordering::SeqCst) {
+                    break;
+                }
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                if k >= order.len() {
+                    break;
+                }
+                let job = &unique[order[k]];
+                let r = run_job(job).with_context(|| describe(job));
+                if r.is_err() {
+                    failed.store(true, Ordering::SeqCst);
+                }
+                if log {
+                    let d = done.fetch_add(1, Ordering::SeqCst) + 1;
+                    match &r {
+                        Ok(Outcome::Rev(o)) => eprintln!(
+                            "  [{d}/{}, {:.0} s] {}: strength {:.0} Pa, {:.0} s",
+                            unique.len(),
+                            started.elapsed().as_secs_f64(),
+                            describe(job),
+                            o.strength(),
+                            o.wall_time_s
+                        ),
+                        Ok(Outcome::Energy(o)) => eprintln!(
+                            "  [{d}/{}, {:.0} s] {}: error {:.2e}, {:.0} s",
+                            unique.len(),
+                            started.elapsed().as_secs_f64(),
+                            describe(job),
+                            o.max_relative_error,
+                            o.wall_time_s
+                        ),
+                        Err(e) => eprintln!("  {}: failed: {e:#}", describe(job)),
+                    }
+                }
+                results.lock().expect("no panic while holding the lock")[order[k]] = Some(r);
+            });
+        }
+    });
+    let mut unique_results = Vec::with_capacity(unique.len());
+    for r in results.into_inner().expect("workers done") {
+        match r {
+            Some(Ok(o)) => unique_results.push(o),
+            Some(Err(e)) => return Err(e),
+            None => anyhow::bail!("a job did not run (an earlier job failed)"),
+        }
+    }
+    Ok(index.into_iter().map(|k| unique_results[k].clone()).collect())
+}
+
+/// Worker threads for [`run_jobs`]: the machine's available parallelism (2 here).
+pub fn default_workers() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// Mean and sample standard deviation (n - 1; 0 for one value) [same unit].
+pub fn mean_std(values: &[f64]) -> (f64, f64) {
+    let n = values.len() as f64;
+    if values.is_empty() {
+        return (f64::NAN, f64::NAN);
+    }
+    let mean = values.iter().sum::<f64>() / n;
+    if values.len() < 2 {
+        return (mean, 0.0);
+    }
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, var.sqrt())
+}
+
+/// The cheapest option whose value is within `tolerance` (relative) of `reference`: from
+/// `(cost, value)` pairs, the index of the least cost with |value / reference - 1| <=
+/// tolerance (with 1e-12 of slack for the rounding of the ratio), or `None`.
+pub fn cheapest_within(options: &[(f64, f64)], reference: f64, tolerance: f64) -> Option<usize> {
+    options
+        .iter()
+        .enumerate()
+        .filter(|(_, (_, v))| (v / reference - 1.0).abs() <= tolerance + 1e-12)
+        .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
+        .map(|(k, _)| k)
+}

@@ -1,0 +1,829 @@
+//! What accuracy costs in time (issue 5 item 4): four studies on the seed's REV, each a
+//! table and an SVG plot in the report with the wall time of every run, and the choice of
+//! the figure-7 defaults from them (strength within [`CRITERION`] of the converged value
+//! at the least cost):
+//! - wall speed: from the seed's 1e-4 m/s up to speeds where the strength departs, with
+//!   the inertial number of each (on a small REV, since a run costs 1 / v);
+//! - time step: fractions of the critical step pi sqrt(m*/K); strength, and the energy
+//!   error of a conservative free REV ([`crate::studies::EnergySpec`]);
+//! - bridge law: toroidal (seed), exact-tabulated, Willett numeric on the same REV;
+//! - REV size: several packings per size, mean and scatter of the strength.
+//!
+//! [`rev_sections`] runs figure 7 and the studies in one pool of workers, so that both
+//! cores stay busy to the end.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::{Context, Result};
+
+use crate::fig7::{
+    figure7_section, Fig7Config, DEFAULT_DT, DEFAULT_PARTICLES, DEFAULT_VELOCITY, NU_REF, SEEDS,
+};
+use crate::plot::{line_plot, Curve, PlotSpec};
+use crate::report::{Check, Report};
+use crate::studies::{
+    cheapest_within, default_workers, describe, mean_std, run_jobs, EnergyOutcome, EnergySpec, Job, Law,
+    Outcome, RevOutcome, RevSpec,
+};
+use crate::table::{significant, Table};
+
+/// The accuracy asked of the defaults: strength within 2 % of the converged value.
+pub const CRITERION: f64 = 0.02;
+
+/// Settings of the four studies.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyConfig {
+    /// Saturation of every study but the law study's extra points.
+    pub saturation: f64,
+    /// Packing seed of the single-packing studies.
+    pub seed: u64,
+    /// Particles of the speed study's REV.
+    pub speed_particles: usize,
+    /// Speeds of the speed study [m/s] (the slowest is the converged reference).
+    pub speeds: Vec<f64>,
+    /// Time steps of the time-step study, as multiples of [`DEFAULT_DT`] (the smallest is
+    /// the reference).
+    pub dt_factors: Vec<f64>,
+    /// Particles of the time-step and law studies.
+    pub particles: usize,
+    /// Particles of the energy-balance runs.
+    pub energy_particles: usize,
+    /// Duration of each energy-balance run, in critical steps.
+    pub energy_critical_steps: f64,
+    /// Saturations of the law study.
+    pub law_saturations: Vec<f64>,
+    /// REV sizes and packings per size.
+    pub sizes: Vec<(usize, usize)>,
+}
+
+impl StudyConfig {
+    /// The studies of `cargo xtask validate` (sized for 15 minutes on 2 cores).
+    pub fn quick() -> Self {
+        StudyConfig {
+            saturation: 4.0 * NU_REF,
+            seed: SEEDS[0],
+            speed_particles: 150,
+            speeds: vec![1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0],
+            dt_factors: vec![0.25, 0.5, 1.0, 2.0, 4.0, 8.0],
+            particles: DEFAULT_PARTICLES,
+            energy_particles: 500,
+            energy_critical_steps: 100.0,
+            law_saturations: vec![NU_REF, 4.0 * NU_REF, 20.0 * NU_REF],
+            sizes: vec![(1000, 3), (2500, 3), (5000, 3)],
+        }
+    }
+
+    /// The `--full` studies: the speed study on the default REV size, more packings, and
+    /// the 10 000- and 20 000-particle size points.
+    pub fn full() -> Self {
+        StudyConfig {
+            speed_particles: DEFAULT_PARTICLES,
+            sizes: vec![(1000, 5), (2500, 5), (5000, 4), (10_000, 3), (20_000, 2)],
+            ..Self::quick()
+        }
+    }
+
+    fn spec(
+        &self,
+        particles: usize,
+        seed: u64,
+        saturation: f64,
+        velocity: f64,
+        dt: f64,
+        law: Law,
+    ) -> RevSpec {
+        RevSpec {
+            particles,
+            seed,
+            saturation,
+            velocity,
+            dt,
+            law,
+            max_displacement_ratio: crate::fig7::MAX_DISPLACEMENT_RATIO,
+            stop_below_fraction: Some(crate::fig7::STOP_BELOW_FRACTION),
+        }
+    }
+
+    /// Speed-study jobs, one per speed.
+    pub fn speed_jobs(&self) -> Vec<Job> {
+        self.speeds
+            .iter()
+            .map(|&v| {
+                Job::Rev(self.spec(
+                    self.speed_particles,
+                    self.seed,
+                    self.saturation,
+                    v,
+                    DEFAULT_DT,
+                    Law::Toroidal,
+                ))
+            })
+            .collect()
+    }
+
+    /// Time-step jobs: the tensile runs, then the energy-balance runs.
+    pub fn dt_jobs(&self) -> Vec<Job> {
+        let mut jobs: Vec<Job> = self
+            .dt_factors
+            .iter()
+            .map(|&f| {
+                Job::Rev(self.spec(
+                    self.particles,
+                    self.seed,
+                    self.saturation,
+                    DEFAULT_VELOCITY,
+                    f * DEFAULT_DT,
+                    Law::Toroidal,
+                ))
+            })
+            .collect();
+        let critical = crate::studies::critical_step();
+        jobs.extend(self.dt_factors.iter().map(|&f| {
+            Job::Energy(EnergySpec {
+                particles: self.energy_particles,
+                seed: self.seed,
+                saturation: self.saturation,
+                dt: f * DEFAULT_DT,
+                duration: self.energy_critical_steps * critical,
+            })
+        }));
+        jobs
+    }
+
+    /// Law-study jobs, law-major.
+    pub fn law_jobs(&self) -> Vec<Job> {
+        let mut jobs = Vec::new();
+        for law in Law::ALL {
+            for &nu in &self.law_saturations {
+                jobs.push(Job::Rev(self.spec(
+                    self.particles,
+                    self.seed,
+                    nu,
+                    DEFAULT_VELOCITY,
+                    DEFAULT_DT,
+                    law,
+                )));
+            }
+        }
+        jobs
+    }
+
+    /// Size-study jobs, size-major, seeds [`SEEDS`] in order (then further seeds).
+    pub fn size_jobs(&self) -> Vec<Job> {
+        let mut jobs = Vec::new();
+        for &(n, seeds) in &self.sizes {
+            for s in 0..seeds {
+                let seed = SEEDS.get(s).copied().unwrap_or(SEEDS[0] + s as u64);
+                jobs.push(Job::Rev(self.spec(
+                    n,
+                    seed,
+                    self.saturation,
+                    DEFAULT_VELOCITY,
+                    DEFAULT_DT,
+                    Law::Toroidal,
+                )));
+            }
+        }
+        jobs
+    }
+
+    /// Every job: speed, time step, law, size (in that order; [`studies_section`] splits
+    /// the outcomes the same way).
+    pub fn jobs(&self) -> Vec<Job> {
+        let mut j = self.speed_jobs();
+        j.extend(self.dt_jobs());
+        j.extend(self.law_jobs());
+        j.extend(self.size_jobs());
+        j
+    }
+}
+
+fn revs(outcomes: &[Outcome]) -> Result<Vec<&RevOutcome>> {
+    outcomes
+        .iter()
+        .map(|o| o.rev().context("a tensile run"))
+        .collect()
+}
+
+fn pct(x: f64) -> String {
+    format!("{:+.2} %", 100.0 * x)
+}
+
+/// The four studies from the outcomes of [`StudyConfig::jobs`] (same order): CSV and SVG
+/// under `out/studies/`, the checks of the defaults, and the section with the
+/// justification of the defaults.
+pub fn studies_section(
+    out: &Path,
+    report: &mut Report,
+    cfg: &StudyConfig,
+    outcomes: &[Outcome],
+) -> Result<()> {
+    let dir = out.join("studies");
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let n_speed = cfg.speeds.len();
+    let n_dt = cfg.dt_factors.len();
+    let n_law = Law::ALL.len() * cfg.law_saturations.len();
+    let (speed_o, rest) = outcomes.split_at(n_speed);
+    let (dt_o, rest) = rest.split_at(2 * n_dt);
+    let (law_o, size_o) = rest.split_at(n_law);
+    let speed = revs(speed_o)?;
+    let dt_runs = revs(&dt_o[..n_dt])?;
+    let energy: Vec<&EnergyOutcome> = dt_o[n_dt..]
+        .iter()
+        .map(|o| o.energy().context("an energy run"))
+        .collect::<Result<_>>()?;
+    let laws = revs(law_o)?;
+    let sizes = revs(size_o)?;
+    let mut checks = Vec::new();
+    let mut md = String::new();
+
+    // Wall speed.
+    let slowest = speed
+        .iter()
+        .min_by(|a, b| a.spec.velocity.total_cmp(&b.spec.velocity))
+        .context("a speed")?;
+    let s0 = slowest.strength();
+    let mut t = Table::new(&[
+        "velocity_m_s",
+        "peak_stress_pa",
+        "departure",
+        "inertial_number",
+        "peak_displacement_ratio",
+        "steps",
+        "wall_time_s",
+    ]);
+    md.push_str(&format!(
+        "### Wall speed\n\n{} particles (packing {}, box height {:.1} R), nu = {:.2} %, dt = {:e} s, toroidal; \
+         the converged value is the slowest speed's, {} m/s (the seed's). Departure = strength / \
+         strength at {} m/s - 1. The small REV has a shorter box than figure 7's, so at one speed its \
+         strain rate and inertial number are higher: its departures bound those of the figure-7 REV.\n\n\
+         | speed [m/s] | strength [Pa] | departure | inertial number | peak at d/R | steps | wall time [s] |\n\
+         |---|---|---|---|---|---|---|\n",
+        cfg.speed_particles,
+        cfg.seed,
+        slowest.height / crate::studies::RADIUS,
+        100.0 * cfg.saturation,
+        DEFAULT_DT,
+        slowest.spec.velocity,
+        slowest.spec.velocity
+    ));
+    for r in &speed {
+        let dep = r.strength() / s0 - 1.0;
+        t.push(vec![
+            r.spec.velocity,
+            r.strength(),
+            dep,
+            r.inertial_number(),
+            r.curve.peak_sample().displacement_ratio,
+            r.steps as f64,
+            r.wall_time_s,
+        ]);
+        md.push_str(&format!(
+            "| {} | {} | {} | {:.1e} | {:.3} | {} | {:.1} |\n",
+            r.spec.velocity,
+            significant(r.strength(), 4),
+            pct(dep),
+            r.inertial_number(),
+            r.curve.peak_sample().displacement_ratio,
+            r.steps,
+            r.wall_time_s
+        ));
+    }
+    t.write_csv(&dir.join("speed.csv"))?;
+    line_plot(
+        &dir.join("speed.svg"),
+        &PlotSpec {
+            title: "Wall speed: strength departure from the slowest speed",
+            x_label: "top-layer speed [m/s]",
+            y_label: "strength / strength(slowest) - 1 [%]",
+            x_log: true,
+            y_log: false,
+        },
+        &[
+            Curve {
+                label: format!("{} particles", cfg.speed_particles),
+                points: speed
+                    .iter()
+                    .map(|r| (r.spec.velocity, 100.0 * (r.strength() / s0 - 1.0)))
+                    .collect(),
+                dashed: false,
+                colour: 0,
+            },
+            Curve {
+                label: "+2 %".into(),
+                points: vec![(cfg.speeds[0], 2.0), (*cfg.speeds.last().unwrap_or(&1.0), 2.0)],
+                dashed: true,
+                colour: 3,
+            },
+            Curve {
+                label: "-2 %".into(),
+                points: vec![(cfg.speeds[0], -2.0), (*cfg.speeds.last().unwrap_or(&1.0), -2.0)],
+                dashed: true,
+                colour: 3,
+            },
+        ],
+    )?;
+    md.push_str("\n![speed](studies/speed.svg)\n\n");
+    // The fastest speed within the criterion at every slower speed too (a run costs 1 / v).
+    let mut sorted: Vec<&&RevOutcome> = speed.iter().collect();
+    sorted.sort_by(|a, b| a.spec.velocity.total_cmp(&b.spec.velocity));
+    let mut fastest_ok = sorted[0];
+    for r in &sorted {
+        if (r.strength() / s0 - 1.0).abs() <= CRITERION {
+            fastest_ok = r;
+        } else {
+            break;
+        }
+    }
+    let default_speed = speed.iter().find(|r| r.spec.velocity == DEFAULT_VELOCITY);
+    if let Some(d) = default_speed {
+        let dep = d.strength() / s0 - 1.0;
+        checks.push(Check::new(
+            format!(
+                "studies: default speed {DEFAULT_VELOCITY} m/s within 2 % of the seed's {} m/s ({} particles)",
+                slowest.spec.velocity, cfg.speed_particles
+            ),
+            dep.abs() <= CRITERION,
+            format!("{} (inertial number {:.1e})", pct(dep), d.inertial_number()),
+        ));
+    }
+
+    // Time step.
+    let finest = dt_runs
+        .iter()
+        .min_by(|a, b| a.spec.dt.total_cmp(&b.spec.dt))
+        .context("a time step")?;
+    let sf = finest.strength();
+    let mut t = Table::new(&[
+        "dt_s",
+        "dt_over_critical",
+        "peak_stress_pa",
+        "departure",
+        "equilibrated",
+        "equilibration_time_s",
+        "energy_error_max",
+        "energy_error_final",
+        "steps",
+        "wall_time_s",
+        "energy_wall_time_s",
+    ]);
+    md.push_str(&format!(
+        "### Time step\n\n{} particles (packing {}), nu = {:.2} %, {} m/s, toroidal; critical step \
+         pi sqrt(m*/K_n) = {:.3e} s; reference = the smallest step. Energy error: a free REV of {} \
+         particles at the same saturation with the dashpots, the friction and the quench off (nothing \
+         dissipates), run for {} critical steps after the liquid is spread: max over the run of \
+         |E_0 + W_capillary - KE - E_elastic| / W_capillary, W summed trapezoidally per step. \
+         `equilibrated`: KE < 1e-6 N_b F R was reached within the time limit (1e-4 s).\n\n\
+         | dt [s] | dt / critical | strength [Pa] | departure | equilibrated | energy error | steps | wall time [s] | energy run wall time [s] |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+        cfg.particles,
+        cfg.seed,
+        100.0 * cfg.saturation,
+        DEFAULT_VELOCITY,
+        finest.critical_dt,
+        cfg.energy_particles,
+        cfg.energy_critical_steps
+    ));
+    let mut dep_curve = Vec::new();
+    let mut energy_curve = Vec::new();
+    for (r, e) in dt_runs.iter().zip(&energy) {
+        let dep = r.strength() / sf - 1.0;
+        let frac = r.spec.dt / r.critical_dt;
+        t.push(vec![
+            r.spec.dt,
+            frac,
+            r.strength(),
+            dep,
+            f64::from(u8::from(r.equilibrium.converged)),
+            r.equilibrium.time,
+            e.max_relative_error,
+            e.final_relative_error,
+            r.steps as f64,
+            r.wall_time_s,
+            e.wall_time_s,
+        ]);
+        md.push_str(&format!(
+            "| {:e} | {:.4} | {} | {} | {} | {:.2e} | {} | {:.1} | {:.1} |\n",
+            r.spec.dt,
+            frac,
+            significant(r.strength(), 4),
+            pct(dep),
+            if r.equilibrium.converged { "yes" } else { "no" },
+            e.max_relative_error,
+            r.steps,
+            r.wall_time_s,
+            e.wall_time_s
+        ));
+        dep_curve.push((frac, 100.0 * dep.abs().max(1e-4)));
+        energy_curve.push((frac, 100.0 * e.max_relative_error.max(1e-9)));
+    }
+    t.write_csv(&dir.join("timestep.csv"))?;
+    line_plot(
+        &dir.join("timestep.svg"),
+        &PlotSpec {
+            title: "Time step: strength departure and energy error",
+            x_label: "dt / critical step",
+            y_label: "[%] (log)",
+            x_log: true,
+            y_log: true,
+        },
+        &[
+            Curve {
+                label: "|strength departure| (floor 1e-4 %)".into(),
+                points: dep_curve,
+                dashed: false,
+                colour: 0,
+            },
+            Curve {
+                label: "energy error, free conservative REV".into(),
+                points: energy_curve,
+                dashed: false,
+                colour: 1,
+            },
+        ],
+    )?;
+    md.push_str("\n![time step](studies/timestep.svg)\n\n");
+    if let Some(d) = dt_runs.iter().find(|r| r.spec.dt == DEFAULT_DT) {
+        let dep = d.strength() / sf - 1.0;
+        checks.push(Check::new(
+            format!(
+                "studies: default dt {DEFAULT_DT:e} s within 2 % of dt = {:e} s",
+                finest.spec.dt
+            ),
+            dep.abs() <= CRITERION,
+            pct(dep),
+        ));
+    }
+    // Velocity Verlet is second order: halving dt divides the energy error by about 4.
+    let mut sorted_e: Vec<&&EnergyOutcome> = energy.iter().collect();
+    sorted_e.sort_by(|a, b| a.spec.dt.total_cmp(&b.spec.dt));
+    if sorted_e.len() >= 2 {
+        let (a, b) = (sorted_e[sorted_e.len() - 2], sorted_e[sorted_e.len() - 1]);
+        checks.push(Check::new(
+            "studies: energy error grows with the time step (velocity Verlet, second order)",
+            sorted_e
+                .windows(2)
+                .all(|w| w[1].max_relative_error > w[0].max_relative_error),
+            sorted_e
+                .iter()
+                .map(|e| format!("{:.1e}", e.max_relative_error))
+                .collect::<Vec<_>>()
+                .join(" < ")
+                + &format!(
+                    " (last ratio {:.1} for dt x {:.0})",
+                    b.max_relative_error / a.max_relative_error,
+                    b.spec.dt / a.spec.dt
+                ),
+        ));
+    }
+
+    // Bridge law.
+    let mut t = Table::new(&[
+        "law_index",
+        "saturation",
+        "peak_stress_pa",
+        "relative_to_toroidal",
+        "coordination",
+        "mean_bridge_force_n",
+        "ruptured_at_once",
+        "wall_time_s",
+    ]);
+    md.push_str(&format!(
+        "### Bridge law\n\n{} particles (packing {}), {} m/s, dt = {:e} s, the same packing and \
+         liquid for each law (law index into {:?}). `ruptured at once`: pairs within 0.3 R beyond \
+         the law's rupture gap for the bridge volume.\n\n\
+         | law | saturation [%] | strength [Pa] | vs toroidal | k at peak | F at peak [N] | ruptured at once | wall time [s] |\n\
+         |---|---|---|---|---|---|---|---|\n",
+        cfg.particles,
+        cfg.seed,
+        DEFAULT_VELOCITY,
+        DEFAULT_DT,
+        Law::ALL.iter().map(|l| l.name()).collect::<Vec<_>>()
+    ));
+    let n_sat = cfg.law_saturations.len();
+    let mut law_curves = Vec::new();
+    for (li, law) in Law::ALL.iter().enumerate() {
+        let mut pts = Vec::new();
+        for (si, &nu) in cfg.law_saturations.iter().enumerate() {
+            let r = laws[li * n_sat + si];
+            let tor = laws[si].strength();
+            let pk = r.curve.peak_sample();
+            t.push(vec![
+                li as f64,
+                nu,
+                r.strength(),
+                r.strength() / tor - 1.0,
+                pk.coordination,
+                pk.mean_bridge_force,
+                r.liquid.ruptured_at_once as f64,
+                r.wall_time_s,
+            ]);
+            md.push_str(&format!(
+                "| {} | {:.2} | {} | {} | {:.2} | {} | {} | {:.1} |\n",
+                law.name(),
+                100.0 * nu,
+                significant(r.strength(), 4),
+                pct(r.strength() / tor - 1.0),
+                pk.coordination,
+                significant(pk.mean_bridge_force, 4),
+                r.liquid.ruptured_at_once,
+                r.wall_time_s
+            ));
+            pts.push((100.0 * nu, r.strength() / 1e3));
+        }
+        law_curves.push(Curve {
+            label: law.name().into(),
+            points: pts,
+            dashed: false,
+            colour: li,
+        });
+    }
+    t.write_csv(&dir.join("laws.csv"))?;
+    line_plot(
+        &dir.join("laws.svg"),
+        &PlotSpec {
+            title: "Bridge law: strength against saturation, same REV",
+            x_label: "saturation degree [%]",
+            y_label: "strength [kPa]",
+            x_log: false,
+            y_log: false,
+        },
+        &law_curves,
+    )?;
+    md.push_str("\n![laws](studies/laws.svg)\n\n");
+
+    // REV size.
+    let mut t = Table::new(&[
+        "particles",
+        "packings",
+        "mean_peak_stress_pa",
+        "std_pa",
+        "standard_error_pa",
+        "min_pa",
+        "max_pa",
+        "mean_wall_time_s",
+    ]);
+    md.push_str(&format!(
+        "### REV size\n\nnu = {:.2} %, {} m/s, dt = {:e} s, toroidal; packings with seeds {:?}... \
+         (the first ones are figure 7's). std: sample standard deviation between packings; \
+         standard error = std / sqrt(packings).\n\n\
+         | particles | packings | mean strength [Pa] | std | standard error | min-max [Pa] | vs largest size | mean wall time per run [s] |\n\
+         |---|---|---|---|---|---|---|---|\n",
+        100.0 * cfg.saturation,
+        DEFAULT_VELOCITY,
+        DEFAULT_DT,
+        &SEEDS[..3]
+    ));
+    let mut k = 0;
+    let mut size_rows = Vec::new();
+    for &(n, seeds) in &cfg.sizes {
+        let group = &sizes[k..k + seeds];
+        k += seeds;
+        let s: Vec<f64> = group.iter().map(|r| r.strength()).collect();
+        let (mean, std) = mean_std(&s);
+        let wall = group.iter().map(|r| r.wall_time_s).sum::<f64>() / seeds as f64;
+        size_rows.push((n, seeds, mean, std, s, wall));
+    }
+    let largest = size_rows.last().context("a size")?.clone();
+    for (n, seeds, mean, std, s, wall) in &size_rows {
+        let se = std / (*seeds as f64).sqrt();
+        let lo = s.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = s.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        t.push(vec![*n as f64, *seeds as f64, *mean, *std, se, lo, hi, *wall]);
+        md.push_str(&format!(
+            "| {n} | {seeds} | {} | {} ({:.1} %) | {} | {}-{} | {} | {:.1} |\n",
+            significant(*mean, 4),
+            significant(*std, 3),
+            100.0 * std / mean,
+            significant(se, 3),
+            significant(lo, 4),
+            significant(hi, 4),
+            pct(mean / largest.2 - 1.0),
+            wall
+        ));
+    }
+    t.write_csv(&dir.join("size.csv"))?;
+    let pts = |f: &dyn Fn(f64, f64) -> f64| {
+        size_rows
+            .iter()
+            .map(|r| (r.0 as f64, f(r.2, r.3) / 1e3))
+            .collect::<Vec<_>>()
+    };
+    let mut size_curves = vec![
+        Curve {
+            label: "mean".into(),
+            points: pts(&|m, _| m),
+            dashed: false,
+            colour: 0,
+        },
+        Curve {
+            label: "mean +- std".into(),
+            points: pts(&|m, s| m + s),
+            dashed: true,
+            colour: 0,
+        },
+        Curve {
+            label: "mean +- std ".into(),
+            points: pts(&|m, s| m - s),
+            dashed: true,
+            colour: 0,
+        },
+    ];
+    size_curves.push(Curve {
+        label: "each packing".into(),
+        points: size_rows
+            .iter()
+            .flat_map(|r| r.4.iter().map(move |s| (r.0 as f64, s / 1e3)))
+            .collect(),
+        dashed: true,
+        colour: 1,
+    });
+    line_plot(
+        &dir.join("size.svg"),
+        &PlotSpec {
+            title: "REV size: strength over packings",
+            x_label: "particles",
+            y_label: "strength [kPa]",
+            x_log: true,
+            y_log: false,
+        },
+        &size_curves,
+    )?;
+    md.push_str("\n![size](studies/size.svg)\n\n");
+
+    // Defaults.
+    let speed_choice = cheapest_within(
+        &speed
+            .iter()
+            .map(|r| (r.wall_time_s, r.strength()))
+            .collect::<Vec<_>>(),
+        s0,
+        CRITERION,
+    )
+    .map(|k| speed[k]);
+    let dt_choice = cheapest_within(
+        &dt_runs
+            .iter()
+            .map(|r| (r.wall_time_s, r.strength()))
+            .collect::<Vec<_>>(),
+        sf,
+        CRITERION,
+    )
+    .map(|k| dt_runs[k]);
+    let default_size = size_rows.iter().find(|r| r.0 == DEFAULT_PARTICLES);
+    md.push_str("### The defaults of `cargo xtask validate` and why\n\n");
+    md.push_str(&format!(
+        "Criterion: strength within {:.0} % of the converged value at the least cost.\n\n",
+        100.0 * CRITERION
+    ));
+    md.push_str(&format!(
+        "- **Speed {DEFAULT_VELOCITY} m/s.** On the {}-particle REV the strength stays within 2 % of the \
+         seed's {} m/s up to {} m/s (every slower speed included); the cheapest run within 2 % is at {} \
+         m/s. The default departs by {} at inertial number {}; figure 7's taller REV has a lower strain \
+         rate at the same speed. A run costs 1 / v: the seed's speed is {:.0} times dearer.\n",
+        cfg.speed_particles,
+        slowest.spec.velocity,
+        fastest_ok.spec.velocity,
+        speed_choice.map_or("none".into(), |r| r.spec.velocity.to_string()),
+        default_speed.map_or("(not run)".into(), |r| pct(r.strength() / s0 - 1.0)),
+        default_speed.map_or("-".into(), |r| format!("{:.1e}", r.inertial_number())),
+        DEFAULT_VELOCITY / slowest.spec.velocity
+    ));
+    let default_dt_run = dt_runs.iter().find(|r| r.spec.dt == DEFAULT_DT);
+    md.push_str(&format!(
+        "- **Time step {DEFAULT_DT:e} s ({:.3} of critical).** Strength departs by {} from dt = {:e} s; \
+         the cheapest step within 2 % is {} s{}. Larger steps are cheaper in proportion but the \
+         equilibration must still converge (column `equilibrated`) and the energy error grows as \
+         dt^2.\n",
+        DEFAULT_DT / finest.critical_dt,
+        default_dt_run.map_or("(not run)".into(), |r| pct(r.strength() / sf - 1.0)),
+        finest.spec.dt,
+        dt_choice.map_or("none".into(), |r| format!("{:e}", r.spec.dt)),
+        dt_choice.map_or(String::new(), |r| if r.equilibrium.converged {
+            String::new()
+        } else {
+            " (but it did not equilibrate)".into()
+        }),
+    ));
+    md.push_str(
+        "- **Bridge law: toroidal.** It is the seed's model, so figure 7 keeps it; the table shows \
+         what the choice moves, which is a model difference, not a numerical error.\n",
+    );
+    if let Some(d) = default_size {
+        let se_d = d.3 / (d.1 as f64).sqrt();
+        let se_l = largest.3 / (largest.1 as f64).sqrt();
+        md.push_str(&format!(
+            "- **Size {DEFAULT_PARTICLES} particles, {} packings per saturation.** The mean of {} packings \
+             at {} particles differs from the mean at {} particles by {} (standard errors {:.1} % and \
+             {:.1} %); one packing scatters by {:.1} % (std) at {} particles and {:.1} % at {}. The size \
+             effect is {} the scatter; a {}-particle run costs {:.0} times a {}-particle one.\n",
+            crate::fig7::DEFAULT_SEEDS,
+            d.1,
+            d.0,
+            largest.0,
+            pct(d.2 / largest.2 - 1.0),
+            100.0 * se_d / d.2,
+            100.0 * se_l / largest.2,
+            100.0 * d.3 / d.2,
+            d.0,
+            100.0 * largest.3 / largest.2,
+            largest.0,
+            if (d.2 - largest.2).abs() <= 2.0 * (se_d * se_d + se_l * se_l).sqrt() {
+                "within two standard errors of"
+            } else {
+                "larger than"
+            },
+            largest.0,
+            largest.5 / d.5,
+            d.0
+        ));
+    }
+    report.checks(checks);
+    report.section(
+        "What accuracy costs: wall speed, time step, bridge law, REV size",
+        &md,
+    );
+    Ok(())
+}
+
+/// Figure 7 and the four studies, all runs in one pool of [`default_workers`] threads:
+/// the quick defaults, or with `full` the paper-speed campaign ([`Fig7Config::full`],
+/// [`StudyConfig::full`]). `fig7_only` skips the studies.
+pub fn rev_sections(out: &Path, report: &mut Report, full: bool, fig7_only: bool) -> Result<()> {
+    let fig7 = if full {
+        Fig7Config::full()
+    } else {
+        Fig7Config::quick()
+    };
+    let studies = if full {
+        StudyConfig::full()
+    } else {
+        StudyConfig::quick()
+    };
+    let f_jobs = fig7.jobs();
+    let mut jobs = f_jobs.clone();
+    if !fig7_only {
+        jobs.extend(studies.jobs());
+    }
+    let workers = default_workers();
+    let mut unique: Vec<&Job> = Vec::new();
+    for j in &jobs {
+        if !unique.contains(&j) {
+            unique.push(j);
+        }
+    }
+    let cost: f64 = unique.iter().map(|j| j.estimated_cost()).sum();
+    let longest = unique.iter().map(|j| j.estimated_cost()).fold(0.0, f64::max);
+    // 1.5e6 particle-steps per second on one core (README: seed REV throughput).
+    let rate = 1.5e6;
+    eprintln!(
+        "[validate] figure 7{}: {} runs, about {:.2e} particle-steps: ~{:.0} min on {workers} workers \
+         at {rate:.1e} particle-steps/s each (longest run ~{:.0} min)",
+        if fig7_only { "" } else { " and the four studies" },
+        unique.len(),
+        cost,
+        (cost / workers as f64).max(longest) / rate / 60.0,
+        longest / rate / 60.0
+    );
+    if full {
+        for j in unique.iter().filter(|j| j.estimated_cost() / rate > 3600.0) {
+            eprintln!(
+                "  long run (~{:.1} h): {}",
+                j.estimated_cost() / rate / 3600.0,
+                describe(j)
+            );
+        }
+    }
+    let t0 = Instant::now();
+    let outcomes = run_jobs(&jobs, workers, true)?;
+    let wall = t0.elapsed().as_secs_f64();
+    let cpu: f64 = {
+        let mut seen: Vec<&Job> = Vec::new();
+        let mut s = 0.0;
+        for (j, o) in jobs.iter().zip(&outcomes) {
+            if !seen.contains(&j) {
+                seen.push(j);
+                s += o.wall_time_s();
+            }
+        }
+        s
+    };
+    figure7_section(out, report, &fig7, &outcomes[..f_jobs.len()])?;
+    if !fig7_only {
+        studies_section(out, report, &studies, &outcomes[f_jobs.len()..])?;
+    }
+    report.section(
+        "Cost of the REV runs",
+        &format!(
+            "{} distinct runs (figure 7{}; a run shared between studies is run once) in {:.0} s on \
+             {workers} workers, {:.0} s of runs in all ({:.2} runs at a time on average).\n",
+            unique.len(),
+            if fig7_only { "" } else { " and the studies" },
+            wall,
+            cpu,
+            cpu / wall
+        ),
+    );
+    Ok(())
+}

@@ -1,0 +1,243 @@
+//! The study machinery on tiny REVs (tens of particles): the REV builder is the engine's
+//! `seed_rev` for the toroidal law, the job pool gives the sequential results in job order
+//! and runs identical jobs once, the energy error of the conservative REV falls with the
+//! time step as velocity Verlet's should, the other laws run, the helpers match hand
+//! values, and the studies section writes its tables and plots.
+
+use caking_engine::protocol::{
+    distribute_liquid, equilibrate, seed_rev, tensile, EquilibrateOptions, Layers, SeedRevParams,
+    TensileOptions,
+};
+use caking_engine::{Domain, Vec3};
+use caking_validation::fig7::NU_REF;
+use caking_validation::report::Report;
+use caking_validation::studies::{
+    build_rev, cheapest_within, critical_step, inertial_number, mean_std, run_energy, run_job, run_jobs,
+    run_rev_on, sample_every, seed_packing, EnergySpec, Job, Law, RevSpec, RADIUS,
+};
+use caking_validation::studies_report::{studies_section, StudyConfig};
+use rstest::rstest;
+
+fn spec(particles: usize, seed: u64, law: Law) -> RevSpec {
+    RevSpec {
+        particles,
+        seed,
+        saturation: 4.0 * NU_REF,
+        velocity: 0.2,
+        dt: 2.5e-9,
+        law,
+        max_displacement_ratio: 0.3,
+        stop_below_fraction: None,
+    }
+}
+
+/// The study's REV with the toroidal law is the engine's `seed_rev` REV: the same protocol
+/// run by hand on `seed_rev` gives the same curve, bit for bit.
+#[test]
+fn toroidal_study_rev_is_the_engines_seed_rev() {
+    let s = spec(40, 11, Law::Toroidal);
+    let packing = seed_packing(40, 11).unwrap();
+    let ours = run_rev_on(&packing, &s, &mut |_| {}).unwrap();
+
+    let d = packing.domain();
+    let domain = Domain::new(
+        Vec3::new(d.min[0], d.min[1], d.min[2]),
+        Vec3::new(d.max[0], d.max[1], d.max[2]),
+        [true, true, false],
+    )
+    .unwrap();
+    let centres: Vec<Vec3> = packing
+        .centres()
+        .iter()
+        .map(|c| Vec3::new(c[0], c[1], c[2]))
+        .collect();
+    let params = SeedRevParams::default();
+    let mut sim = seed_rev(&centres, packing.radii(), domain, s.saturation, &params).unwrap();
+    distribute_liquid(&mut sim, s.saturation, params.cutoff_ratio).unwrap();
+    let layers = Layers::fix(&mut sim, 2.0 * packing.mean_radius()).unwrap();
+    equilibrate(&mut sim, &EquilibrateOptions::default()).unwrap();
+    let options = TensileOptions {
+        velocity: s.velocity,
+        max_displacement_ratio: s.max_displacement_ratio,
+        stop_below_fraction: None,
+        stop_window_ratio: 0.05,
+        sample_every: sample_every(&s),
+    };
+    let theirs = tensile(&mut sim, &layers, &options, &mut |_| {}).unwrap();
+    assert_eq!(ours.curve.samples.len(), theirs.samples.len());
+    assert_eq!(ours.strength(), theirs.strength);
+    assert_eq!(ours.curve.samples.last(), theirs.samples.last());
+    // Same critical step as the hand formula below.
+    assert_eq!(ours.critical_dt, sim.time_step_check().critical);
+}
+
+/// The pool returns what sequential runs give, in job order, and a repeated job is the same
+/// outcome (run once).
+#[test]
+fn job_pool_matches_sequential_runs_in_order() {
+    let jobs = vec![
+        Job::Rev(spec(40, 1, Law::Toroidal)),
+        Job::Rev(spec(50, 2, Law::Toroidal)),
+        Job::Rev(spec(40, 1, Law::Toroidal)),
+        Job::Energy(EnergySpec {
+            particles: 40,
+            seed: 1,
+            saturation: 4.0 * NU_REF,
+            dt: 2.5e-9,
+            duration: 5.0 * critical_step(),
+        }),
+    ];
+    let pooled = run_jobs(&jobs, 2, false).unwrap();
+    assert_eq!(pooled.len(), 4);
+    for (job, out) in jobs.iter().zip(&pooled) {
+        let alone = run_job(job).unwrap();
+        match (alone.rev(), out.rev()) {
+            (Some(a), Some(b)) => {
+                assert_eq!(a.spec, b.spec);
+                assert_eq!(a.strength(), b.strength());
+                assert_eq!(a.steps, b.steps);
+            }
+            (None, None) => {
+                let (a, b) = (alone.energy().unwrap(), out.energy().unwrap());
+                assert_eq!(a.work_capillary, b.work_capillary);
+            }
+            _ => panic!("outcome kind differs from its job"),
+        }
+    }
+    // The repeated job is the first job's outcome (same wall time: run once).
+    assert_eq!(
+        pooled[0].rev().unwrap().wall_time_s,
+        pooled[2].rev().unwrap().wall_time_s
+    );
+}
+
+/// A free REV with nothing dissipating conserves KE + E_elastic - W_capillary up to the
+/// integrator's error, which falls as the step shrinks (velocity Verlet: second order).
+#[test]
+fn energy_error_of_the_conservative_rev_falls_with_the_step() {
+    let run = |dt: f64| {
+        run_energy(&EnergySpec {
+            particles: 40,
+            seed: 4,
+            saturation: 4.0 * NU_REF,
+            dt,
+            duration: 20.0 * critical_step(),
+        })
+        .unwrap()
+    };
+    let (coarse, fine) = (run(1e-8), run(2.5e-9));
+    // The bridges did work (the spheres were pulled together).
+    assert!(coarse.work_capillary > 0.0 && fine.work_capillary > 0.0);
+    // At 0.04 of the critical step the balance closes to well under 1 % (velocity Verlet's
+    // error ~ (omega dt)^2 / 8 ~ 2e-3 of the energy in a contact, far less on average).
+    assert!(fine.max_relative_error < 1e-2, "{}", fine.max_relative_error);
+    // Four times the step: second order gives 16x the error; rupture steps add a first-order
+    // part, so only a factor 2 is asked.
+    assert!(
+        coarse.max_relative_error > 2.0 * fine.max_relative_error,
+        "{} vs {}",
+        coarse.max_relative_error,
+        fine.max_relative_error
+    );
+}
+
+/// The two other laws of the bridge-law study run on the same tiny REV and give a finite,
+/// positive strength different from the toroidal one.
+#[rstest]
+#[case(Law::Tabulated)]
+#[case(Law::WillettNumeric)]
+fn other_laws_run_on_the_same_rev(#[case] law: Law) {
+    let packing = seed_packing(40, 11).unwrap();
+    let tor = run_rev_on(&packing, &spec(40, 11, Law::Toroidal), &mut |_| {}).unwrap();
+    let other = run_rev_on(&packing, &spec(40, 11, law), &mut |_| {}).unwrap();
+    assert!(other.strength().is_finite() && other.strength() > 0.0);
+    assert_ne!(other.strength(), tor.strength());
+    assert_eq!(other.liquid.bridges, tor.liquid.bridges);
+}
+
+#[test]
+fn critical_step_and_inertial_number_match_hand_values() {
+    // pi sqrt(m / 2 / K), m = 1500 x 4/3 pi (2.285e-6)^3 = 7.4964e-14 kg, K = 100 N/m:
+    // pi sqrt(3.7482e-16) = 6.0822e-8 s (by hand, 5 figures).
+    assert!((critical_step() / 6.0822e-8 - 1.0).abs() < 1e-4);
+    let packing = seed_packing(40, 1).unwrap();
+    let sim = build_rev(
+        &packing,
+        caking_capillary::toroidal::Toroidal::boundary(),
+        NU_REF,
+        2.5e-9,
+        false,
+    )
+    .unwrap();
+    // The engine computes the same formula: rounding only.
+    assert!((sim.time_step_check().critical / critical_step() - 1.0).abs() < 1e-12);
+    // I = (v / H) d sqrt(rho / sigma): 0.1 m/s, H = 1e-4 m, d = 4.57e-6 m, rho = 1500,
+    // sigma = 1.5e4 Pa: 1e3 x 4.57e-6 x 0.31623 = 1.4452e-3.
+    assert!((inertial_number(0.1, 1e-4, 1500.0, 1.5e4) / 1.4452e-3 - 1.0).abs() < 1e-4);
+    let _ = RADIUS;
+}
+
+#[rstest]
+#[case(&[2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0], 5.0, 2.138_089_935)] // sqrt(32 / 7)
+#[case(&[3.0], 3.0, 0.0)]
+#[case(&[1.0, 3.0], 2.0, std::f64::consts::SQRT_2)]
+fn mean_and_sample_std(#[case] v: &[f64], #[case] mean: f64, #[case] std: f64) {
+    let (m, s) = mean_std(v);
+    // Hand values to 10 figures.
+    assert!((m - mean).abs() < 1e-9 && (s - std).abs() < 1e-9, "{m} {s}");
+}
+
+#[rstest]
+// (cost, value), reference 100, 2 %: the cheapest within 2 % is the 98.5 at cost 2.
+#[case(&[(8.0, 100.0), (4.0, 101.0), (2.0, 98.5), (1.0, 90.0)], Some(2))]
+#[case(&[(1.0, 90.0), (2.0, 110.0)], None)]
+#[case(&[(3.0, 102.0), (3.5, 100.0)], Some(0))] // exactly 2 % counts
+fn cheapest_within_two_percent(#[case] options: &[(f64, f64)], #[case] expected: Option<usize>) {
+    assert_eq!(cheapest_within(options, 100.0, 0.02), expected);
+}
+
+/// The studies section on tiny REVs writes its four tables and plots and the defaults'
+/// justification.
+#[test]
+fn studies_section_writes_tables_plots_and_defaults() {
+    let cfg = StudyConfig {
+        saturation: 4.0 * NU_REF,
+        seed: 7,
+        speed_particles: 40,
+        speeds: vec![0.05, 0.1, 0.4],
+        dt_factors: vec![0.5, 1.0, 2.0],
+        particles: 40,
+        energy_particles: 40,
+        energy_critical_steps: 5.0,
+        law_saturations: vec![NU_REF, 4.0 * NU_REF],
+        sizes: vec![(40, 2), (60, 2)],
+    };
+    let jobs = cfg.jobs();
+    assert_eq!(jobs.len(), 3 + 2 * 3 + 3 * 2 + 4);
+    let outcomes = run_jobs(&jobs, 2, false).unwrap();
+    let dir = std::env::temp_dir().join(format!("caking-studies-test-{}", std::process::id()));
+    let mut report = Report::default();
+    studies_section(&dir, &mut report, &cfg, &outcomes).unwrap();
+    for f in [
+        "speed.csv",
+        "speed.svg",
+        "timestep.csv",
+        "timestep.svg",
+        "laws.csv",
+        "laws.svg",
+        "size.csv",
+        "size.svg",
+    ] {
+        assert!(std::fs::metadata(dir.join("studies").join(f)).is_ok(), "{f}");
+    }
+    let size = std::fs::read_to_string(dir.join("studies/size.csv")).unwrap();
+    // Header and one row per size.
+    assert_eq!(size.lines().count(), 3);
+    let report_path = dir.join("REPORT.md");
+    report.write(&report_path, "test").unwrap();
+    let md = std::fs::read_to_string(&report_path).unwrap();
+    assert!(md.contains("### Wall speed") && md.contains("### The defaults"));
+    // The default speed (0.1 m/s) and step are in this study, so their checks are made.
+    assert!(md.contains("studies: default speed") && md.contains("studies: default dt"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
