@@ -42,6 +42,13 @@ pub struct ValidateOptions {
     pub no_bench: bool,
     /// Run only these sections (`--only bridges,accuracy,peers,fig7,studies`); empty: all.
     pub only: Vec<String>,
+    /// Figure 7 overrides: particles, top-layer speed [m/s], packings
+    /// (`--fig7-particles N --fig7-velocity V --fig7-seeds K`).
+    pub fig7_particles: Option<usize>,
+    /// See `fig7_particles`.
+    pub fig7_velocity: Option<f64>,
+    /// See `fig7_particles`.
+    pub fig7_seeds: Option<usize>,
 }
 
 impl ValidateOptions {
@@ -54,15 +61,50 @@ impl ValidateOptions {
                 "--full" => o.full = true,
                 "--no-bench" => o.no_bench = true,
                 "--only" => {
-                    let list = args.next().context("--only needs a list, e.g. --only fig7,studies")?;
+                    let list = args
+                        .next()
+                        .context("--only needs a list, e.g. --only fig7,studies")?;
                     for s in list.split(',') {
                         if !SECTIONS.contains(&s) {
-                            bail!("unknown section '{s}' for --only (known: {})", SECTIONS.join(", "));
+                            bail!(
+                                "unknown section '{s}' for --only (known: {})",
+                                SECTIONS.join(", ")
+                            );
                         }
                         o.only.push(s.to_string());
                     }
                 }
-                other => bail!("unknown option '{other}' for validate (known: --full, --no-bench, --only LIST)"),
+                "--fig7-particles" | "--fig7-velocity" | "--fig7-seeds" => {
+                    let v = args.next().with_context(|| format!("{a} needs a value"))?;
+                    let bad = || format!("{a}: '{v}' is not a positive number");
+                    match a.as_str() {
+                        "--fig7-particles" => {
+                            o.fig7_particles = Some(v.parse().ok().filter(|n| *n > 0).with_context(bad)?)
+                        }
+                        "--fig7-seeds" => {
+                            o.fig7_seeds = Some(
+                                v.parse()
+                                    .ok()
+                                    .filter(|n| (1..=fig7::SEEDS.len()).contains(n))
+                                    .with_context(|| {
+                                        format!("{a}: '{v}' is not in 1..={}", fig7::SEEDS.len())
+                                    })?,
+                            )
+                        }
+                        _ => {
+                            o.fig7_velocity = Some(
+                                v.parse()
+                                    .ok()
+                                    .filter(|x: &f64| x.is_finite() && *x > 0.0)
+                                    .with_context(bad)?,
+                            )
+                        }
+                    }
+                }
+                other => bail!(
+                    "unknown option '{other}' for validate (known: --full, --no-bench, --only LIST, \
+                     --fig7-particles N, --fig7-velocity V, --fig7-seeds K)"
+                ),
             }
         }
         Ok(o)
@@ -365,7 +407,7 @@ pub fn run_validate(args: &[String]) -> Result<()> {
         peers::peer_section(&root, &out, &mut report)?;
     }
     if options.runs("fig7") || options.runs("studies") {
-        studies_report::rev_sections(&out, &mut report, options.full, !options.runs("studies"))?;
+        studies_report::rev_sections(&out, &mut report, &options)?;
     }
     let preamble = format!(
         "Written by `cargo xtask validate{}` in {:.0} s. Figures are SVG beside this file; every \

@@ -267,15 +267,17 @@ pub fn critical_step() -> f64 {
     std::f64::consts::PI * (0.5 * m / p.stiffness).sqrt()
 }
 
-/// Steps between two samples of the tensile curve: about [`SAMPLES`] samples over the
-/// pull, at least every step, at most every 5 000 steps.
+/// Steps between two samples of the tensile curve: one sample per [`SAMPLE_SPACING_RATIO`]
+/// R of displacement, at least every step, at most every 5 000 steps. The spacing does not
+/// depend on where the pull ends, so two runs that differ only in their end have the same
+/// samples up to the shorter end.
 pub fn sample_every(spec: &RevSpec) -> u64 {
-    let steps = spec.max_displacement_ratio * RADIUS / (spec.velocity * spec.dt);
-    ((steps / SAMPLES).round() as u64).clamp(1, 5000)
+    let steps = SAMPLE_SPACING_RATIO * RADIUS / (spec.velocity * spec.dt);
+    (steps.round() as u64).clamp(1, 5000)
 }
 
-/// Samples of a full pull (see [`sample_every`]).
-pub const SAMPLES: f64 = 300.0;
+/// Displacement between two samples of a curve, over R (0.002: 300 samples over 0.6 R).
+pub const SAMPLE_SPACING_RATIO: f64 = 0.002;
 
 /// A packing of the seed's spheres at porosity 0.5, periodic in x and y, walled in z.
 pub fn seed_packing(particles: usize, seed: u64) -> Result<Packing> {
@@ -506,6 +508,32 @@ pub fn run_job(job: &Job) -> Result<Outcome> {
     })
 }
 
+/// Runs longer than this many particle-steps (about 10 minutes on one core) report their
+/// progress every 0.05 R of displacement when logging.
+pub const LONG_RUN_COST: f64 = 9e8;
+
+/// [`run_job`], with progress lines on stderr for long runs when `log`.
+fn run_job_logged(job: &Job, log: bool) -> Result<Outcome> {
+    match job {
+        Job::Rev(s) if log && s.estimated_cost() > LONG_RUN_COST => {
+            let t = Instant::now();
+            let name = describe(job);
+            let mut next = 0.05;
+            let run = run_rev(s, &mut |d| {
+                if d >= next {
+                    eprintln!(
+                        "    {name}: d/R = {d:.2} after {:.0} s",
+                        t.elapsed().as_secs_f64()
+                    );
+                    next += 0.05;
+                }
+            })?;
+            Ok(Outcome::Rev(Box::new(run)))
+        }
+        _ => run_job(job),
+    }
+}
+
 /// One line naming a job, for the log.
 pub fn describe(job: &Job) -> String {
     match job {
@@ -559,7 +587,7 @@ pub fn run_jobs(jobs: &[Job], workers: usize, log: bool) -> Result<Vec<Outcome>>
                     break;
                 }
                 let job = &unique[order[k]];
-                let r = run_job(job).with_context(|| describe(job));
+                let r = run_job_logged(job, log).with_context(|| describe(job));
                 if r.is_err() {
                     failed.store(true, Ordering::SeqCst);
                 }

@@ -42,6 +42,10 @@ pub struct StudyConfig {
     pub speed_particles: usize,
     /// Speeds of the speed study [m/s] (the slowest is the converged reference).
     pub speeds: Vec<f64>,
+    /// End of the speed study's pulls, displacement over R: past the peak (which the
+    /// figure-7 curves reach by 0.1 R), short of the softening figure 7 needs, since a run
+    /// costs 1 / v.
+    pub speed_max_displacement_ratio: f64,
     /// Time steps of the time-step study, as multiples of [`DEFAULT_DT`] (the smallest is
     /// the reference).
     pub dt_factors: Vec<f64>,
@@ -63,7 +67,8 @@ impl StudyConfig {
         StudyConfig {
             saturation: 4.0 * NU_REF,
             seed: SEEDS[0],
-            speed_particles: 150,
+            speed_particles: 100,
+            speed_max_displacement_ratio: 0.25,
             speeds: vec![1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0],
             dt_factors: vec![0.25, 0.5, 1.0, 2.0, 4.0, 8.0],
             particles: DEFAULT_PARTICLES,
@@ -110,14 +115,18 @@ impl StudyConfig {
         self.speeds
             .iter()
             .map(|&v| {
-                Job::Rev(self.spec(
-                    self.speed_particles,
-                    self.seed,
-                    self.saturation,
-                    v,
-                    DEFAULT_DT,
-                    Law::Toroidal,
-                ))
+                Job::Rev(RevSpec {
+                    max_displacement_ratio: self.speed_max_displacement_ratio,
+                    stop_below_fraction: None,
+                    ..self.spec(
+                        self.speed_particles,
+                        self.seed,
+                        self.saturation,
+                        v,
+                        DEFAULT_DT,
+                        Law::Toroidal,
+                    )
+                })
             })
             .collect()
     }
@@ -256,7 +265,7 @@ pub fn studies_section(
     md.push_str(&format!(
         "### Wall speed\n\n{} particles (packing {}, box height {:.1} R), nu = {:.2} %, dt = {:e} s, toroidal; \
          the converged value is the slowest speed's, {} m/s (the seed's). Departure = strength / \
-         strength at {} m/s - 1. The small REV has a shorter box than figure 7's, so at one speed its \
+         strength at {} m/s - 1. Pulls end at {} R (past every peak, see the check). The small REV has a shorter box than figure 7's, so at one speed its \
          strain rate and inertial number are higher: its departures bound those of the figure-7 REV.\n\n\
          | speed [m/s] | strength [Pa] | departure | inertial number | peak at d/R | steps | wall time [s] |\n\
          |---|---|---|---|---|---|---|\n",
@@ -266,7 +275,8 @@ pub fn studies_section(
         100.0 * cfg.saturation,
         DEFAULT_DT,
         slowest.spec.velocity,
-        slowest.spec.velocity
+        slowest.spec.velocity,
+        cfg.speed_max_displacement_ratio
     ));
     for r in &speed {
         let dep = r.strength() / s0 - 1.0;
@@ -336,6 +346,19 @@ pub fn studies_section(
             break;
         }
     }
+    checks.push(Check::new(
+        format!(
+            "studies: every speed-study peak lies inside its pull (ends at {} R)",
+            cfg.speed_max_displacement_ratio
+        ),
+        speed.iter().all(|r| r.curve.peak + 1 < r.curve.samples.len()),
+        speed
+            .iter()
+            .map(|r| format!("{:.3}", r.curve.peak_sample().displacement_ratio))
+            .collect::<Vec<_>>()
+            .join(", ")
+            + " R",
+    ));
     let default_speed = speed.iter().find(|r| r.spec.velocity == DEFAULT_VELOCITY);
     if let Some(d) = default_speed {
         let dep = d.strength() / s0 - 1.0;
@@ -630,15 +653,18 @@ pub fn studies_section(
             colour: 0,
         },
     ];
-    size_curves.push(Curve {
-        label: "each packing".into(),
-        points: size_rows
-            .iter()
-            .flat_map(|r| r.4.iter().map(move |s| (r.0 as f64, s / 1e3)))
-            .collect(),
-        dashed: true,
-        colour: 1,
-    });
+    let most = size_rows.iter().map(|r| r.4.len()).max().unwrap_or(0);
+    for k in 0..most {
+        size_curves.push(Curve {
+            label: format!("packing {}", k + 1),
+            points: size_rows
+                .iter()
+                .filter_map(|r| r.4.get(k).map(|s| (r.0 as f64, s / 1e3)))
+                .collect(),
+            dashed: true,
+            colour: 1 + k,
+        });
+    }
     line_plot(
         &dir.join("size.svg"),
         &PlotSpec {
@@ -749,13 +775,26 @@ pub fn studies_section(
 
 /// Figure 7 and the four studies, all runs in one pool of [`default_workers`] threads:
 /// the quick defaults, or with `full` the paper-speed campaign ([`Fig7Config::full`],
-/// [`StudyConfig::full`]). `fig7_only` skips the studies.
-pub fn rev_sections(out: &Path, report: &mut Report, full: bool, fig7_only: bool) -> Result<()> {
-    let fig7 = if full {
+/// [`StudyConfig::full`]), with the figure-7 overrides of `options`; without the
+/// `studies` section in `--only`, figure 7 alone.
+pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOptions) -> Result<()> {
+    let full = options.full;
+    let fig7_only = !options.runs("studies");
+    let mut fig7 = if full {
         Fig7Config::full()
     } else {
         Fig7Config::quick()
     };
+    if let Some(n) = options.fig7_particles {
+        fig7.particles = n;
+    }
+    if let Some(v) = options.fig7_velocity {
+        fig7.velocity = v;
+        fig7.check_velocity = if full { 2.0 * v } else { 0.5 * v };
+    }
+    if let Some(k) = options.fig7_seeds {
+        fig7.seeds = SEEDS[..k].to_vec();
+    }
     let studies = if full {
         StudyConfig::full()
     } else {

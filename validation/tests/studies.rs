@@ -205,6 +205,7 @@ fn studies_section_writes_tables_plots_and_defaults() {
         seed: 7,
         speed_particles: 40,
         speeds: vec![0.05, 0.1, 0.4],
+        speed_max_displacement_ratio: 0.2,
         dt_factors: vec![0.5, 1.0, 2.0],
         particles: 40,
         energy_particles: 40,

@@ -10,7 +10,7 @@ fn main() -> anyhow::Result<()> {
         Some("reference") => reference::main(&args[1..]),
         Some("bench") => bench::main(&args[1..]),
         _ => {
-            eprintln!("usage: cargo xtask <validate [--full] [--no-bench] [--only bridges,accuracy,peers,fig7,studies] | reference [--case NAME] [--check] | bench [--peers]>");
+            eprintln!("usage: cargo xtask <validate [--full] [--no-bench] [--only bridges,accuracy,peers,fig7,studies] [--fig7-particles N] [--fig7-velocity V] [--fig7-seeds K] | reference [--case NAME] [--check] | bench [--peers]>");
             std::process::exit(2);
         }
     }
