@@ -365,6 +365,7 @@ pub fn washino_bond_volume(
 
 /// The common answer of a closed-form law: checks, rupture, then the formula's value (a
 /// non-finite or negative value is outside the law's domain).
+#[inline]
 fn closed_form_outcome(
     input: &BridgeInput,
     rupture: Result<f64, CapillaryError>,
@@ -372,6 +373,17 @@ fn closed_form_outcome(
     force: impl FnOnce() -> (f64, Option<f64>, Option<f64>),
 ) -> Result<BridgeOutcome, CapillaryError> {
     input.validate()?;
+    closed_form_checked(input, rupture, min_volume, force)
+}
+
+/// [`closed_form_outcome`] without the input checks (the caller made them).
+#[inline(always)]
+fn closed_form_checked(
+    input: &BridgeInput,
+    rupture: Result<f64, CapillaryError>,
+    min_volume: f64,
+    force: impl FnOnce() -> (f64, Option<f64>, Option<f64>),
+) -> Result<BridgeOutcome, CapillaryError> {
     if input.volume == 0.0 || input.volume < min_volume {
         return Ok(BridgeOutcome::NoBridge(NoBridgeReason::NoLiquid));
     }
@@ -434,6 +446,16 @@ macro_rules! closed_form_law {
                 _hint: &mut f64,
             ) -> Result<BridgeOutcome, CapillaryError> {
                 closed_form_outcome(input, Ok(rupture_gap), $min_volume, || Self::FORCE(input))
+            }
+
+            #[inline]
+            fn evaluate_prevalidated(
+                &self,
+                input: &BridgeInput,
+                rupture_gap: f64,
+                _hint: &mut f64,
+            ) -> Result<BridgeOutcome, CapillaryError> {
+                closed_form_checked(input, Ok(rupture_gap), $min_volume, || Self::FORCE(input))
             }
         }
     };

@@ -173,6 +173,39 @@ pub trait BridgeLaw: Send + Sync {
         let _ = rupture_gap;
         self.evaluate_warm(input, hint)
     }
+
+    /// As [`BridgeLaw::evaluate_below_rupture`] for a caller that has already checked the
+    /// bridge's fixed inputs: `input` with its gap set to 0 passed [`BridgeInput::validate`]
+    /// (e.g. through [`BridgeLaw::rupture_gap`] when the bridge formed), and `input.gap` is
+    /// finite and non-negative. The answer is the same; closed forms skip the per-call
+    /// checks. The engine calls this once per bridge per step.
+    fn evaluate_prevalidated(
+        &self,
+        input: &BridgeInput,
+        rupture_gap: f64,
+        hint: &mut f64,
+    ) -> Result<BridgeOutcome, CapillaryError> {
+        self.evaluate_below_rupture(input, rupture_gap, hint)
+    }
+
+    /// Runs `visitor` with the concrete law: `visitor.visit(self)` for a concrete law;
+    /// [`AnyLaw`] matches once on its variant and visits the law inside, so a loop written
+    /// as a [`LawVisitor`] is compiled once per concrete law and dispatches once per call of
+    /// `visit`, not once per bridge.
+    fn visit<V: LawVisitor>(&self, visitor: V) -> V::Output
+    where
+        Self: Sized,
+    {
+        visitor.visit(self)
+    }
+}
+
+/// A computation generic over a concrete bridge law (see [`BridgeLaw::visit`]).
+pub trait LawVisitor {
+    /// What the computation returns.
+    type Output;
+    /// Runs the computation with `law`.
+    fn visit<L: BridgeLaw>(self, law: &L) -> Self::Output;
 }
 
 /// A bridge at a prescribed suction (humidity via Kelvin): the liquid volume follows.
@@ -434,5 +467,31 @@ impl BridgeLaw for AnyLaw {
         hint: &mut f64,
     ) -> Result<BridgeOutcome, CapillaryError> {
         dispatch!(self, law => law.evaluate_below_rupture(input, rupture_gap, hint))
+    }
+
+    fn evaluate_prevalidated(
+        &self,
+        input: &BridgeInput,
+        rupture_gap: f64,
+        hint: &mut f64,
+    ) -> Result<BridgeOutcome, CapillaryError> {
+        dispatch!(self, law => law.evaluate_prevalidated(input, rupture_gap, hint))
+    }
+
+    fn visit<V: LawVisitor>(&self, visitor: V) -> V::Output {
+        match self {
+            AnyLaw::Toroidal(law) => visitor.visit(law),
+            AnyLaw::ToroidalGorge(law) => visitor.visit(law),
+            AnyLaw::YoungLaplace(law) => visitor.visit(law),
+            AnyLaw::Tabulated(law) => visitor.visit(*law),
+            AnyLaw::WillettNumeric(law) => visitor.visit(law),
+            AnyLaw::WillettAnalytic(law) => visitor.visit(law),
+            AnyLaw::Rabinovich(law) => visitor.visit(law),
+            AnyLaw::Lambert(law) => visitor.visit(law),
+            AnyLaw::Soulie(law) => visitor.visit(law),
+            AnyLaw::Weigert(law) => visitor.visit(law),
+            AnyLaw::Easo(law) => visitor.visit(law),
+            AnyLaw::Washino(law) => visitor.visit(law),
+        }
     }
 }

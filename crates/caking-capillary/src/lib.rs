@@ -40,5 +40,5 @@ pub mod toroidal;
 pub use error::CapillaryError;
 pub use law::{
     force_star, particle_volume, AnyLaw, BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, LawKind,
-    NoBridgeReason, SuctionBridge, SuctionLaw,
+    LawVisitor, NoBridgeReason, SuctionBridge, SuctionLaw,
 };

@@ -20,7 +20,7 @@
 //! reported range is the condensation cut-off (the search must find those pairs at the
 //! start) or 0 for on-contact formation.
 
-use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome, CapillaryError, NoBridgeReason};
+use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome, CapillaryError, LawVisitor, NoBridgeReason};
 
 use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
@@ -210,6 +210,8 @@ pub struct CapillaryStage<L> {
     adjacency: Adjacency,
     volume_per_new_bridge: f64,
     released: f64,
+    /// Whether `eval_pairs` must be refreshed from `bridges` at the next evaluation.
+    pairs_stale: bool,
     /// Number of bridges that ruptured so far.
     pub ruptures: u64,
 }
@@ -230,6 +232,7 @@ impl<L: BridgeLaw> CapillaryStage<L> {
                 VolumeRule::Saturation(_) => f64::NAN,
             },
             released: 0.0,
+            pairs_stale: true,
             ruptures: 0,
         })
     }
@@ -271,10 +274,11 @@ impl<L: BridgeLaw> CapillaryStage<L> {
     }
 }
 
+#[inline(always)]
 fn gap_of(domain: &Domain, particles: &Particles, i: usize, j: usize) -> (Vec3, f64) {
     let d = domain.min_image(particles.position[j] - particles.position[i]);
     let dist = d.norm();
-    (d / dist, dist - particles.radius[i] - particles.radius[j])
+    (d * (1.0 / dist), dist - particles.radius[i] - particles.radius[j])
 }
 
 impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
@@ -333,6 +337,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             .map(|&(i, j)| self.make_bridge(particles, i, j, v))
             .collect::<Result<_, _>>()?;
         self.adjacency = Adjacency::build(particles.len(), &self.bridge_pairs());
+        self.pairs_stale = true;
         Ok(())
     }
 
@@ -360,44 +365,28 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
                 self.bridges.extend(new);
                 self.bridges.sort_by_key(|b| (b.i, b.j));
                 self.adjacency = Adjacency::build(particles.len(), &self.bridge_pairs());
+                self.pairs_stale = true;
             }
         }
         self.eval.resize(self.bridges.len(), BridgeEval::default());
-        let params = self.params;
-        let law = &self.law;
-        exec.for_each_mut2(&mut self.bridges, &mut self.eval, |_, b, out| {
-            let (i, j) = (b.i as usize, b.j as usize);
-            let (normal, gap) = gap_of(domain, particles, i, j);
-            *out = BridgeEval {
-                gap,
-                ..BridgeEval::default()
-            };
-            if gap > b.rupture_gap {
-                out.ruptured = true;
-                return;
-            }
-            let input = BridgeInput {
-                radius1: particles.radius[i],
-                radius2: particles.radius[j],
-                gap: gap.max(0.0),
-                volume: b.volume,
-                contact_angle: params.contact_angle,
-                surface_tension: params.surface_tension,
-            };
-            match law.evaluate_below_rupture(&input, b.rupture_gap, &mut b.hint) {
-                Ok(BridgeOutcome::Bridge(f)) => {
-                    out.magnitude = f.force;
-                    out.force = normal * f.force;
-                    if params.viscous_damping > 0.0 {
-                        let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
-                        out.force -= normal * (params.viscous_damping * approach);
-                    }
-                }
-                Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture)) => out.ruptured = true,
-                Ok(BridgeOutcome::NoBridge(_)) => {}
-                Err(_) => out.failed = true,
-            }
+        let (failed, ruptured) = self.law.visit(EvalLoop {
+            exec,
+            domain,
+            particles,
+            params: self.params,
+            bridges: &mut self.bridges,
+            eval: &mut self.eval,
         });
+        if !failed {
+            if self.pairs_stale {
+                self.eval_pairs.clear();
+                self.eval_pairs.extend(self.bridges.iter().map(|b| (b.i, b.j)));
+                self.pairs_stale = false;
+            }
+            if !ruptured {
+                return Ok(());
+            }
+        }
         if let Some(k) = self.eval.iter().position(|e| e.failed) {
             let b = self.bridges[k];
             let input = self.input(
@@ -420,9 +409,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
                 source,
             });
         }
-        self.eval_pairs.clear();
-        self.eval_pairs.extend(self.bridges.iter().map(|b| (b.i, b.j)));
-        if self.eval.iter().any(|e| e.ruptured) {
+        {
             let mut k = 0;
             let eval = &self.eval;
             let mut released = 0.0;
@@ -441,8 +428,9 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             // Forces of this step come from `eval` (ruptured ones are zero); the gather
             // below walks the live list, so rebuild the evaluations to match it.
             self.eval.retain(|e| !e.ruptured);
-            self.eval_pairs = self.bridges.iter().map(|b| (b.i, b.j)).collect();
-            self.adjacency = Adjacency::build(particles.len(), &self.eval_pairs);
+            self.eval_pairs.clear();
+            self.eval_pairs.extend(self.bridges.iter().map(|b| (b.i, b.j)));
+            self.adjacency.rebuild(particles.len(), &self.eval_pairs);
         }
         Ok(())
     }
@@ -477,9 +465,20 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
                 "checkpoint bridges must be sorted by (i, j)".into(),
             ));
         }
+        if let Some(b) = bridges
+            .iter()
+            .find(|b| !(b.volume.is_finite() && b.volume >= 0.0))
+        {
+            return Err(EngineError::InvalidParameter {
+                name: format!("checkpoint bridge ({}, {}) volume", b.i, b.j),
+                value: b.volume,
+                requirement: "finite and non-negative",
+            });
+        }
         self.bridges = bridges;
         self.released = released;
         self.eval_pairs = self.bridge_pairs();
+        self.pairs_stale = false;
         self.adjacency = Adjacency::build(n, &self.eval_pairs);
         self.eval.clear();
         self.eval.resize(self.bridges.len(), BridgeEval::default());
@@ -495,5 +494,80 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
 impl<L> CapillaryStage<L> {
     fn bridge_pairs(&self) -> Vec<(u32, u32)> {
         self.bridges.iter().map(|b| (b.i, b.j)).collect()
+    }
+}
+
+/// The per-bridge evaluation loop, compiled once per concrete law (through
+/// [`BridgeLaw::visit`], so a run-time [`caking_capillary::AnyLaw`] dispatches once per step, not
+/// once per bridge). Returns whether some law call failed and whether some bridge ruptured.
+struct EvalLoop<'a> {
+    exec: &'a Exec,
+    domain: &'a Domain,
+    particles: &'a Particles,
+    params: CapillaryParams,
+    bridges: &'a mut [Bridge],
+    eval: &'a mut [BridgeEval],
+}
+
+impl LawVisitor for EvalLoop<'_> {
+    type Output = (bool, bool);
+
+    fn visit<L: BridgeLaw>(self, law: &L) -> (bool, bool) {
+        let EvalLoop {
+            exec,
+            domain,
+            particles,
+            params,
+            bridges,
+            eval,
+        } = self;
+        let failed = std::sync::atomic::AtomicBool::new(false);
+        let ruptured = std::sync::atomic::AtomicBool::new(false);
+        let flag = |f: &std::sync::atomic::AtomicBool| f.store(true, std::sync::atomic::Ordering::Relaxed);
+        exec.for_each_mut2(bridges, eval, |_, b, out| {
+            let (i, j) = (b.i as usize, b.j as usize);
+            let (normal, gap) = gap_of(domain, particles, i, j);
+            *out = BridgeEval {
+                gap,
+                ..BridgeEval::default()
+            };
+            if gap > b.rupture_gap {
+                out.ruptured = true;
+                flag(&ruptured);
+                return;
+            }
+            let input = BridgeInput {
+                radius1: particles.radius[i],
+                radius2: particles.radius[j],
+                // Never NaN: a NaN gap gives 0 here, and the non-finite check of the
+                // positions stops the step.
+                gap: gap.max(0.0),
+                volume: b.volume,
+                contact_angle: params.contact_angle,
+                surface_tension: params.surface_tension,
+            };
+            // The fixed inputs were validated when the bridge formed (`rupture_gap`) or was
+            // restored (volume checked); the gap is finite and non-negative.
+            match law.evaluate_prevalidated(&input, b.rupture_gap, &mut b.hint) {
+                Ok(BridgeOutcome::Bridge(f)) => {
+                    out.magnitude = f.force;
+                    out.force = normal * f.force;
+                    if params.viscous_damping > 0.0 {
+                        let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
+                        out.force -= normal * (params.viscous_damping * approach);
+                    }
+                }
+                Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture)) => {
+                    out.ruptured = true;
+                    flag(&ruptured);
+                }
+                Ok(BridgeOutcome::NoBridge(_)) => {}
+                Err(_) => {
+                    out.failed = true;
+                    flag(&failed);
+                }
+            }
+        });
+        (failed.into_inner(), ruptured.into_inner())
     }
 }

@@ -68,9 +68,11 @@ impl NormalModel for LinearSpringDashpot {
     fn name(&self) -> &'static str {
         "linear"
     }
-    #[inline]
+    #[inline(always)]
     fn force(&self, overlap: f64, normal_speed: f64, reduced_mass: f64, _r: f64) -> (f64, f64) {
-        let c = 2.0 * self.damping_ratio * (self.stiffness * reduced_mass).sqrt();
+        // sqrt(K) sqrt(m*) rather than sqrt(K m*): sqrt(K) is loop-invariant and sqrt(m*) is
+        // shared with the tangential dashpot once both are inlined in the pair loop.
+        let c = 2.0 * self.damping_ratio * self.stiffness.sqrt() * reduced_mass.sqrt();
         (self.stiffness * overlap + c * normal_speed, self.stiffness)
     }
     fn energy(&self, overlap: f64, _r: f64) -> f64 {
@@ -248,7 +250,7 @@ impl TangentialModel for Coulomb {
     fn name(&self) -> &'static str {
         "coulomb"
     }
-    #[inline]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn force(
         &self,
@@ -269,7 +271,8 @@ impl TangentialModel for Coulomb {
         }
         d += tangential_velocity * dt;
         let kt = self.stiffness_ratio * normal_stiffness;
-        let ct = 2.0 * self.damping_ratio * (kt * reduced_mass).sqrt();
+        // As the normal dashpot: sqrt(K_t) sqrt(m*), sqrt(m*) shared.
+        let ct = 2.0 * self.damping_ratio * kt.sqrt() * reduced_mass.sqrt();
         let mut f = -(d * kt) - tangential_velocity * ct;
         let limit = self.friction * normal_force.max(0.0);
         let mag2 = f.norm2();
@@ -369,7 +372,7 @@ impl<L: ContactLaw> ContactLaw for WithVdw<L> {
     fn describe(&self) -> String {
         format!("{} + van-der-waals", self.contact.describe())
     }
-    #[inline]
+    #[inline(always)]
     fn pair(&self, g: &PairGeometry, history: &mut Self::History, dt: f64) -> (Vec3, Vec3) {
         self.contact.pair(g, history, dt)
     }
@@ -411,7 +414,7 @@ impl<N: NormalModel, T: TangentialModel> ContactLaw for Composed<N, T> {
     fn describe(&self) -> String {
         format!("contact<{}, {}>", self.normal.name(), self.tangential.name())
     }
-    #[inline]
+    #[inline(always)]
     fn pair(&self, g: &PairGeometry, history: &mut T::History, dt: f64) -> (Vec3, Vec3) {
         let vn = g.relative_velocity.dot(g.normal);
         let (fn_mag, kn) = self.normal.force(g.overlap, vn, g.reduced_mass, g.reduced_radius);

@@ -74,18 +74,28 @@ impl Domain {
         d
     }
 
-    /// Position `p` wrapped into the box along periodic axes.
+    /// Position `p` wrapped into the box along periodic axes (a comparison per axis for a
+    /// position already inside, the usual case; a floor otherwise).
     #[inline]
     pub fn wrap(&self, mut p: Vec3) -> Vec3 {
         let l = self.lengths();
+        #[inline(always)]
+        fn wrap1(x: f64, min: f64, l: f64) -> f64 {
+            let u = x - min;
+            if (0.0..l).contains(&u) {
+                x
+            } else {
+                x - l * (u / l).floor()
+            }
+        }
         if self.periodic[0] {
-            p.x -= l.x * ((p.x - self.min.x) / l.x).floor();
+            p.x = wrap1(p.x, self.min.x, l.x);
         }
         if self.periodic[1] {
-            p.y -= l.y * ((p.y - self.min.y) / l.y).floor();
+            p.y = wrap1(p.y, self.min.y, l.y);
         }
         if self.periodic[2] {
-            p.z -= l.z * ((p.z - self.min.z) / l.z).floor();
+            p.z = wrap1(p.z, self.min.z, l.z);
         }
         p
     }

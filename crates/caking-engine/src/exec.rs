@@ -101,4 +101,37 @@ impl Exec {
             _ => (0..n).map(f).collect(),
         }
     }
+
+    /// Splits 0..n into contiguous chunks (one when serial, a few per thread otherwise),
+    /// clears `buffers` to one buffer per chunk (reusing their storage) and calls
+    /// `f(chunk, &mut buffer)` for each, in parallel when worthwhile. Concatenating the
+    /// buffers in order gives the same result whatever the number of threads, as long as
+    /// `f` appends to its buffer in index order.
+    pub fn fill_chunks<T: Send, F: Fn(std::ops::Range<usize>, &mut Vec<T>) + Sync + Send>(
+        &self,
+        n: usize,
+        buffers: &mut Vec<Vec<T>>,
+        f: F,
+    ) {
+        let chunks = match &self.pool {
+            Some(_) if n >= SERIAL_BELOW => (4 * self.threads).min(n.div_ceil(256)),
+            _ => 1,
+        };
+        buffers.resize_with(chunks, Vec::new);
+        buffers.truncate(chunks);
+        let size = n.div_ceil(chunks.max(1));
+        let run = |c: usize, buf: &mut Vec<T>| {
+            buf.clear();
+            f((c * size).min(n)..((c + 1) * size).min(n), buf);
+        };
+        match &self.pool {
+            Some(pool) if chunks > 1 => pool.install(|| {
+                buffers
+                    .par_iter_mut()
+                    .enumerate()
+                    .for_each(|(c, buf)| run(c, buf))
+            }),
+            _ => buffers.iter_mut().enumerate().for_each(|(c, buf)| run(c, buf)),
+        }
+    }
 }

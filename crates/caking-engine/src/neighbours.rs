@@ -23,24 +23,35 @@ pub struct Adjacency {
 impl Adjacency {
     /// Builds the incidence of `pairs` over `n` particles (entries in pair order).
     pub fn build(n: usize, pairs: &[(u32, u32)]) -> Self {
-        let mut count = vec![0u32; n + 1];
+        let mut a = Adjacency::default();
+        a.rebuild(n, pairs);
+        a
+    }
+
+    /// As [`Adjacency::build`], reusing this adjacency's storage.
+    pub fn rebuild(&mut self, n: usize, pairs: &[(u32, u32)]) {
+        let start = &mut self.start;
+        start.clear();
+        start.resize(n + 1, 0);
         for &(i, j) in pairs {
-            count[i as usize + 1] += 1;
-            count[j as usize + 1] += 1;
+            start[i as usize + 1] += 1;
+            start[j as usize + 1] += 1;
         }
         for p in 0..n {
-            count[p + 1] += count[p];
+            start[p + 1] += start[p];
         }
-        let start = count.clone();
-        let mut fill = count;
-        let mut entries = vec![0u32; 2 * pairs.len()];
-        for (k, &(i, j)) in pairs.iter().enumerate() {
-            entries[fill[i as usize] as usize] = 2 * k as u32;
-            fill[i as usize] += 1;
-            entries[fill[j as usize] as usize] = 2 * k as u32 + 1;
-            fill[j as usize] += 1;
+        // Fill from the back of each range, walking the pairs backwards, so that entries
+        // end in pair order without a second offset array.
+        self.entries.clear();
+        self.entries.resize(2 * pairs.len(), 0);
+        let mut end: Vec<u32> = Vec::new();
+        end.extend_from_slice(&start[1..]);
+        for (k, &(i, j)) in pairs.iter().enumerate().rev() {
+            end[j as usize] -= 1;
+            self.entries[end[j as usize] as usize] = 2 * k as u32 + 1;
+            end[i as usize] -= 1;
+            self.entries[end[i as usize] as usize] = 2 * k as u32;
         }
-        Adjacency { start, entries }
     }
 
     /// The entries of particle `p`.
@@ -64,6 +75,9 @@ pub struct NeighbourList {
     reference: Vec<Vec3>,
     /// Number of builds so far.
     pub builds: u64,
+    previous: Vec<(u32, u32)>,
+    chunks: Vec<Vec<(u32, u32)>>,
+    grid: Grid,
 }
 
 impl NeighbourList {
@@ -76,6 +90,9 @@ impl NeighbourList {
             adjacency: Adjacency::default(),
             reference: Vec::new(),
             builds: 0,
+            previous: Vec::new(),
+            chunks: Vec::new(),
+            grid: Grid::default(),
         }
     }
 
@@ -91,7 +108,15 @@ impl NeighbourList {
         })
     }
 
-    /// Builds the list with a cell grid.
+    /// Builds the list with a cell grid. Allocation-free once warm: the cell arrays, the
+    /// per-chunk pair buffers, the pair list and its adjacency reuse their storage, and the
+    /// previous pair list is kept ([`NeighbourList::previous_pairs`]) for carrying
+    /// per-pair state over.
+    ///
+    /// Each particle i collects its partners j > i from the 27 cells around its own (the
+    /// cell's neighbour table is made once per build), sorts them, and writes them in i
+    /// order into the buffer of the contiguous chunk of particles it belongs to; the
+    /// chunks are concatenated in order, so the list is the same whatever the threads.
     pub fn build(&mut self, exec: &Exec, domain: &Domain, positions: &[Vec3], radius: &[f64]) {
         let n = positions.len();
         let r_max = radius.iter().copied().fold(0.0, f64::max);
@@ -102,90 +127,165 @@ impl NeighbourList {
         for a in 0..3 {
             dims[a] = ((len[a] / cell_min).floor() as usize).clamp(1, 1 << 10);
         }
+        let scale = [
+            dims[0] as f64 / len[0],
+            dims[1] as f64 / len[1],
+            dims[2] as f64 / len[2],
+        ];
         let cell_of = |p: Vec3| -> [usize; 3] {
             let mut c = [0usize; 3];
             for a in 0..3 {
-                let f = (p[a] - domain.min[a]) / len[a] * dims[a] as f64;
-                c[a] = (f.floor().max(0.0) as usize).min(dims[a] - 1);
+                let f = (p[a] - domain.min[a]) * scale[a];
+                // `as` truncates towards zero (= floor for f >= 0) and saturates (NaN -> 0).
+                c[a] = if f > 0.0 { (f as usize).min(dims[a] - 1) } else { 0 };
             }
             c
         };
         let ncell = dims[0] * dims[1] * dims[2];
         let flat = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
+        let g = &mut self.grid;
         // Counting sort of particles into cells.
-        let cells: Vec<usize> = positions.iter().map(|&p| flat(cell_of(p))).collect();
-        let mut start = vec![0usize; ncell + 1];
-        for &c in &cells {
-            start[c + 1] += 1;
+        g.cell.clear();
+        g.cell.extend(positions.iter().map(|&p| flat(cell_of(p)) as u32));
+        g.start.clear();
+        g.start.resize(ncell + 1, 0);
+        for &c in &g.cell {
+            g.start[c as usize + 1] += 1;
         }
         for c in 0..ncell {
-            start[c + 1] += start[c];
+            g.start[c + 1] += g.start[c];
         }
-        let mut fill = start.clone();
-        let mut members = vec![0u32; n];
-        for (i, &c) in cells.iter().enumerate() {
-            members[fill[c]] = i as u32;
-            fill[c] += 1;
+        g.fill.clear();
+        g.fill.extend_from_slice(&g.start[..ncell]);
+        g.members.clear();
+        g.members.resize(n, 0);
+        for (i, &c) in g.cell.iter().enumerate() {
+            let slot = &mut g.fill[c as usize];
+            g.members[*slot as usize] = i as u32;
+            *slot += 1;
         }
-        // Neighbour cells (deduplicated: a periodic axis with fewer than 3 cells would list
-        // a cell twice).
-        let neighbour_cells = |c: [usize; 3]| -> Vec<usize> {
-            let mut out = Vec::with_capacity(27);
-            for dz in -1i64..=1 {
-                for dy in -1i64..=1 {
-                    for dx in -1i64..=1 {
-                        let d = [dx, dy, dz];
-                        let mut cc = [0usize; 3];
-                        let mut ok = true;
-                        for a in 0..3 {
-                            let v = c[a] as i64 + d[a];
-                            let m = dims[a] as i64;
-                            if v < 0 || v >= m {
-                                if domain.periodic[a] {
-                                    cc[a] = v.rem_euclid(m) as usize;
-                                } else {
-                                    ok = false;
+        // Neighbour cells of every cell, deduplicated (a periodic axis with fewer than 3
+        // cells would list a cell twice), padded with u32::MAX to 27.
+        g.around.clear();
+        g.around.resize(27 * ncell, u32::MAX);
+        for cz in 0..dims[2] {
+            for cy in 0..dims[1] {
+                for cx in 0..dims[0] {
+                    let c = [cx, cy, cz];
+                    let row = &mut g.around[27 * flat(c)..27 * flat(c) + 27];
+                    let mut k = 0;
+                    for dz in -1i64..=1 {
+                        for dy in -1i64..=1 {
+                            for dx in -1i64..=1 {
+                                let d = [dx, dy, dz];
+                                let mut cc = [0usize; 3];
+                                let mut ok = true;
+                                for a in 0..3 {
+                                    let v = c[a] as i64 + d[a];
+                                    let m = dims[a] as i64;
+                                    if v < 0 || v >= m {
+                                        if domain.periodic[a] {
+                                            cc[a] = v.rem_euclid(m) as usize;
+                                        } else {
+                                            ok = false;
+                                        }
+                                    } else {
+                                        cc[a] = v as usize;
+                                    }
                                 }
-                            } else {
-                                cc[a] = v as usize;
+                                if ok {
+                                    row[k] = flat(cc) as u32;
+                                    k += 1;
+                                }
                             }
                         }
-                        if ok {
-                            out.push(flat(cc));
+                    }
+                    row[..k].sort_unstable();
+                    let mut w = 0;
+                    for r in 0..k {
+                        if w == 0 || row[r] != row[w - 1] {
+                            row[w] = row[r];
+                            w += 1;
+                        }
+                    }
+                    for x in &mut row[w..] {
+                        *x = u32::MAX;
+                    }
+                }
+            }
+        }
+        let (members, start, around, cell) = (&g.members, &g.start, &g.around, &g.cell);
+        exec.fill_chunks(n, &mut self.chunks, |range, out| {
+            for i in range {
+                let pi = positions[i];
+                let ri = radius[i];
+                let first = out.len();
+                let c = cell[i] as usize;
+                for &cc in &around[27 * c..27 * c + 27] {
+                    if cc == u32::MAX {
+                        break;
+                    }
+                    let cc = cc as usize;
+                    // Members of a cell are in increasing index order: skip to j > i.
+                    let cell_members = &members[start[cc] as usize..start[cc + 1] as usize];
+                    let after = cell_members.partition_point(|&j| j as usize <= i);
+                    for &j in &cell_members[after..] {
+                        let reach = ri + radius[j as usize] + extra;
+                        if domain.min_image(positions[j as usize] - pi).norm2() < reach * reach {
+                            out.push((i as u32, j));
                         }
                     }
                 }
+                out[first..].sort_unstable_by_key(|p| p.1);
             }
-            out.sort_unstable();
-            out.dedup();
-            out
-        };
-        let per_particle: Vec<Vec<u32>> = exec.map(n, |i| {
-            let pi = positions[i];
-            let ri = radius[i];
-            let mut found = Vec::new();
-            for c in neighbour_cells(cell_of(pi)) {
-                for &j in &members[start[c]..start[c + 1]] {
-                    if (j as usize) <= i {
-                        continue;
-                    }
-                    let reach = ri + radius[j as usize] + extra;
-                    if domain.min_image(positions[j as usize] - pi).norm2() < reach * reach {
-                        found.push(j);
-                    }
-                }
-            }
-            found.sort_unstable();
-            found
         });
+        std::mem::swap(&mut self.pairs, &mut self.previous);
         self.pairs.clear();
-        for (i, js) in per_particle.iter().enumerate() {
-            self.pairs.extend(js.iter().map(|&j| (i as u32, j)));
+        for chunk in &self.chunks {
+            self.pairs.extend_from_slice(chunk);
         }
-        self.adjacency = Adjacency::build(n, &self.pairs);
+        self.adjacency.rebuild(n, &self.pairs);
         self.reference.clear();
         self.reference.extend_from_slice(positions);
         self.builds += 1;
+    }
+
+    /// The pair list before the last build (sorted by (i, j); empty before the second
+    /// build), for carrying per-pair state over with [`carry_over_into`].
+    pub fn previous_pairs(&self) -> &[(u32, u32)] {
+        &self.previous
+    }
+}
+
+/// Reused storage of the cell grid.
+#[derive(Debug, Clone, Default)]
+struct Grid {
+    cell: Vec<u32>,
+    start: Vec<u32>,
+    fill: Vec<u32>,
+    members: Vec<u32>,
+    around: Vec<u32>,
+}
+
+/// As [`carry_over`], into `out` (cleared first; its storage is reused).
+pub fn carry_over_into<H: Copy + Default>(
+    old_pairs: &[(u32, u32)],
+    old: &[H],
+    new_pairs: &[(u32, u32)],
+    out: &mut Vec<H>,
+) {
+    out.clear();
+    out.reserve(new_pairs.len());
+    let mut k = 0;
+    for p in new_pairs {
+        while k < old_pairs.len() && old_pairs[k] < *p {
+            k += 1;
+        }
+        if k < old_pairs.len() && old_pairs[k] == *p {
+            out.push(old[k]);
+        } else {
+            out.push(H::default());
+        }
     }
 }
 

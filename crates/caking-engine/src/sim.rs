@@ -23,7 +23,7 @@ use crate::contact::{ContactLaw, PairGeometry, TorqueArm};
 use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
-use crate::neighbours::{carry_over, NeighbourList};
+use crate::neighbours::{carry_over_into, NeighbourList};
 use crate::particles::{Motion, Particles};
 use crate::vec3::Vec3;
 
@@ -180,6 +180,7 @@ pub struct Simulation<C: ContactLaw, W: Wetting = NoCapillary> {
     /// Contact forces of the last step, parallel to `neighbours.pairs`.
     pub pair_force: Vec<PairForce<C::Arm>>,
     pub(crate) exec: Exec,
+    history_scratch: Vec<C::History>,
     time_step: TimeStepCheck,
     energy: Option<EnergyAccount>,
 }
@@ -275,6 +276,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             time: 0.0,
             neighbours,
             exec,
+            history_scratch: Vec::new(),
             time_step,
             energy: None,
         };
@@ -417,14 +419,19 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             .neighbours
             .needs_rebuild(&self.exec, &self.domain, &self.particles.position)
         {
-            let old_pairs = std::mem::take(&mut self.neighbours.pairs);
             self.neighbours.build(
                 &self.exec,
                 &self.domain,
                 &self.particles.position,
                 &self.particles.radius,
             );
-            self.history = carry_over(&old_pairs, &self.history, &self.neighbours.pairs);
+            std::mem::swap(&mut self.history, &mut self.history_scratch);
+            carry_over_into(
+                self.neighbours.previous_pairs(),
+                &self.history_scratch,
+                &self.neighbours.pairs,
+                &mut self.history,
+            );
             self.pair_force
                 .resize(self.neighbours.pairs.len(), PairForce::<C::Arm>::default());
         }
@@ -456,7 +463,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                         return;
                     }
                     let dist = dist2.sqrt();
-                    let normal = d / dist;
+                    let normal = d * (1.0 / dist);
                     let (mi, mj) = (particles.mass[i], particles.mass[j]);
                     let g = PairGeometry {
                         normal,
