@@ -7,6 +7,7 @@
 //! in well under a second and needs no peer installed.
 
 pub mod engine;
+pub mod pull;
 
 use std::collections::BTreeMap;
 use std::path::Path;

@@ -41,3 +41,44 @@ fn collision_in_cakings_engine_matches_liggghts_to_rounding_and_yade_to_discreti
         "measured {measured:e} vs predicted {predicted:e}"
     );
 }
+
+#[test]
+fn bridged_pair_pulled_apart_in_cakings_engine_matches_liggghts_and_yade_through_rupture() {
+    use caking_validation::peers::pull;
+    let results = pull::pulls(&root()).expect("pull comparison");
+    for c in &results {
+        println!(
+            "{} ({}): {} rows at s > 0, {} contact rows, largest rel. force error {:.3e} at {}, gap mismatch {:.2e} m, \
+             rupture peer ({:.6e}, {:.6e}] caking ({:.6e}, {:.6e}] stored {:.6e} m, failures {:?}",
+            c.case,
+            c.law,
+            c.rows,
+            c.contact_rows,
+            c.worst,
+            c.worst_at,
+            c.gap_mismatch,
+            c.peer_rupture.0,
+            c.peer_rupture.1,
+            c.caking_rupture.0,
+            c.caking_rupture.1,
+            c.caking_rupture_gap,
+            c.failures.iter().take(3).collect::<Vec<_>>()
+        );
+    }
+    assert_eq!(results.len(), 2);
+    for c in &results {
+        assert!(c.passes(), "{} fails", c.case);
+        // caking breaks the bridge inside the peer's sampled bracket (the bracket's ends are
+        // the peer's gaps, equal to caking's within the gap tolerance), at its stored gap.
+        assert!(c.peer_rupture.0 < c.caking_rupture.1);
+        assert!(c.caking_rupture.1 <= c.peer_rupture.1 + pull::PULL_GAP_TOL);
+        assert!(c.caking_rupture.0 <= c.caking_rupture_gap && c.caking_rupture_gap < c.caking_rupture.1);
+    }
+    // LIGGGHTS's overlapping rows follow its own contact rule (checked in `passes`), and
+    // caking's differ from them by the documented jump of washino at contact.
+    assert!(results[0].contact_rows >= 4);
+    println!(
+        "LIGGGHTS contact rows: rule error {:.2e}, caking differs by up to {:.3}",
+        results[0].contact_rule_error, results[0].contact_caking_difference
+    );
+}

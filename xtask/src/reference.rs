@@ -261,17 +261,17 @@ fn run_case(root: &Path, data_root: &Path, out_root: &Path, case: &Case) -> Resu
 
     let program = case.tool.program();
     let (inputs, command, csv_name, csv): (Vec<(String, String)>, String, &str, String) = match case.kind {
-        Kind::YadePairs | Kind::YadeCollision => {
+        Kind::YadePairs | Kind::YadeCollision | Kind::YadePull => {
             let params = cases::yade_params(case);
             let text = cases::fill(&template, &[("PARAMS", serde_json::to_string(&params)?)])?;
             std::fs::write(work.join("input.py"), &text)?;
             let argv = [program, "-n", "-j1", "-x", "input.py"];
             run_in(&work, &argv, "log.txt")?;
             let raw = std::fs::read_to_string(work.join("raw.csv"))?;
-            let (name, csv) = if case.kind == Kind::YadePairs {
-                ("forces.csv", convert::yade_pairs(&raw)?)
-            } else {
-                ("collision.csv", convert::yade_collision(&raw)?)
+            let (name, csv) = match case.kind {
+                Kind::YadePairs => ("forces.csv", convert::yade_pairs(&raw)?),
+                Kind::YadePull => ("pull.csv", convert::yade_pull(&raw)?),
+                _ => ("collision.csv", convert::yade_collision(&raw)?),
             };
             (vec![("input.py".to_string(), text)], argv.join(" "), name, csv)
         }
@@ -300,20 +300,25 @@ fn run_case(root: &Path, data_root: &Path, out_root: &Path, case: &Case) -> Resu
             let cmd = format!("stdbuf -o0 -e0 {program} -in input_<k>.in -log log.txt -echo none");
             (inputs, cmd, "forces.csv", csv)
         }
-        Kind::LiggghtsCollision => {
-            let text = cases::liggghts_collision_input(&template)?;
+        Kind::LiggghtsCollision | Kind::LiggghtsPull => {
+            let pull = case.kind == Kind::LiggghtsPull;
+            let text = if pull {
+                cases::liggghts_pull_input(&template)?
+            } else {
+                cases::liggghts_collision_input(&template)?
+            };
             std::fs::write(work.join("input.in"), &text)?;
             let argv = [
                 "stdbuf", "-o0", "-e0", program, "-in", "input.in", "-log", "log.txt", "-echo", "none",
             ];
             run_in(&work, &argv, "screen.txt")?;
-            let csv = convert::liggghts_collision(&std::fs::read_to_string(work.join("dump.txt"))?)?;
-            (
-                vec![("input.in".to_string(), text)],
-                argv.join(" "),
-                "collision.csv",
-                csv,
-            )
+            let dump = std::fs::read_to_string(work.join("dump.txt"))?;
+            let (name, csv) = if pull {
+                ("pull.csv", convert::liggghts_pull(&dump)?)
+            } else {
+                ("collision.csv", convert::liggghts_collision(&dump)?)
+            };
+            (vec![("input.in".to_string(), text)], argv.join(" "), name, csv)
         }
     };
 

@@ -70,6 +70,10 @@ pub enum Kind {
     },
     /// LIGGGHTS collision (cgs dump file).
     LiggghtsCollision,
+    /// YADE bridged pair pulled apart (raw.csv already in SI).
+    YadePull,
+    /// LIGGGHTS bridged pair pulled apart (cgs dump file).
+    LiggghtsPull,
 }
 
 /// One reference case.
@@ -150,6 +154,37 @@ pub mod collision {
     }
 }
 
+/// Parameters of the bridged-pair pull (SI): two equal spheres at the REV radius, one held
+/// still, the other driven away at a constant speed from an initial overlap (YADE forms
+/// bridges only on contact) through rupture; bridge volume V/V_p = 1e-3.
+pub mod pull {
+    /// Radius [m].
+    pub const RADIUS: f64 = super::RADIUS;
+    /// Density [kg/m^3].
+    pub const DENSITY: f64 = 1500.0;
+    /// Pair contact stiffness K [N/m] (undamped; acts only while overlapping).
+    pub const KN: f64 = 100.0;
+    /// Bridge volume over particle volume.
+    pub const V_STAR: f64 = 1e-3;
+    /// washino liquid content giving V/V_p = V_STAR (the bridge gets 0.05 (Vi + Vj)).
+    pub const WASHINO_CONTENT: f64 = V_STAR / 0.1;
+    /// Initial overlap as a fraction of 2R.
+    pub const OVERLAP0: f64 = 1e-3;
+    /// Pull speed [m/s] (kinematic: no dynamics, so the speed only sets the sampling).
+    pub const SPEED: f64 = 0.1;
+    /// Time step [s] (1e-10 m of travel per step, ~1/3700 of the rupture gap).
+    pub const DT: f64 = 1e-9;
+    /// Steps (to 4.2e-7 m, past both rupture gaps, ~3.7e-7 m).
+    pub const STEPS: usize = 4200;
+    /// Output every this many steps.
+    pub const EVERY: usize = 10;
+
+    /// Particle volume [m^3].
+    pub fn particle_volume() -> f64 {
+        4.0 / 3.0 * std::f64::consts::PI * RADIUS.powi(3)
+    }
+}
+
 /// All cases, in the order they run.
 pub fn all() -> Vec<Case> {
     vec![
@@ -206,6 +241,24 @@ pub fn all() -> Vec<Case> {
             description: "LIGGGHTS hooke/stiffness (absolute_damping, limitForce) head-on collision, same K, C, m, v0, dt as yade/collision_viscel (cgs run, converted to SI): overlap and velocities against time",
             check_tolerance: CHECK_TOLERANCE,
             kind: Kind::LiggghtsCollision,
+        },
+        Case {
+            tool: Tool::Yade,
+            name: "pull_willett",
+            template_dir: "pull_willett",
+            template: "template.py",
+            description: "YADE ViscElCap Willett_numeric bridged pair pulled apart through rupture: R = 2.285 um, V/Vp = 1e-3, theta 0, gamma = 0.07197 N/m, undamped contact K = 100 N/m, bridge formed on contact at overlap 1e-3 of 2R, one sphere still, the other driven at 0.1 m/s, dt = 1e-9 s, every 10th step",
+            check_tolerance: CHECK_TOLERANCE,
+            kind: Kind::YadePull,
+        },
+        Case {
+            tool: Tool::Liggghts,
+            name: "pull_washino",
+            template_dir: "pull_washino",
+            template: "template.in",
+            description: "LIGGGHTS washino/capillary/viscous bridged pair pulled apart through rupture (cgs run, converted to SI): same spheres, speed, dt and contact as yade/pull_willett, liquid content 1e-2 (V/Vp = 1e-3), theta 0, zero viscosity, fix move linear",
+            check_tolerance: CHECK_TOLERANCE,
+            kind: Kind::LiggghtsPull,
         },
     ]
 }
@@ -273,6 +326,13 @@ pub fn yade_params(case: &Case) -> Value {
         Kind::YadeCollision => {
             use collision::*;
             json!({"radius": RADIUS, "density": DENSITY, "kn": KN, "cn": damping(), "v0": V0, "dt": DT, "steps": STEPS})
+        }
+        Kind::YadePull => {
+            use pull::*;
+            json!({"radius": RADIUS, "density": DENSITY, "kn": KN,
+                   "bridge_volume": V_STAR * particle_volume(), "surface_tension": SURFACE_TENSION,
+                   "x0": 2.0 * RADIUS * (1.0 - OVERLAP0), "speed": SPEED, "dt": DT,
+                   "steps": STEPS, "every": EVERY})
         }
         _ => unreachable!("not a YADE case"),
     }
@@ -374,6 +434,28 @@ pub fn liggghts_collision_input(template: &str) -> anyhow::Result<String> {
             ("DIAMETER", format!("{:e}", 2.0 * r)),
             ("DENSITY", format!("{:e}", DENSITY * 1e-3)), // kg/m^3 -> g/cm^3
             ("V0", format!("{:e}", V0 * 100.0)),          // m/s -> cm/s
+            ("STEPS", format!("{STEPS}")),
+        ],
+    )
+}
+
+/// Filled LIGGGHTS pull input.
+pub fn liggghts_pull_input(template: &str) -> anyhow::Result<String> {
+    use pull::*;
+    let d = 2.0 * RADIUS * 100.0; // cm
+    fill(
+        template,
+        &[
+            ("SKIN", format!("{d:e}")),
+            ("KN", format!("{:e}", KN * 1e3)), // N/m -> dyn/cm
+            ("SURFACE_TENSION", format!("{:e}", SURFACE_TENSION * 1000.0)),
+            ("LIQUID_CONTENT", format!("{WASHINO_CONTENT:e}")),
+            ("DT", format!("{DT:e}")),
+            ("X0", format!("{:e}", d * (1.0 - OVERLAP0))),
+            ("DIAMETER", format!("{d:e}")),
+            ("DENSITY", format!("{:e}", DENSITY * 1e-3)), // kg/m^3 -> g/cm^3
+            ("SPEED", format!("{:e}", SPEED * 100.0)),    // m/s -> cm/s
+            ("EVERY", format!("{EVERY}")),
             ("STEPS", format!("{STEPS}")),
         ],
     )

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use anyhow::{bail, ensure, Context, Result};
 
-use super::cases::{self, collision};
+use super::cases::{self, collision, pull};
 
 /// Centimetre in metres.
 const CM: f64 = 0.01;
@@ -217,5 +217,86 @@ pub fn liggghts_collision(text: &str) -> Result<String> {
     if !touched {
         bail!("the spheres never touched");
     }
+    Ok(out)
+}
+
+/// Checks the YADE pull output (already SI): the bridge must form on contact, carry a
+/// non-zero attraction at every positive gap while it lives, and rupture.
+pub fn yade_pull(raw: &str) -> Result<String> {
+    ensure!(raw.starts_with("# radius="), "raw.csv lacks its parameter line");
+    let mut live = 0;
+    let mut broke = false;
+    for line in raw.lines().skip(2) {
+        let f: Vec<&str> = line.split(',').collect();
+        ensure!(f.len() == 6, "raw.csv row with {} fields: {line}", f.len());
+        let (gap, force) = (parse(f[2])?, parse(f[3])?);
+        if f[5] == "1" && gap > 0.0 {
+            ensure!(
+                force > 0.0,
+                "non-attractive force {force} N on a live bridge at gap {gap} m"
+            );
+            ensure!(!broke, "a bridge again after rupture at gap {gap} m");
+            live += 1;
+        } else if f[5] == "0" {
+            ensure!(force == 0.0, "force {force} N without a bridge at gap {gap} m");
+            broke = true;
+        }
+    }
+    ensure!(live >= 100, "only {live} rows with a bridge at a positive gap");
+    ensure!(broke, "the bridge never ruptured");
+    Ok(raw.to_string())
+}
+
+/// Converts the LIGGGHTS pull dump (atom 2 every `pull::EVERY` steps, cgs) to SI rows:
+/// step, x of atom 2, gap (atom 1 is held at the origin), attraction on atom 2 (contact
+/// included while overlapping), and whether a bridge acts (1 at every overlapping or
+/// bridged row: washino is stateless; 0 once the force vanishes at a positive gap). The
+/// first line holds the bond volume LIGGGHTS computed, in its own operation order.
+pub fn liggghts_pull(text: &str) -> Result<String> {
+    let (cols, frames) = parse_dump(text)?;
+    let idx = |n: &str| {
+        cols.iter()
+            .position(|c| c == n)
+            .with_context(|| format!("dump lacks {n}"))
+    };
+    let (cx, crad, cfx) = (idx("x")?, idx("c_rad")?, idx("fx")?);
+    let r = frames[0].atoms.get(&2).context("atom 2 missing")?[crad];
+    let vb1000 = cases::liggghts_bond_volume_1000("washino", r, pull::WASHINO_CONTENT);
+    let mut out = format!(
+        "# radius={:e} bridge_volume={:e} surface_tension={:e} kn_pair={:e} speed={:e} dt={:e}\nstep,x,gap,force,bridge\n",
+        r * CM,
+        vb1000 * 1e-3 * CM * CM * CM,
+        cases::SURFACE_TENSION,
+        pull::KN,
+        pull::SPEED,
+        pull::DT
+    );
+    let (mut live, mut broke) = (0, false);
+    for (k, fr) in frames.iter().enumerate() {
+        let a = fr.atoms.get(&2).context("atom 2 missing")?;
+        ensure!(a[crad] == r, "radius changed");
+        // LIGGGHTS: dist = sqrt(rsq) - (radi + radj); atom 1 sits at the origin.
+        let gap = (a[cx] * a[cx]).sqrt() - (r + r);
+        let force = if a[cfx] == 0.0 { 0.0 } else { -a[cfx] * DYNE };
+        let bridge = u8::from(gap <= 0.0 || force != 0.0);
+        if gap > 0.0 && bridge == 1 {
+            ensure!(force > 0.0, "repulsive force {force} N at gap {gap} cm");
+            ensure!(!broke, "a bridge again after rupture at gap {gap} cm");
+            live += 1;
+        }
+        if bridge == 0 {
+            broke = true;
+        }
+        writeln!(
+            out,
+            "{},{:e},{:e},{:e},{bridge}",
+            k * pull::EVERY,
+            a[cx] * CM,
+            gap * CM,
+            force
+        )?;
+    }
+    ensure!(live >= 100, "only {live} rows with a bridge at a positive gap");
+    ensure!(broke, "the bridge never ruptured");
     Ok(out)
 }
