@@ -183,6 +183,26 @@ pub fn equilibrate<C: ContactLaw, W: Wetting>(
     sim: &mut Simulation<C, W>,
     options: &EquilibrateOptions,
 ) -> Result<Equilibrium, EngineError> {
+    equilibrate_observed(sim, options, &mut |_| {})
+}
+
+/// One kinetic-energy sample of [`equilibrate_observed`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RestSample {
+    /// Simulated time since the phase started [s].
+    pub time: f64,
+    /// Kinetic energy of the free particles [J].
+    pub kinetic_energy: f64,
+    /// The threshold at this sample [J].
+    pub threshold: f64,
+}
+
+/// [`equilibrate`], with every kinetic-energy sample passed to `progress` (a progress bar).
+pub fn equilibrate_observed<C: ContactLaw, W: Wetting>(
+    sim: &mut Simulation<C, W>,
+    options: &EquilibrateOptions,
+    progress: &mut dyn FnMut(&RestSample),
+) -> Result<Equilibrium, EngineError> {
     require_positive("equilibrate.relative_threshold", options.relative_threshold)?;
     require_positive("equilibrate.max_time", options.max_time)?;
     require_positive("equilibrate.window_critical_steps", options.window_critical_steps)?;
@@ -196,7 +216,7 @@ pub fn equilibrate<C: ContactLaw, W: Wetting>(
     if let Some(q) = options.quench_critical_steps {
         require_positive("equilibrate.quench_critical_steps", q)?;
     }
-    run_to_rest(sim, options)
+    run_to_rest(sim, options, progress)
 }
 
 /// Multiplies the free particles' velocities by `factor`.
@@ -213,6 +233,7 @@ fn quench<C: ContactLaw, W: Wetting>(sim: &mut Simulation<C, W>, factor: f64) {
 fn run_to_rest<C: ContactLaw, W: Wetting>(
     sim: &mut Simulation<C, W>,
     options: &EquilibrateOptions,
+    progress: &mut dyn FnMut(&RestSample),
 ) -> Result<Equilibrium, EngineError> {
     let window = options.window_critical_steps * sim.time_step_check().critical;
     let (t0, s0) = (sim.time, sim.step);
@@ -231,6 +252,11 @@ fn run_to_rest<C: ContactLaw, W: Wetting>(
         }
         ke = sim.particles.kinetic_energy();
         threshold = options.relative_threshold * capillary_energy_scale(sim);
+        progress(&RestSample {
+            time: sim.time - t0,
+            kinetic_energy: ke,
+            threshold,
+        });
         if ke < threshold || (threshold == 0.0 && ke == 0.0) {
             let since = *below_since.get_or_insert(sim.time);
             if sim.time - since >= window {
@@ -951,8 +977,12 @@ pub trait Protocol: crate::dynamics::Dynamics {
         liquid: &caking_capillary::kelvin::Liquid,
         cutoff_ratio: f64,
     ) -> Result<HumidityReport, EngineError>;
-    /// [`equilibrate`].
-    fn equilibrate(&mut self, options: &EquilibrateOptions) -> Result<Equilibrium, EngineError>;
+    /// [`equilibrate_observed`].
+    fn equilibrate(
+        &mut self,
+        options: &EquilibrateOptions,
+        progress: &mut dyn FnMut(&RestSample),
+    ) -> Result<Equilibrium, EngineError>;
     /// [`Layers::fix`].
     fn fix_layers(&mut self, thickness: f64) -> Result<Layers, EngineError>;
     /// [`tensile_observed`], the simulation seen through [`crate::dynamics::Dynamics`].
@@ -991,8 +1021,12 @@ where
     ) -> Result<HumidityReport, EngineError> {
         W::distribute_humidity(self, humidity, liquid, cutoff_ratio)
     }
-    fn equilibrate(&mut self, options: &EquilibrateOptions) -> Result<Equilibrium, EngineError> {
-        equilibrate(self, options)
+    fn equilibrate(
+        &mut self,
+        options: &EquilibrateOptions,
+        progress: &mut dyn FnMut(&RestSample),
+    ) -> Result<Equilibrium, EngineError> {
+        equilibrate_observed(self, options, progress)
     }
     fn fix_layers(&mut self, thickness: f64) -> Result<Layers, EngineError> {
         Layers::fix(self, thickness)
