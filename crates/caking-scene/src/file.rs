@@ -274,6 +274,8 @@ pub enum PhaseTable {
     DistributeLiquid(DistributeLiquidTable),
     /// `kind = "equilibrate"`.
     Equilibrate(EquilibrateTable),
+    /// `kind = "fix_layers"`.
+    FixLayers(FixLayersTable),
     /// `kind = "tensile"`.
     Tensile(TensileTable),
     /// `kind = "run"`.
@@ -320,11 +322,22 @@ pub struct EquilibrateTable {
     pub check_every: Option<u64>,
 }
 
+/// `kind = "fix_layers"`: the particles within a layer thickness of the box bottom and top
+/// become kinematic and held at rest (the seed's REV "placed between two walls" while it
+/// equilibrates); a later tensile phase pulls the top one.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FixLayersTable {
+    /// Thickness of each layer over the mean radius [-] (default 2).
+    pub layer_thickness_radii: Option<f64>,
+}
+
 /// `kind = "tensile"`: bottom layer fixed, top layer pulled up along +z.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TensileTable {
-    /// Thickness of each boundary layer over the mean radius [-] (default 2).
+    /// Thickness of each boundary layer over the mean radius [-] (default 2; not with a
+    /// fix_layers phase before, whose layers are used).
     pub layer_thickness_radii: Option<f64>,
     /// Speed of the top layer [m/s].
     pub velocity: f64,

@@ -7,13 +7,16 @@
 //! saturation = 0.0064          # nu = liquid / pore volume; or: humidity = 0.8 (Kelvin)
 //!
 //! [[phase]]
+//! kind = "fix_layers"          # optional: hold the layers while equilibrating (the seed)
+//! layer_thickness_radii = 2.0
+//!
+//! [[phase]]
 //! kind = "equilibrate"         # until KE < kinetic_energy_ratio x N_b F R
 //! kinetic_energy_ratio = 1e-6
 //! max_time = 1e-4              # s
 //!
 //! [[phase]]
 //! kind = "tensile"             # bottom layer fixed, top layer pulled up
-//! layer_thickness_radii = 2.0
 //! velocity = 0.1               # m/s
 //! displacement_radii = 0.6
 //!
@@ -63,10 +66,16 @@ pub enum Phase {
         /// Whether the time limit is an error.
         require_converged: bool,
     },
-    /// The tensile test.
-    Tensile {
+    /// Hold the bottom and top layers at rest.
+    FixLayers {
         /// Layer thickness over the mean radius [-].
         layer_thickness_radii: f64,
+    },
+    /// The tensile test.
+    Tensile {
+        /// Layer thickness over the mean radius [-]; `None`: the layers of the fix_layers
+        /// phase before.
+        layer_thickness_radii: Option<f64>,
         /// Engine options.
         options: TensileOptions,
     },
@@ -85,6 +94,7 @@ impl Phase {
         match self {
             Phase::DistributeLiquid { .. } => "distribute_liquid",
             Phase::Equilibrate { .. } => "equilibrate",
+            Phase::FixLayers { .. } => "fix_layers",
             Phase::Tensile { .. } => "tensile",
             Phase::Run { .. } => "run",
         }
@@ -137,14 +147,22 @@ impl fmt::Display for Phase {
                     None => write!(f, "; no quench"),
                 }
             }
+            Phase::FixLayers { layer_thickness_radii } => write!(
+                f,
+                "fix_layers: the particles within {layer_thickness_radii} R of the box bottom and top held at rest \
+                 (the tensile test's walls)"
+            ),
             Phase::Tensile {
                 layer_thickness_radii,
                 options: o,
             } => {
+                match layer_thickness_radii {
+                    Some(t) => write!(f, "tensile: layers {t} R thick")?,
+                    None => write!(f, "tensile: the fix_layers layers")?,
+                }
                 write!(
                     f,
-                    "tensile: layers {layer_thickness_radii} R thick, top layer at {:e} m/s up to {} R, sample every {} \
-                     steps",
+                    ", top layer at {:e} m/s up to {} R, sample every {} steps",
                     o.velocity, o.max_displacement_ratio, o.sample_every
                 )?;
                 if let Some(s) = o.stop_below_fraction {
@@ -183,6 +201,32 @@ pub(crate) fn lower_phases(
     use crate::file::PhaseTable;
     let mut out = Vec::with_capacity(f.phases.len());
     let mut tensile_at: Option<usize> = None;
+    let mut layers_at: Option<usize> = None;
+    // Layer thickness over R: positive, two layers fit in the box, the box open along z.
+    let layer_thickness = |n: usize, given: Option<f64>| -> Result<f64, crate::SceneError> {
+        if domain.periodic[2] {
+            return Err(bad(
+                n,
+                "kind",
+                "the tensile layers need a box open along z ([domain] periodic = [.., .., false]): they are the \
+                 box's bottom and top"
+                    .into(),
+            ));
+        }
+        let thickness = positive(bad, n, "layer_thickness_radii", given.unwrap_or(2.0))?;
+        let height = domain.lengths().z;
+        if 2.0 * thickness * mean_radius >= height {
+            return Err(bad(
+                n,
+                "layer_thickness_radii",
+                format!(
+                    "{thickness} R = {:e} m: two layers do not fit in the box height {height:e} m",
+                    thickness * mean_radius
+                ),
+            ));
+        }
+        Ok(thickness)
+    };
     for (n, t) in f.phases.iter().enumerate() {
         let phase = match t {
             PhaseTable::DistributeLiquid(d) => {
@@ -293,6 +337,33 @@ pub(crate) fn lower_phases(
                     require_converged: e.require_converged.unwrap_or(false),
                 }
             }
+            PhaseTable::FixLayers(t) => {
+                if let Some(first) = layers_at {
+                    return Err(bad(
+                        n,
+                        "kind",
+                        format!(
+                            "a second fix_layers phase (the first is phase {}): one per scene",
+                            first + 1
+                        ),
+                    ));
+                }
+                if let Some(first) = tensile_at {
+                    return Err(bad(
+                        n,
+                        "kind",
+                        format!(
+                            "fix_layers after the tensile phase {}: it must come before",
+                            first + 1
+                        ),
+                    ));
+                }
+                layers_at = Some(n);
+                let thickness = layer_thickness(n, t.layer_thickness_radii)?;
+                Phase::FixLayers {
+                    layer_thickness_radii: thickness,
+                }
+            }
             PhaseTable::Tensile(t) => {
                 if let Some(first) = tensile_at {
                     return Err(bad(
@@ -305,34 +376,22 @@ pub(crate) fn lower_phases(
                     ));
                 }
                 tensile_at = Some(n);
-                if domain.periodic[2] {
-                    return Err(bad(
-                        n,
-                        "kind",
-                        "the tensile test needs a box open along z ([domain] periodic = [.., .., false]): its \
-                         layers are the box's bottom and top"
-                            .into(),
-                    ));
-                }
                 let velocity = positive(bad, n, "velocity", t.velocity)?;
                 let displacement = positive(bad, n, "displacement_radii", t.displacement_radii)?;
-                let thickness = positive(
-                    bad,
-                    n,
-                    "layer_thickness_radii",
-                    t.layer_thickness_radii.unwrap_or(2.0),
-                )?;
-                let height = domain.lengths().z;
-                if 2.0 * thickness * mean_radius >= height {
-                    return Err(bad(
-                        n,
-                        "layer_thickness_radii",
-                        format!(
-                            "{thickness} R = {:e} m: two layers do not fit in the box height {height:e} m",
-                            thickness * mean_radius
-                        ),
-                    ));
-                }
+                let thickness = match (layers_at, t.layer_thickness_radii) {
+                    (Some(first), Some(_)) => {
+                        return Err(bad(
+                            n,
+                            "layer_thickness_radii",
+                            format!(
+                                "the layers are those of the fix_layers phase {}: remove this key",
+                                first + 1
+                            ),
+                        ))
+                    }
+                    (Some(_), None) => None,
+                    (None, given) => Some(layer_thickness(n, given)?),
+                };
                 let sample_every = t.sample_every.unwrap_or(50);
                 if sample_every == 0 {
                     return Err(bad(n, "sample_every", "must be >= 1".into()));

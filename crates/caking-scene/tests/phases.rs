@@ -94,7 +94,7 @@ fn three_phases_lower_in_order_with_their_values() {
             options.velocity,
             options.max_displacement_ratio
         ),
-        (2.0, 0.2, 0.3)
+        (Some(2.0), 0.2, 0.3)
     );
     // The stage starts dry: the phase gives the liquid.
     let sim = scene.build(None).unwrap();
