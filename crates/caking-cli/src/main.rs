@@ -1,7 +1,9 @@
 //! `caking`: the command line of the caking DEM simulator (thin: parsing and printing only).
 
 mod bridge;
+mod curve;
 mod pack;
+mod phases;
 mod run;
 mod tensile;
 

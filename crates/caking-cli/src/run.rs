@@ -5,7 +5,6 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::anyhow;
-use caking_engine::observe::{csv_header, csv_row, write_atomic};
 use caking_engine::{Dynamics, Motion};
 use caking_scene::{Scene, SceneError};
 
@@ -41,7 +40,7 @@ fn scene_error(e: SceneError) -> CliError {
     CliError::Usage(anyhow!("{e}"))
 }
 
-fn load(path: &PathBuf, threads: Option<usize>) -> Result<(Scene, Box<dyn Dynamics>), CliError> {
+fn load(path: &std::path::Path, threads: Option<usize>) -> Result<(Scene, Box<dyn Dynamics>), CliError> {
     let scene = caking_scene::load(path).map_err(scene_error)?;
     if threads == Some(0) {
         return Err(crate::usage!("--threads must be at least 1"));
@@ -117,19 +116,39 @@ pub fn check_main(args: CheckArgs) -> Result<(), CliError> {
         );
     }
     println!("walls: {}", sim.walls().len());
-    println!(
-        "steps: {} ({:.4e} s simulated)",
-        scene.steps,
-        scene.steps as f64 * c.dt
-    );
+    if scene.phases.is_empty() {
+        println!(
+            "steps: {} ({:.4e} s simulated)",
+            scene.steps,
+            scene.steps as f64 * c.dt
+        );
+    } else {
+        if scene.liquid_from_phase() {
+            println!("liquid: given by the distribute_liquid phase (no bridges before it)");
+        }
+        println!("phases:");
+        for (k, phase) in scene.phases.iter().enumerate() {
+            println!("  {}. {phase}", k + 1);
+        }
+    }
     warn_dt(sim.as_ref());
     Ok(())
 }
 
 /// Runs `caking run`.
 pub fn run_main(args: RunArgs) -> Result<(), CliError> {
-    let (scene, mut sim) = load(&args.scene, args.threads)?;
+    let scene = caking_scene::load(&args.scene).map_err(scene_error)?;
+    if args.threads == Some(0) {
+        return Err(crate::usage!("--threads must be at least 1"));
+    }
+    let mut sim = scene.build_protocol(args.threads).map_err(scene_error)?;
     if let Some(r) = &args.restart {
+        if !scene.phases.is_empty() {
+            return Err(crate::usage!(
+                "--restart {}: only for scenes without [[phase]] tables (a checkpoint does not record the phase)",
+                r.display()
+            ));
+        }
         let text =
             std::fs::read_to_string(r).map_err(|e| crate::usage!("cannot read {}: {e}", r.display()))?;
         sim.restore(&text)
@@ -146,78 +165,43 @@ pub fn run_main(args: RunArgs) -> Result<(), CliError> {
         .unwrap_or_else(|| PathBuf::from("out").join(&stem));
     std::fs::create_dir_all(&out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
     if !args.quiet {
-        println!("schedule: {}", schedule_line(&scene, sim.as_ref()));
+        println!("schedule: {}", schedule_line(&scene, sim.as_dynamics()));
     }
-    warn_dt(sim.as_ref());
-    let csv_path = out.join("series.csv");
-    let mut csv = csv_header(sim.walls().len());
-    csv.push('\n');
-    csv.push_str(&csv_row(&sim.observe()));
-    csv.push('\n');
-    write_atomic(&csv_path, csv.as_bytes()).map_err(|e| anyhow!("{e}"))?;
-    let write_vtk = |sim: &dyn Dynamics| -> Result<(), CliError> {
-        let path = out.join(format!("snapshot_{:09}.vtu", sim.step()));
-        write_atomic(&path, sim.vtu().as_bytes()).map_err(|e| CliError::Failure(anyhow!("{e}")))
-    };
-    if scene.vtk_every > 0 {
-        write_vtk(sim.as_ref())?;
-    }
-    let bar = if args.quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        let b = indicatif::ProgressBar::new(scene.steps);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} steps {per_sec} eta {eta} {msg}")
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-        );
-        b
-    };
+    warn_dt(sim.as_dynamics());
     let start = Instant::now();
-    let mut done = sim.step();
-    let first = done;
-    let ckpt_path = out.join("checkpoint.txt");
-    while done < scene.steps {
-        let mut next = (done / scene.csv_every + 1) * scene.csv_every;
-        for every in [scene.vtk_every, scene.checkpoint_every] {
-            if every > 0 {
-                next = next.min((done / every + 1) * every);
-            }
-        }
-        let n = next.min(scene.steps) - done;
-        if let Err(e) = sim.run(n) {
-            bar.abandon();
-            // The series written so far stays complete (each write is atomic).
-            return Err(CliError::Failure(anyhow!(
-                "run stopped at step {}: {e}",
-                sim.step()
-            )));
-        }
-        done += n;
-        bar.set_position(done);
-        if done % scene.csv_every == 0 || done == scene.steps {
-            let o = sim.observe();
-            bar.set_message(format!("KE {:.2e} J, bridges {}", o.kinetic_energy, o.bridges));
-            csv.push_str(&csv_row(&o));
-            csv.push('\n');
-            write_atomic(&csv_path, csv.as_bytes()).map_err(|e| anyhow!("{e}"))?;
-        }
-        if scene.vtk_every > 0 && done % scene.vtk_every == 0 {
-            write_vtk(sim.as_ref())?;
-        }
-        if scene.checkpoint_every > 0 && done % scene.checkpoint_every == 0 {
-            write_atomic(&ckpt_path, sim.checkpoint().as_bytes()).map_err(|e| anyhow!("{e}"))?;
+    let first = sim.step();
+    if scene.phases.is_empty() {
+        let mut series = crate::phases::Series::start(&out, sim.as_dynamics())?;
+        let cadence = crate::phases::Cadence {
+            csv_every: scene.csv_every,
+            vtk_every: scene.vtk_every,
+            checkpoint_every: scene.checkpoint_every,
+        };
+        crate::phases::run_steps(sim.as_mut(), scene.steps, &cadence, &mut series, &out, args.quiet)?;
+    } else {
+        let outcome = crate::phases::run_phases(&scene, sim.as_mut(), &out, args.quiet)?;
+        if let (Some(c), false) = (&outcome.curve, args.quiet) {
+            let pk = c.peak_sample();
+            println!(
+                "strength {:.6e} Pa at displacement {:.4} R; k = {:.3}, mean bridge force {:.4e} N; curve: {}",
+                c.strength,
+                pk.displacement_ratio,
+                pk.coordination,
+                pk.mean_bridge_force,
+                out.join("tensile.csv").display()
+            );
         }
     }
-    bar.finish_and_clear();
     let secs = start.elapsed().as_secs_f64();
     if !args.quiet {
         let n = sim.particles().len() as f64;
+        let steps = sim.step() - first;
         println!(
             "done: {} steps of {} particles in {:.2} s ({:.3e} particle-steps/s, {} thread(s)); output in {}",
-            scene.steps - first,
+            steps,
             n,
             secs,
-            n * (scene.steps - first) as f64 / secs.max(1e-9),
+            n * steps as f64 / secs.max(1e-9),
             args.threads.unwrap_or(scene.settings.threads),
             out.display()
         );

@@ -182,3 +182,86 @@ fn checkpoint_and_restart_reproduce_the_uninterrupted_run() {
     assert_eq!(full.lines().last(), resumed.lines().last());
     assert!(resumed.lines().last().is_some_and(|l| l.starts_with("3000,")));
 }
+
+/// A short version of a shipped scene: few steps, or for a phased scene a tiny REV with a
+/// short rest and pull.
+fn shortened(text: &str) -> String {
+    let mut out = String::new();
+    for line in text.lines() {
+        let key = line.split('=').next().unwrap_or("").trim();
+        let line = match key {
+            "steps" => "steps = 20".to_string(),
+            "count" if line.contains("count = [") => line.to_string(),
+            "count" => "count = 60".to_string(),
+            "max_time" => "max_time = 2e-6".to_string(),
+            "displacement_radii" => "displacement_radii = 0.02".to_string(),
+            "velocity" if line.contains("velocity = 0") => "velocity = 0.3".to_string(),
+            "csv_every" | "vtk_every" => format!("{key} = 10"),
+            _ => line.to_string(),
+        };
+        out.push_str(&line);
+        out.push('\n');
+    }
+    out
+}
+
+#[test]
+fn every_shipped_scene_runs_in_a_short_version() {
+    for s in shipped_scenes() {
+        let text = std::fs::read_to_string(&s).unwrap();
+        let name = s.file_name().unwrap().to_string_lossy().into_owned();
+        let p = temp_scene(&format!("short-{name}"), &shortened(&text));
+        let dir = std::env::temp_dir().join(format!("caking-cli-short-{}-{name}", std::process::id()));
+        let out = caking()
+            .args(["run", "--quiet", "--out"])
+            .arg(&dir)
+            .arg(&p)
+            .output()
+            .expect("runs");
+        assert!(
+            out.status.success(),
+            "{name}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let csv = std::fs::read_to_string(dir.join("series.csv")).expect("series written");
+        assert!(csv.lines().count() >= 3, "{name}: {csv}");
+        assert!(!csv.contains("NaN") && !csv.contains("inf"), "{name}: {csv}");
+        if text.contains("kind = \"tensile\"") {
+            for f in ["tensile.csv", "tensile.svg", "peak.vtu", "end.vtu"] {
+                assert!(dir.join(f).exists(), "{name}: {f}");
+            }
+        }
+    }
+}
+
+#[test]
+fn check_prints_the_resolved_phases_and_a_phase_typo_fails_with_its_line() {
+    let scene = scenes_dir().join("rev-tensile.toml");
+    let out = caking().arg("check").arg(&scene).output().expect("runs");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let phases: Vec<&str> = stdout.lines().skip_while(|l| *l != "phases:").skip(1).collect();
+    assert_eq!(phases.len(), 4, "{stdout}");
+    for (line, kind) in phases
+        .iter()
+        .zip(["distribute_liquid", "fix_layers", "equilibrate", "tensile"])
+    {
+        assert!(line.trim_start().contains(&format!(". {kind}:")), "{line}");
+    }
+    assert!(phases[0].contains("saturation 0.0064"), "{}", phases[0]);
+    assert!(stdout.contains("particles: 1000"), "{stdout}");
+    let text = std::fs::read_to_string(&scene)
+        .unwrap()
+        .replace("displacement_radii", "displacment_radii");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("displacment_radii"))
+        .unwrap()
+        + 1;
+    let p = temp_scene("phase-typo.toml", &text);
+    let out = caking().arg("check").arg(&p).output().expect("runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains(&format!("phase-typo.toml:{line}:")), "{stderr}");
+    assert!(stderr.contains("displacment_radii"), "{stderr}");
+}

@@ -1,5 +1,6 @@
 //! Tests of `caking tensile` through the built binary: exit code 2 naming the value on bad
-//! input; a small REV pulled to a strength with its curve written.
+//! input; a small REV pulled to a strength with its curve, plot and snapshots written; the
+//! shortcut and `caking run` on the shipped scene give the same curve.
 
 use std::path::PathBuf;
 use std::process::{Command, Output};
@@ -29,6 +30,9 @@ fn bad_input_exits_with_code_2_and_names_the_value() {
             "--displacement -1",
         ),
         (&["--saturation", "0.01", "--particles", "3"], "--particles 3"),
+        (&["--humidity", "80"], "--humidity 80"),
+        (&["--humidity", "0"], "--humidity 0"),
+        (&["--particles", "100"], "--saturation or --humidity"),
     ];
     for (args, needle) in cases {
         let mut all = vec!["tensile"];
@@ -55,7 +59,7 @@ fn small_rev_gives_a_strength_and_a_curve() {
         "0.2",
         "--out",
         dir.to_str().unwrap(),
-        "--vtk",
+        "--quiet",
     ]);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
@@ -67,10 +71,20 @@ fn small_rev_gives_a_strength_and_a_curve() {
     // Physics.md section 8: Rumpf gives 26-57 kPa for the seed's REV; a 200-particle REV
     // with its own k and F lands within a factor 10 of that, and is positive.
     assert!(strength > 2e3 && strength < 6e5, "{strength}");
-    for name in ["equilibrium.vtu", "end.vtu"] {
-        let vtu = std::fs::read_to_string(dir.join(name)).unwrap();
+    // The state before the pull, at the peak and at the end, particles and bridge network.
+    for name in ["start.vtu", "peak.vtu", "end.vtu"] {
+        let vtu = std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(vtu.contains("<VTKFile type=\"UnstructuredGrid\"") && vtu.contains("bridge_force"));
+        assert!(!vtu.contains("NaN") && !vtu.contains("inf"), "{name}");
     }
+    let svg = std::fs::read_to_string(dir.join("tensile.svg")).unwrap();
+    assert!(
+        svg.starts_with("<svg") && svg.contains("polyline") && svg.contains("peak "),
+        "{svg}"
+    );
+    assert!(std::fs::read_to_string(dir.join("scene.toml"))
+        .unwrap()
+        .contains("saturation = 0.0256"));
     let csv = std::fs::read_to_string(dir.join("tensile.csv")).unwrap();
     let mut lines = csv.lines();
     assert!(lines
@@ -87,4 +101,62 @@ fn small_rev_gives_a_strength_and_a_curve() {
     // The printed strength is the largest cross-section stress of the curve (6 digits printed).
     let peak = rows.iter().map(|r| r[1]).fold(f64::MIN, f64::max);
     assert!((peak / strength - 1.0).abs() < 1e-5, "{peak} vs {strength}");
+}
+
+/// The shipped scene with a tiny REV: 60 particles, a short rest and a short pull.
+fn tiny_scene_text() -> String {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/rev-tensile.toml"
+    ))
+    .unwrap();
+    let swap = |t: String, from: &str, to: &str| {
+        assert!(t.contains(from), "the shipped scene has `{from}`");
+        t.replacen(from, to, 1)
+    };
+    let text = swap(text, "\ncount = 1000\n", "\ncount = 60\n");
+    let text = swap(text, "seed = 1\n", "seed = 3\n");
+    let text = swap(text, "saturation = 0.0064", "saturation = 0.0128");
+    let text = swap(text, "velocity = 0.1 ", "velocity = 0.3 ");
+    swap(text, "displacement_radii = 0.6", "displacement_radii = 0.1")
+}
+
+#[test]
+fn shortcut_and_shipped_scene_give_the_same_curve() {
+    let dir = temp_dir("same");
+    let scene = dir.join("tiny.toml");
+    std::fs::write(&scene, tiny_scene_text()).unwrap();
+    let run = Command::new(env!("CARGO_BIN_EXE_caking"))
+        .args(["run", "--quiet", "--out"])
+        .arg(dir.join("run"))
+        .arg(&scene)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let shortcut = caking(&[
+        "tensile",
+        "--saturation",
+        "0.0128",
+        "--particles",
+        "60",
+        "--seed",
+        "3",
+        "--velocity",
+        "0.3",
+        "--displacement",
+        "0.1",
+        "--quiet",
+        "--out",
+        dir.join("shortcut").to_str().unwrap(),
+    ]);
+    assert!(
+        shortcut.status.success(),
+        "{}",
+        String::from_utf8_lossy(&shortcut.stderr)
+    );
+    let a = std::fs::read_to_string(dir.join("run/tensile.csv")).unwrap();
+    let b = std::fs::read_to_string(dir.join("shortcut/tensile.csv")).unwrap();
+    // Same settings, same code path from the scene on: the same bits.
+    assert!(a.lines().count() > 3, "{a}");
+    assert_eq!(a, b);
 }
