@@ -595,10 +595,11 @@ pub fn peer_section(root: &Path, out: &Path, report: &mut Report) -> Result<()> 
         ));
     }
     report.checks(checks);
+    let mut checks_after = Vec::new();
 
     yade_plot(root, out)?;
 
-    let mut md = String::from(
+    let mut md: String = String::from(
         "The project's closed-form laws evaluated at the inputs each peer recorded (its gap, \
          its radians, the bridge volume it used) and compared with the peer's force; data \
          committed in `reference-data/` (see its README for how each case was produced). The \
@@ -657,7 +658,136 @@ pub fn peer_section(root: &Path, out: &Path, report: &mut Report) -> Result<()> 
             if ok { "pass" } else { "**FAIL**" }
         ));
     }
+    engine_sections(root, out, &mut md, &mut checks_after)?;
+    report.checks(checks_after);
     report.section("Peer codes: YADE and LIGGGHTS", &md);
+    Ok(())
+}
+
+/// caking's own engine on the collision and on the bridged-pair pull, appended to the peer
+/// section's markdown (checks into `checks`).
+fn engine_sections(root: &Path, out: &Path, md: &mut String, checks: &mut Vec<Check>) -> Result<()> {
+    let (_, engine) = engine::collision_against_peers(root)?;
+    md.push_str(
+        "\n### caking's engine in the head-on collision\n\n\
+         The same collision run through caking's `Simulation` (velocity Verlet, dashpot at the \
+         half-step velocity), with the peers' recorded mass, K and C; the normal force clipped at \
+         zero as both peers do (a wrapper of the engine's `LinearSpringDashpot`), and separately \
+         the engine's own unclipped law against the analytic oscillator. Against LIGGGHTS (same \
+         integrator, same contact rule) the issue's 1e-6 applies. YADE's leapfrog is the same \
+         scheme here, but YADE counts zero overlap as contact, so it alone applies the dashpot \
+         at t = 0: its restitution differs by 2 C dt / m to first order, which is checked.\n\n\
+         | compared | rows | largest overlap error / (v/w_d) | tol. | restitution caking | reference | rel. diff. | tol. | result |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+    );
+    for c in &engine {
+        md.push_str(&format!(
+            "| {} | {} | {:.2e} | {:.0e} | {:.9} | {:.9} | {:.2e} | {:.0e} | {} |\n",
+            c.case,
+            c.rows,
+            c.overlap_error,
+            c.tolerance,
+            c.restitution,
+            c.restitution_reference,
+            c.restitution_error(),
+            c.restitution_tolerance,
+            if c.passes() { "pass" } else { "**FAIL**" }
+        ));
+        checks.push(Check::new(
+            format!(
+                "{}: overlap within {:.0e} of v/w_d, restitution within {:.0e}",
+                c.case, c.tolerance, c.restitution_tolerance
+            ),
+            c.passes(),
+            format!(
+                "{} rows, overlap error {:.2e}, restitution {:.9} vs {:.9}",
+                c.rows, c.overlap_error, c.restitution, c.restitution_reference
+            ),
+        ));
+    }
+    if let Some(y) = engine.get(1) {
+        let predicted = y.expected_restitution_difference.unwrap_or(f64::NAN);
+        let measured = y.restitution_error();
+        let ok = ((measured - predicted) / predicted).abs() < 2e-2;
+        md.push_str(&format!(
+            "\nYADE's restitution differs from caking's by {measured:.4e}; predicted by its extra dashpot \
+             step, 2 C dt / m = {predicted:.4e} (within 2 %: {}).\n",
+            if ok { "pass" } else { "**FAIL**" }
+        ));
+        checks.push(Check::new(
+            "caking vs YADE collision: restitution difference is YADE's extra dashpot step, 2 C dt / m, within 2 %",
+            ok,
+            format!("measured {measured:.4e}, predicted {predicted:.4e}"),
+        ));
+    }
+
+    let pulls = pull::pulls(root)?;
+    pull::plot_pulls(out, &pulls)?;
+    md.push_str(&format!(
+        "\n### A bridged pair pulled apart in all three engines (`liggghts/pull_washino`, `yade/pull_willett`)\n\n\
+         Two equal spheres (R = 2.285 um, V/V_p = 1e-3, theta 0, gamma = 0.07197 N/m, undamped \
+         contact K = 100 N/m) start overlapping by 1e-3 of 2R; one is held still, the other is \
+         driven away at 0.1 m/s (dt = 1e-9 s) through rupture, kinematically in all three \
+         engines and without viscous bridge force: a quasi-static pull with no dynamics, so the \
+         engines must agree at the same step up to the rounding of the moving position. caking \
+         runs the same law (`washino` against LIGGGHTS, `willett-numeric` against YADE), bridges \
+         formed on contact. Tolerance: relative {:.0e} on the force at every positive gap (the \
+         gaps agree within {:.0e} m), and the bridge breaks at the same sampled step.\n\n\
+         | peer | law | rows s > 0 | largest rel. force error | at | gap mismatch [m] | peer rupture bracket [m] | caking rupture (every step) [m] | result |\n\
+         |---|---|---|---|---|---|---|---|---|\n",
+        pull::PULL_REL_TOL,
+        pull::PULL_GAP_TOL
+    ));
+    for c in &pulls {
+        let bracket_ok = c.peer_rupture.0 < c.caking_rupture.1
+            && c.caking_rupture.1 <= c.peer_rupture.1 + pull::PULL_GAP_TOL;
+        let ok = c.passes() && bracket_ok;
+        md.push_str(&format!(
+            "| {} | {} | {} | {:.2e} | {} | {:.1e} | ({:.5e}, {:.5e}] | ({:.5e}, {:.5e}] | {} |\n",
+            c.case,
+            c.law,
+            c.rows,
+            c.worst,
+            c.worst_at,
+            c.gap_mismatch,
+            c.peer_rupture.0,
+            c.peer_rupture.1,
+            c.caking_rupture.0,
+            c.caking_rupture.1,
+            if ok { "pass" } else { "**FAIL**" }
+        ));
+        checks.push(Check::new(
+            format!(
+                "pull, caking {} vs {}: force within {:.0e} at every positive gap, rupture at the same step",
+                c.law,
+                c.case,
+                pull::PULL_REL_TOL
+            ),
+            ok,
+            format!(
+                "{} rows, largest {:.2e} at {}, gap mismatch {:.1e} m, {} failures",
+                c.rows,
+                c.worst,
+                c.worst_at,
+                c.gap_mismatch,
+                c.failures.len()
+            ),
+        ));
+    }
+    if let Some(l) = pulls.first() {
+        md.push_str(&format!(
+            "\nWhile the spheres overlap, LIGGGHTS's washino switches to Rabinovich et al. 2005 eq. A11, \
+             2 pi R_eff gamma cos(theta) (1 - s sqrt(pi R_eff / 2V)) (its rows match that rule plus the \
+             spring to {:.1e}); caking keeps the law's value at s = 0, whose limit is larger (LIGGGHTS's \
+             force jumps at contact), so over the {} overlapping rows the two differ by up to {:.0} %. \
+             YADE applies no capillary force while overlapping. Those rows are therefore not compared.\n\n\
+             ![pull](peers/pull.svg)\n\nSolid: peers; dashed: caking. Series: `peers/pull.csv` \
+             (case_index 0 LIGGGHTS washino, 1 YADE Willett numeric).\n",
+            l.contact_rule_error,
+            l.contact_rows,
+            100.0 * l.contact_caking_difference
+        ));
+    }
     Ok(())
 }
 

@@ -363,13 +363,13 @@ pub fn plot_pulls(out: &Path, pulls: &[PullComparison]) -> Result<()> {
         };
         curves.push(Curve {
             label: format!("{} {} (peer)", peer, c.law),
-            points: c.series.iter().map(|&(g, fp, _)| (g / r, fp)).collect(),
+            points: c.series.iter().map(|&(g, fp, _)| (g / r, fp * 1e6)).collect(),
             dashed: false,
             colour: i,
         });
         curves.push(Curve {
             label: format!("caking {}", c.law),
-            points: c.series.iter().map(|&(g, _, fc)| (g / r, fc)).collect(),
+            points: c.series.iter().map(|&(g, _, fc)| (g / r, fc * 1e6)).collect(),
             dashed: true,
             colour: i,
         });
@@ -380,7 +380,7 @@ pub fn plot_pulls(out: &Path, pulls: &[PullComparison]) -> Result<()> {
         &PlotSpec {
             title: "Bridged pair pulled apart: force against gap through rupture",
             x_label: "gap s / R",
-            y_label: "capillary force [N]",
+            y_label: "capillary force [uN]",
             x_log: false,
             y_log: false,
         },
