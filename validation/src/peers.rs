@@ -2,9 +2,11 @@
 //! YADE 2023.02a and LIGGGHTS 3.8.0 outputs in `reference-data/` (see its README), case by
 //! case, with the tolerance, the largest error found and a force-gap plot of YADE's curves.
 //!
-//! The same comparisons, with the same tolerances, are asserted by
-//! `validation/tests/peer_pairs.rs`; this module only reads the committed CSVs, so it runs
-//! in well under a second and needs no peer installed.
+//! `validation/tests/peer_pairs.rs` asserts these same functions' results (the comparison
+//! is written once, here); this module only reads the committed CSVs and runs caking's
+//! engine on two-sphere scenes, so it runs in well under a second and needs no peer
+//! installed. Submodules: [`engine`] (caking's engine in the collision), [`pull`] (a
+//! bridged pair pulled apart in all three engines).
 
 pub mod engine;
 pub mod pull;
@@ -22,31 +24,37 @@ use crate::plot::{self, Curve, PlotSpec};
 use crate::report::{Check, Report};
 use crate::table::Table;
 
-/// Relative tolerance against YADE's double pair curves (issue 6): both sides evaluate the
-/// same closed form in f64 from the same doubles, so only rounding can differ (a few ulps
-/// times the formula's cancellation, ~1e-12 at worst); a wrong coefficient or convention
-/// shows at 1e-4 or more. Same value as in `tests/peer_pairs.rs`.
+/// Relative tolerance against YADE's double pair curves (issue 6). Both sides evaluate the
+/// same closed form in f64 from the same doubles (YADE's recorded gap, its phys.theta in
+/// radians, the volume it was given), so they can differ only by rounding: a different
+/// operation order or libm call (e.g. `powi(3)` for `pow(x, 3.0)`) costs a few ulps times
+/// the formula's cancellation (up to ~1e4 ulps in YADE's own Weigert 1 - cos beta at tiny
+/// volumes, i.e. ~1e-12). A wrong coefficient, radius convention or unit shows up at 1e-4
+/// or more. Asserted by `tests/peer_pairs.rs` through [`yade_pairs`].
 pub const YADE_REL_TOL: f64 = 1e-9;
 
-/// Relative tolerance on YADE's rupture distance `sCrit` (`pow(x, 1/3.0)` against `cbrt`:
-/// a few ulps). Same value as in `tests/peer_pairs.rs`.
+/// Relative tolerance on YADE's rupture distance `sCrit`: YADE writes `pow(V*, 1/3.0)` and
+/// `pow(V*, 2.0/3.0)`, the project `cbrt`; the two differ by a few ulps (1/3.0 is not 1/3).
 pub const RUPTURE_REL_TOL: f64 = 1e-14;
 
-/// Relative tolerance against LIGGGHTS (issue 6): the cgs run converted to SI and its own
-/// operation order cost ~1e-15; 1e-6 is the issue's figure. Same as in `tests/peer_pairs.rs`.
+/// Relative tolerance against LIGGGHTS (issue 6). The run is in cgs and converted to SI:
+/// the conversion and LIGGGHTS's own operation order add ~1e-15; the bond volume is the one
+/// LIGGGHTS used (its 1333.333333 for 4000/3 included, see the xtask). 1e-6 is the issue's
+/// figure; a wrong radius convention (R vs R/2) or volume rule fails it by far.
 pub const LIGGGHTS_REL_TOL: f64 = 1e-6;
 
-/// Ulps allowed per unit of condition number against yade-mpfr150 ("a few ulps where f64
-/// allows": ~0.5 ulp per correctly rounded operation of a dozen-operation formula). Same
-/// as in `tests/peer_pairs.rs`.
+/// Ulps allowed per unit of condition number against yade-mpfr150: a formula of a dozen
+/// correctly rounded operations, evaluated stably, is within ~0.5 ulp per operation of the
+/// exact value at its (exact double) inputs, times how much the result amplifies
+/// perturbations of those inputs. 8 ulps x (1 + cond) is "a few ulps where f64 allows".
 pub const HARD_ULPS_PER_COND: f64 = 8.0;
 
-/// Tolerance on the collision overlap, as a fraction of v/w_d (time discretisation
-/// O(w dt), w0 dt = 0.0052). Same as in `tests/peer_pairs.rs`.
+/// Tolerance on the collision overlap, as a fraction of v/w_d: the peers' time
+/// discretisation error O(w dt), w0 dt = 0.0052.
 pub const COLLISION_OVERLAP_TOL: f64 = 3e-3;
 
 /// Relative tolerance on the collision restitution against the clipped analytic value
-/// (same discretisation error). Same as in `tests/peer_pairs.rs`.
+/// (the same discretisation error).
 pub const COLLISION_RESTITUTION_TOL: f64 = 5e-3;
 
 /// Outcome of one compared case (one law of one peer data set).
@@ -433,9 +441,14 @@ pub fn collisions(root: &Path) -> Result<(f64, Vec<CollisionResult>)> {
     Ok((param_diff, results))
 }
 
-/// Expected row counts (from the case definitions in `reference-data/README.md`).
-const YADE_PAIR_ROWS_PER_LAW: usize = 4 * 2 * 44;
-const LIGGGHTS_ROWS: usize = 4 * 44;
+/// Rows per law of `yade/capillary_pairs` (4 volumes x 2 angles x 44 gaps; the case
+/// definition in `reference-data/README.md`).
+pub const YADE_PAIR_ROWS_PER_LAW: usize = 4 * 2 * 44;
+/// Rows of each LIGGGHTS pair case (4 liquid contents x 44 gaps).
+pub const LIGGGHTS_ROWS: usize = 4 * 44;
+/// Rows of `yade/capillary_hard` (6 laws x 4 volumes x 2 angles x 8 gaps, less the rows
+/// after each rupture, plus the 7-gap Weigert curve outside its domain).
+pub const HARD_ROWS: usize = 391;
 
 fn fmt_case_rows(results: &[CaseResult], unit: &str) -> String {
     let mut md = String::new();
@@ -563,8 +576,8 @@ pub fn peer_section(root: &Path, out: &Path, report: &mut Report) -> Result<()> 
     let hard_rows: usize = hard.iter().map(|r| r.rows).sum();
     checks.push(Check::new(
         "yade-mpfr150: every hard case compared",
-        hard_rows == 391,
-        format!("{hard_rows} of 391 rows"),
+        hard_rows == HARD_ROWS,
+        format!("{hard_rows} of {HARD_ROWS} rows"),
     ));
     for (r, name) in [(&easo, "easo"), (&washino, "washino")] {
         checks.push(Check::new(
