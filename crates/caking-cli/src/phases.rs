@@ -328,7 +328,10 @@ pub fn run_phases(
                 run_steps(sim, target, &cadence, &mut series, out, quiet)?;
             }
         }
-        series.push(sim.as_dynamics())?;
+        if !matches!(phase, Phase::Run { .. }) {
+            // A run phase has written its last row already.
+            series.push(sim.as_dynamics())?;
+        }
         say(format!("  ({:.2} s)", t.elapsed().as_secs_f64()));
     }
     Ok(outcome)

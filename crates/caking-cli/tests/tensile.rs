@@ -160,3 +160,60 @@ fn shortcut_and_shipped_scene_give_the_same_curve() {
     assert!(a.lines().count() > 3, "{a}");
     assert_eq!(a, b);
 }
+
+#[test]
+fn humidity_gives_kelvin_bridges_and_a_curve() {
+    let dir = temp_dir("humidity");
+    let out = caking(&[
+        "tensile",
+        "--humidity",
+        "0.999",
+        "--particles",
+        "60",
+        "--velocity",
+        "0.3",
+        "--displacement",
+        "0.05",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    // physics.md section 5: a_w = 0.999 is a Kelvin suction of 1.37e5 Pa (u* = 4.36 for
+    // R = 2.285 um); the phase report gives it and how many pairs hold a bridge.
+    let line = stderr
+        .lines()
+        .find(|l| l.trim_start().starts_with("Kelvin suction"))
+        .expect("humidity report");
+    let suction: f64 = line.split_whitespace().nth(2).unwrap().parse().unwrap();
+    let hand = -8.314462618 * 298.15 / 1.8069e-5 * 0.999f64.ln();
+    // Printed with 5 significant figures.
+    assert!((suction / hand - 1.0).abs() < 1e-4, "{line}");
+    assert!(String::from_utf8_lossy(&out.stdout).contains("(humidity 0.999,"));
+    assert!(dir.join("tensile.csv").exists());
+}
+
+#[test]
+fn unconverged_rest_with_require_converged_fails_and_names_the_phase() {
+    let dir = temp_dir("unconverged");
+    let text = tiny_scene_text().replace("max_time = 1e-4 ", "max_time = 1e-7\nrequire_converged = true ");
+    assert!(text.contains("require_converged"));
+    let scene = dir.join("strict.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_caking"))
+        .args(["run", "--quiet", "--out"])
+        .arg(dir.join("out"))
+        .arg(&scene)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    // A failure of the work, not of the input: exit 1.
+    assert_eq!(out.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("phase 3 (equilibrate, require_converged = true)"),
+        "{stderr}"
+    );
+    // The series written so far is complete.
+    let csv = std::fs::read_to_string(dir.join("out/series.csv")).unwrap();
+    assert!(csv.lines().count() >= 3, "{csv}");
+}

@@ -6,6 +6,11 @@
 //! key), [`Scene::build`] makes the one exhaustive choice of concrete engine types and
 //! returns a [`caking_engine::Dynamics`].
 //!
+//! Particles come inline (`spheres`), from a packing CSV (`file`), from a jittered lattice
+//! (`[particles.lattice]`) or from a random packing that caking-packing generates at load
+//! time (`[particles.packing]`). A scene runs `[simulation] steps`, or its `[[phase]]` tables
+//! in order ([`phases`]: distribute_liquid, fix_layers, equilibrate, tensile, run).
+//!
 //! Shipped examples live in the repository's `scenes/` folder.
 
 pub mod file;
