@@ -224,3 +224,54 @@ fn packing_table_makes_a_random_packing_at_its_porosity() {
     .expect_err("jams");
     assert!(err.to_string().contains("particles.packing.porosity"), "{err}");
 }
+
+#[test]
+fn built_protocol_runs_the_phases_and_conserves_the_liquid() {
+    let scene = load(&write("run.toml", REV)).unwrap();
+    let mut sim = scene.build_protocol(None).unwrap();
+    let Phase::DistributeLiquid {
+        source: LiquidSource::Saturation(nu),
+        cutoff_ratio,
+    } = scene.phases[0]
+    else {
+        panic!("{:?}", scene.phases[0])
+    };
+    let report = sim.distribute_saturation(nu, cutoff_ratio).unwrap();
+    let l = scene.domain.lengths();
+    let solid: f64 = scene
+        .spheres
+        .iter()
+        .map(|s| 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3))
+        .sum();
+    let pores = l.x * l.y * l.z - solid;
+    // Liquid = nu V_pores (physics.md section 7), in bridges or released at once by pairs
+    // beyond their rupture gap; a sum of N_b equal terms, so ~N_b eps.
+    let (held, released) = sim.liquid();
+    assert!(
+        ((held + released) / (nu * pores) - 1.0).abs() < 1e-12,
+        "{report:?}"
+    );
+    let Phase::Tensile { options, .. } = &scene.phases[2] else {
+        panic!("{:?}", scene.phases[2])
+    };
+    let layers = sim.fix_layers(2.0 * sim.mean_radius()).unwrap();
+    let mut seen = 0;
+    let curve = sim.tensile(&layers, options, &mut |_, _| seen += 1).unwrap();
+    assert_eq!(seen, curve.samples.len());
+    assert!(curve.samples.last().unwrap().displacement_ratio >= options.max_displacement_ratio);
+    let (held2, released2) = sim.liquid();
+    // Bridges keep their volume; ruptures move it to the released account.
+    assert!(((held2 + released2) / (nu * pores) - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn dry_scene_refuses_liquid_through_the_protocol_object() {
+    let text = REV.replace("[capillary]\nlaw = \"toroidal\"\n", "").replace(
+        "[[phase]]\nkind = \"distribute_liquid\"\nsaturation = 0.0256\n",
+        "",
+    );
+    let scene = load(&write("dry-run.toml", &text)).unwrap();
+    let mut sim = scene.build_protocol(None).unwrap();
+    let err = sim.distribute_saturation(0.01, 0.3).unwrap_err();
+    assert!(err.to_string().contains("no capillary stage"), "{err}");
+}
