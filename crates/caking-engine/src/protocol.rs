@@ -779,7 +779,11 @@ pub struct HumidityReport {
 /// R* = 2 R_i R_j / (R_i + R_j) is used; an overlapping pair (s < 0) is taken at s = 0; R_g T /
 /// V_m comes from `liquid` (its surface tension is not used: the stage's gamma sets the
 /// meniscus). A pair with no toroidal bridge at this suction gets none. At a_w = 1 (zero
-/// suction) every bridge fills its whole condensation window.
+/// suction) every bridge fills its whole condensation window. Validity: the Kelvin radius
+/// r_c = 2 gamma / Dp is 4.7 nm at a_w = 0.8 and 1.5 nm at 0.5 (water, 25 C); a continuum
+/// meniscus a few molecules across is a rough model, so below a_w ~ 0.8 the volumes (then
+/// only on touching pairs) are indicative. The seed's saturations correspond to a_w =
+/// 0.994-0.9997 (physics.md section 5).
 ///
 /// Errors: a humidity outside (0, 1], a cut-off as in [`distribute_liquid`], no bridge at all.
 pub fn distribute_humidity<C: ContactLaw, L: BridgeLaw>(
