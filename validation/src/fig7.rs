@@ -34,10 +34,11 @@ pub const SEEDS: [u64; 5] = [20261214, 20261215, 20261216, 20261217, 20261218];
 pub const DEFAULT_VELOCITY: f64 = 0.1;
 /// The default time step [s] (0.041 of the critical step); see [`crate::studies_report`].
 pub const DEFAULT_DT: f64 = 2.5e-9;
-/// The default REV size; see [`crate::studies_report`].
-pub const DEFAULT_PARTICLES: usize = 1000;
-/// Packings per saturation by default.
-pub const DEFAULT_SEEDS: usize = 3;
+/// The default REV size: the smallest whose mean strength is within 2 % of the largest
+/// size's (1 000 particles are 8.5 % stronger than 5 000); see [`crate::studies_report`].
+pub const DEFAULT_PARTICLES: usize = 2500;
+/// Packings per saturation by default (a third runs at the size study's saturation).
+pub const DEFAULT_SEEDS: usize = 2;
 /// End of every pull, displacement over R [-].
 pub const MAX_DISPLACEMENT_RATIO: f64 = 0.6;
 /// Every pull ends once the stress has stayed below this fraction of its peak for 0.05 R

@@ -46,10 +46,13 @@ pub struct StudyConfig {
     /// figure-7 curves reach by 0.1 R), short of the softening figure 7 needs, since a run
     /// costs 1 / v.
     pub speed_max_displacement_ratio: f64,
-    /// Time steps of the time-step study, as multiples of [`DEFAULT_DT`] (the smallest is
-    /// the reference).
+    /// Time steps of the time-step study's tensile runs, as multiples of [`DEFAULT_DT`]
+    /// (the smallest is the reference).
     pub dt_factors: Vec<f64>,
-    /// Particles of the time-step and law studies.
+    /// Time steps of the energy-balance runs, as multiples of [`DEFAULT_DT`].
+    pub energy_dt_factors: Vec<f64>,
+    /// Particles of the time-step and law studies (relative effects on one packing; the
+    /// size study says what the size itself moves).
     pub particles: usize,
     /// Particles of the energy-balance runs.
     pub energy_particles: usize,
@@ -68,10 +71,11 @@ impl StudyConfig {
             saturation: 4.0 * NU_REF,
             seed: SEEDS[0],
             speed_particles: 100,
-            speed_max_displacement_ratio: 0.25,
+            speed_max_displacement_ratio: 0.15,
             speeds: vec![1e-4, 1e-3, 3e-3, 1e-2, 3e-2, 0.1, 0.3, 1.0, 3.0],
-            dt_factors: vec![0.25, 0.5, 1.0, 2.0, 4.0, 8.0],
-            particles: DEFAULT_PARTICLES,
+            dt_factors: vec![0.25, 0.5, 1.0, 2.0],
+            energy_dt_factors: vec![0.25, 0.5, 1.0, 2.0, 4.0, 8.0],
+            particles: 1000,
             energy_particles: 500,
             energy_critical_steps: 100.0,
             law_saturations: vec![NU_REF, 4.0 * NU_REF, 20.0 * NU_REF],
@@ -83,7 +87,8 @@ impl StudyConfig {
     /// the 10 000- and 20 000-particle size points.
     pub fn full() -> Self {
         StudyConfig {
-            speed_particles: DEFAULT_PARTICLES,
+            speed_particles: 1000,
+            dt_factors: vec![0.125, 0.25, 0.5, 1.0, 2.0, 4.0],
             sizes: vec![(1000, 5), (2500, 5), (5000, 4), (10_000, 3), (20_000, 2)],
             ..Self::quick()
         }
@@ -148,7 +153,7 @@ impl StudyConfig {
             })
             .collect();
         let critical = crate::studies::critical_step();
-        jobs.extend(self.dt_factors.iter().map(|&f| {
+        jobs.extend(self.energy_dt_factors.iter().map(|&f| {
             Job::Energy(EnergySpec {
                 particles: self.energy_particles,
                 seed: self.seed,
@@ -232,9 +237,10 @@ pub fn studies_section(
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let n_speed = cfg.speeds.len();
     let n_dt = cfg.dt_factors.len();
+    let n_energy = cfg.energy_dt_factors.len();
     let n_law = Law::ALL.len() * cfg.law_saturations.len();
     let (speed_o, rest) = outcomes.split_at(n_speed);
-    let (dt_o, rest) = rest.split_at(2 * n_dt);
+    let (dt_o, rest) = rest.split_at(n_dt + n_energy);
     let (law_o, size_o) = rest.split_at(n_law);
     let speed = revs(speed_o)?;
     let dt_runs = revs(&dt_o[..n_dt])?;
@@ -335,17 +341,8 @@ pub fn studies_section(
         ],
     )?;
     md.push_str("\n![speed](studies/speed.svg)\n\n");
-    // The fastest speed within the criterion at every slower speed too (a run costs 1 / v).
     let mut sorted: Vec<&&RevOutcome> = speed.iter().collect();
     sorted.sort_by(|a, b| a.spec.velocity.total_cmp(&b.spec.velocity));
-    let mut fastest_ok = sorted[0];
-    for r in &sorted {
-        if (r.strength() / s0 - 1.0).abs() <= CRITERION {
-            fastest_ok = r;
-        } else {
-            break;
-        }
-    }
     checks.push(Check::new(
         format!(
             "studies: every speed-study peak lies inside its pull (ends at {} R)",
@@ -410,36 +407,71 @@ pub fn studies_section(
     ));
     let mut dep_curve = Vec::new();
     let mut energy_curve = Vec::new();
-    for (r, e) in dt_runs.iter().zip(&energy) {
-        let dep = r.strength() / sf - 1.0;
-        let frac = r.spec.dt / r.critical_dt;
+    let mut dts: Vec<f64> = dt_runs.iter().map(|r| r.spec.dt).collect();
+    dts.extend(energy.iter().map(|e| e.spec.dt));
+    dts.sort_by(f64::total_cmp);
+    dts.dedup();
+    let critical = finest.critical_dt;
+    for dt in dts {
+        let r = dt_runs.iter().find(|r| r.spec.dt == dt);
+        let e = energy.iter().find(|e| e.spec.dt == dt);
+        let frac = dt / critical;
+        let dep = r.map(|r| r.strength() / sf - 1.0);
+        let nan = f64::NAN;
         t.push(vec![
-            r.spec.dt,
+            dt,
             frac,
-            r.strength(),
-            dep,
-            f64::from(u8::from(r.equilibrium.converged)),
-            r.equilibrium.time,
-            e.max_relative_error,
-            e.final_relative_error,
-            r.steps as f64,
-            r.wall_time_s,
-            e.wall_time_s,
+            r.map_or(nan, |r| r.strength()),
+            dep.unwrap_or(nan),
+            r.map_or(nan, |r| f64::from(u8::from(r.equilibrium.converged))),
+            r.map_or(nan, |r| r.equilibrium.time),
+            e.map_or(nan, |e| e.max_relative_error),
+            e.map_or(nan, |e| e.final_relative_error),
+            r.map_or(nan, |r| r.steps as f64),
+            r.map_or(nan, |r| r.wall_time_s),
+            e.map_or(nan, |e| e.wall_time_s),
         ]);
         md.push_str(&format!(
-            "| {:e} | {:.4} | {} | {} | {} | {:.2e} | {} | {:.1} | {:.1} |\n",
-            r.spec.dt,
+            "| {:e} | {:.4} | {} | {} | {} | {} | {} | {} | {} |\n",
+            dt,
             frac,
-            significant(r.strength(), 4),
-            pct(dep),
-            if r.equilibrium.converged { "yes" } else { "no" },
-            e.max_relative_error,
-            r.steps,
-            r.wall_time_s,
-            e.wall_time_s
+            r.map_or("-".into(), |r| significant(r.strength(), 4)),
+            dep.map_or("-".into(), pct),
+            r.map_or("-", |r| if r.equilibrium.converged { "yes" } else { "no" }),
+            e.map_or("-".into(), |e| format!("{:.2e}", e.max_relative_error)),
+            r.map_or("-".into(), |r| r.steps.to_string()),
+            r.map_or("-".into(), |r| format!("{:.1}", r.wall_time_s)),
+            e.map_or("-".into(), |e| format!("{:.1}", e.wall_time_s)),
         ));
-        dep_curve.push((frac, 100.0 * dep.abs().max(1e-4)));
-        energy_curve.push((frac, 100.0 * e.max_relative_error.max(1e-9)));
+        if let Some(d) = dep {
+            dep_curve.push((frac, 100.0 * d.abs().max(1e-4)));
+        }
+        if let Some(e) = e {
+            energy_curve.push((frac, 100.0 * e.max_relative_error.max(1e-9)));
+        }
+    }
+    // First-order extrapolation to dt -> 0 from the two finest steps (the strength moves
+    // about in proportion to dt in this study: the dashpot and friction forces depend on
+    // the half-step velocity, which makes the scheme first order in them).
+    let mut by_dt: Vec<&&RevOutcome> = dt_runs.iter().collect();
+    by_dt.sort_by(|a, b| a.spec.dt.total_cmp(&b.spec.dt));
+    let extrapolated = if by_dt.len() >= 2 {
+        let (a, b) = (by_dt[0], by_dt[1]);
+        let ratio = b.spec.dt / a.spec.dt;
+        Some(a.strength() + (a.strength() - b.strength()) / (ratio - 1.0))
+    } else {
+        None
+    };
+    if let Some(x) = extrapolated {
+        md.push_str(&format!(
+            "\nFirst-order extrapolation to dt -> 0 from the two finest steps: {} Pa; the default \
+             step's strength departs from it by {}.\n",
+            significant(x, 4),
+            dt_runs
+                .iter()
+                .find(|r| r.spec.dt == DEFAULT_DT)
+                .map_or("(not run)".into(), |r| pct(r.strength() / x - 1.0))
+        ));
     }
     t.write_csv(&dir.join("timestep.csv"))?;
     line_plot(
@@ -691,78 +723,149 @@ pub fn studies_section(
     let dt_choice = cheapest_within(
         &dt_runs
             .iter()
+            .filter(|r| r.equilibrium.converged)
             .map(|r| (r.wall_time_s, r.strength()))
             .collect::<Vec<_>>(),
         sf,
         CRITERION,
     )
-    .map(|k| dt_runs[k]);
+    .and_then(|k| dt_runs.iter().filter(|r| r.equilibrium.converged).nth(k));
+    let size_choice = cheapest_within(
+        &size_rows.iter().map(|r| (r.5, r.2)).collect::<Vec<_>>(),
+        largest.2,
+        CRITERION,
+    )
+    .map(|k| &size_rows[k]);
     let default_size = size_rows.iter().find(|r| r.0 == DEFAULT_PARTICLES);
+    let default_dt_run = dt_runs.iter().find(|r| r.spec.dt == DEFAULT_DT);
     md.push_str("### The defaults of `cargo xtask validate` and why\n\n");
     md.push_str(&format!(
-        "Criterion: strength within {:.0} % of the converged value at the least cost.\n\n",
+        "Criterion: strength within {:.0} % of the converged value at the least cost; the cost of a \
+         run is its wall time (one thread).\n\n",
         100.0 * CRITERION
     ));
+    let speed_deps: Vec<f64> = sorted.iter().map(|r| r.strength() / s0 - 1.0).collect();
+    let below_default: Vec<f64> = sorted
+        .iter()
+        .zip(&speed_deps)
+        .filter(|(r, _)| r.spec.velocity <= DEFAULT_VELOCITY)
+        .map(|(_, d)| d.abs())
+        .collect();
     md.push_str(&format!(
-        "- **Speed {DEFAULT_VELOCITY} m/s.** On the {}-particle REV the strength stays within 2 % of the \
-         seed's {} m/s up to {} m/s (every slower speed included); the cheapest run within 2 % is at {} \
-         m/s. The default departs by {} at inertial number {}; figure 7's taller REV has a lower strain \
-         rate at the same speed. A run costs 1 / v: the seed's speed is {:.0} times dearer.\n",
+        "- **Speed {DEFAULT_VELOCITY} m/s.** On the {}-particle REV the cheapest speed within 2 % of the \
+         seed's {} m/s is {} m/s; at or below the default the departures stay within {:.1} % (they are not \
+         monotone: a REV of {} particles has only a few hundred bridges, and the order in which they \
+         break changes with the speed), and above it they grow ({} at {} m/s). The default departs by {} \
+         at inertial number {}; figure 7's taller REV has a lower strain rate at the same speed, and its \
+         own check at half the speed is in the figure-7 section. A run's pull costs 1 / v: at the seed's \
+         speed it is {:.0} times dearer.\n",
         cfg.speed_particles,
         slowest.spec.velocity,
-        fastest_ok.spec.velocity,
         speed_choice.map_or("none".into(), |r| r.spec.velocity.to_string()),
+        100.0 * below_default.iter().copied().fold(0.0, f64::max),
+        cfg.speed_particles,
+        sorted
+            .iter()
+            .find(|r| r.spec.velocity > DEFAULT_VELOCITY)
+            .map_or("-".into(), |r| pct(r.strength() / s0 - 1.0)),
+        sorted
+            .iter()
+            .find(|r| r.spec.velocity > DEFAULT_VELOCITY)
+            .map_or("-".into(), |r| r.spec.velocity.to_string()),
         default_speed.map_or("(not run)".into(), |r| pct(r.strength() / s0 - 1.0)),
         default_speed.map_or("-".into(), |r| format!("{:.1e}", r.inertial_number())),
         DEFAULT_VELOCITY / slowest.spec.velocity
     ));
-    let default_dt_run = dt_runs.iter().find(|r| r.spec.dt == DEFAULT_DT);
     md.push_str(&format!(
-        "- **Time step {DEFAULT_DT:e} s ({:.3} of critical).** Strength departs by {} from dt = {:e} s; \
-         the cheapest step within 2 % is {} s{}. Larger steps are cheaper in proportion but the \
-         equilibration must still converge (column `equilibrated`) and the energy error grows as \
-         dt^2.\n",
+        "- **Time step {DEFAULT_DT:e} s ({:.3} of critical).** Its strength departs by {} from dt = {:e} s \
+         and by {} from the first-order extrapolation to dt -> 0; the cheapest equilibrating step within 2 % \
+         of the finest is {} s. Twice the default does not equilibrate within the time limit (the REV does \
+         not come to rest, as the engine's protocol tests note), so it is not a candidate however cheap. \
+         The energy error of the conservative REV grows about as dt^2 ({:.1e} at the default).\n",
         DEFAULT_DT / finest.critical_dt,
         default_dt_run.map_or("(not run)".into(), |r| pct(r.strength() / sf - 1.0)),
         finest.spec.dt,
+        match (default_dt_run, extrapolated) {
+            (Some(r), Some(x)) => pct(r.strength() / x - 1.0),
+            _ => "-".into(),
+        },
         dt_choice.map_or("none".into(), |r| format!("{:e}", r.spec.dt)),
-        dt_choice.map_or(String::new(), |r| if r.equilibrium.converged {
-            String::new()
-        } else {
-            " (but it did not equilibrate)".into()
-        }),
+        energy
+            .iter()
+            .find(|e| e.spec.dt == DEFAULT_DT)
+            .map_or(f64::NAN, |e| e.max_relative_error),
     ));
     md.push_str(
-        "- **Bridge law: toroidal.** It is the seed's model, so figure 7 keeps it; the table shows \
-         what the choice moves, which is a model difference, not a numerical error.\n",
+        "- **Bridge law: toroidal.** It is the seed's model, so figure 7 keeps it. The table shows what \
+         the choice moves: the two laws close to the exact bridge (tabulated exact, Willett numeric) agree \
+         with each other and give a stronger REV than the toroidal approximation, more so at high \
+         saturation. That is a model difference, not a numerical error, so it does not enter the 2 %.\n",
     );
     if let Some(d) = default_size {
         let se_d = d.3 / (d.1 as f64).sqrt();
         let se_l = largest.3 / (largest.1 as f64).sqrt();
+        let smaller: Vec<String> = size_rows
+            .iter()
+            .filter(|r| r.0 < d.0)
+            .map(|r| format!("{} at {}", pct(r.2 / largest.2 - 1.0), r.0))
+            .collect();
         md.push_str(&format!(
-            "- **Size {DEFAULT_PARTICLES} particles, {} packings per saturation.** The mean of {} packings \
-             at {} particles differs from the mean at {} particles by {} (standard errors {:.1} % and \
-             {:.1} %); one packing scatters by {:.1} % (std) at {} particles and {:.1} % at {}. The size \
-             effect is {} the scatter; a {}-particle run costs {:.0} times a {}-particle one.\n",
+            "- **Size {DEFAULT_PARTICLES} particles, {} packings per saturation.** The cheapest size whose mean \
+             strength is within 2 % of the mean at {} particles is {}. The default's mean differs by {} \
+             (standard errors {:.1} % and {:.1} % of the two means){}. One packing scatters by {:.1} % (std) \
+             at {} particles and {:.1} % at {}, so one packing per saturation does not resolve the smaller \
+             gains of figure 7; {} packings per saturation is what the budget holds. A {}-particle run costs \
+             {:.1} times a {}-particle one.\n",
             crate::fig7::DEFAULT_SEEDS,
-            d.1,
-            d.0,
             largest.0,
+            size_choice.map_or("none".into(), |r| format!("{} particles", r.0)),
             pct(d.2 / largest.2 - 1.0),
             100.0 * se_d / d.2,
             100.0 * se_l / largest.2,
+            if smaller.is_empty() {
+                String::new()
+            } else {
+                format!("; smaller REVs are stronger ({})", smaller.join(", "))
+            },
             100.0 * d.3 / d.2,
             d.0,
             100.0 * largest.3 / largest.2,
             largest.0,
-            if (d.2 - largest.2).abs() <= 2.0 * (se_d * se_d + se_l * se_l).sqrt() {
-                "within two standard errors of"
-            } else {
-                "larger than"
-            },
+            crate::fig7::DEFAULT_SEEDS,
             largest.0,
             largest.5 / d.5,
             d.0
+        ));
+        let combined = default_speed.map_or(0.0, |r| r.strength() / s0 - 1.0)
+            + default_dt_run.map_or(0.0, |r| r.strength() / extrapolated.unwrap_or(sf) - 1.0)
+            + (d.2 / largest.2 - 1.0);
+        md.push_str(&format!(
+            "- **Together.** Each setting is within 2 % on its own. If the three departures simply added \
+             (speed {}, time step {} from the extrapolation, size {}), the default figure-7 strength would \
+             lie {} from the converged value; the size and seed terms are themselves uncertain by their \
+             standard errors (about 1-2 %). Halving the step would take the time-step term to about a third \
+             and double the cost of every run, which the 15-minute budget does not hold.\n",
+            default_speed.map_or("-".into(), |r| pct(r.strength() / s0 - 1.0)),
+            match (default_dt_run, extrapolated) {
+                (Some(r), Some(x)) => pct(r.strength() / x - 1.0),
+                _ => "-".into(),
+            },
+            pct(d.2 / largest.2 - 1.0),
+            pct(combined)
+        ));
+    }
+    if let (Some(d), Some(c)) = (default_size, size_choice) {
+        checks.push(Check::new(
+            format!(
+                "studies: default size {DEFAULT_PARTICLES} is at least the cheapest size within 2 % of {} particles",
+                largest.0
+            ),
+            d.0 >= c.0,
+            format!(
+                "cheapest within 2 %: {} particles; default mean {}",
+                c.0,
+                pct(d.2 / largest.2 - 1.0)
+            ),
         ));
     }
     report.checks(checks);
@@ -837,17 +940,48 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
     let t0 = Instant::now();
     let outcomes = run_jobs(&jobs, workers, true)?;
     let wall = t0.elapsed().as_secs_f64();
-    let cpu: f64 = {
-        let mut seen: Vec<&Job> = Vec::new();
-        let mut s = 0.0;
-        for (j, o) in jobs.iter().zip(&outcomes) {
-            if !seen.contains(&j) {
-                seen.push(j);
-                s += o.wall_time_s();
-            }
+    // Cost actually spent, once per distinct job: run time, particle-steps, and the
+    // estimate those jobs had, to calibrate the estimate of the other campaign.
+    let (mut cpu, mut spent, mut estimated) = (0.0, 0.0, 0.0);
+    let mut seen: Vec<&Job> = Vec::new();
+    for (j, o) in jobs.iter().zip(&outcomes) {
+        if !seen.contains(&j) {
+            seen.push(j);
+            cpu += o.wall_time_s();
+            estimated += j.estimated_cost();
+            spent += match o {
+                Outcome::Rev(r) => r.spec.particles as f64 * r.steps as f64,
+                Outcome::Energy(e) => e.spec.particles as f64 * (e.spec.duration / e.spec.dt).round(),
+            };
         }
-        s
+    }
+    let measured_rate = spent / cpu;
+    let calibration = spent / estimated;
+    let other = if full {
+        Fig7Config::quick()
+    } else {
+        Fig7Config::full()
     };
+    let other_studies = if full {
+        StudyConfig::quick()
+    } else {
+        StudyConfig::full()
+    };
+    let mut other_jobs = other.jobs();
+    other_jobs.extend(other_studies.jobs());
+    let mut other_unique: Vec<&Job> = Vec::new();
+    for j in &other_jobs {
+        if !other_unique.contains(&j) {
+            other_unique.push(j);
+        }
+    }
+    let other_cost: f64 = other_unique.iter().map(|j| j.estimated_cost()).sum::<f64>() * calibration;
+    let other_longest = other_unique
+        .iter()
+        .map(|j| j.estimated_cost())
+        .fold(0.0, f64::max)
+        * calibration;
+    let other_hours = (other_cost / workers as f64).max(other_longest) / measured_rate / 3600.0;
     figure7_section(out, report, &fig7, &outcomes[..f_jobs.len()])?;
     if !fig7_only {
         studies_section(out, report, &studies, &outcomes[f_jobs.len()..])?;
@@ -856,13 +990,35 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
         "Cost of the REV runs",
         &format!(
             "{} distinct runs (figure 7{}; a run shared between studies is run once) in {:.0} s on \
-             {workers} workers, {:.0} s of runs in all ({:.2} runs at a time on average).\n",
+             {workers} workers, {:.0} s of runs in all ({:.2} runs at a time on average), {:.2e} \
+             particle-steps: {:.2e} particle-steps per second per run (load average {} at the end). \
+             At that rate the {} campaign ({} runs, about {:.1e} particle-steps, the estimate scaled by \
+             this campaign's spent / estimated = {:.2}) would take about {:.1} h on {workers} workers \
+             (its longest run {:.1} h).\n",
             unique.len(),
             if fig7_only { "" } else { " and the studies" },
             wall,
             cpu,
-            cpu / wall
+            cpu / wall,
+            spent,
+            measured_rate,
+            load_average(),
+            if full { "default" } else { "`--full`" },
+            other_unique.len(),
+            other_cost,
+            calibration,
+            other_hours,
+            other_longest / measured_rate / 3600.0
         ),
     );
     Ok(())
+}
+
+/// The 1-minute load average from /proc/loadavg ("unknown" elsewhere): the machine is
+/// shared, so every timing says how loaded it was.
+pub fn load_average() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|s| s.split_whitespace().next().map(str::to_string))
+        .unwrap_or_else(|| "unknown".into())
 }

@@ -207,6 +207,7 @@ fn studies_section_writes_tables_plots_and_defaults() {
         speeds: vec![0.05, 0.1, 0.4],
         speed_max_displacement_ratio: 0.2,
         dt_factors: vec![0.5, 1.0, 2.0],
+        energy_dt_factors: vec![1.0, 2.0],
         particles: 40,
         energy_particles: 40,
         energy_critical_steps: 5.0,
@@ -214,7 +215,7 @@ fn studies_section_writes_tables_plots_and_defaults() {
         sizes: vec![(40, 2), (60, 2)],
     };
     let jobs = cfg.jobs();
-    assert_eq!(jobs.len(), 3 + 2 * 3 + 3 * 2 + 4);
+    assert_eq!(jobs.len(), 3 + 3 + 2 + 3 * 2 + 4);
     let outcomes = run_jobs(&jobs, 2, false).unwrap();
     let dir = std::env::temp_dir().join(format!("caking-studies-test-{}", std::process::id()));
     let mut report = Report::default();
