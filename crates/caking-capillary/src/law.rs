@@ -232,6 +232,12 @@ pub trait SuctionLaw {
         contact_angle: f64,
         surface_tension: f64,
     ) -> Result<Option<SuctionBridge>, CapillaryError>;
+
+    /// Whether [`SuctionLaw::at_suction`] is available (true for a concrete suction law;
+    /// [`AnyLaw`] answers for the law it holds).
+    fn has_suction_form(&self) -> bool {
+        true
+    }
 }
 
 /// The laws `caking` offers, by the names the CLI (`--model`) and scene files use.
@@ -434,6 +440,32 @@ impl AnyLaw {
             AnyLaw::YoungLaplace(l) => Some(l),
             _ => None,
         }
+    }
+}
+
+/// [`SuctionLaw`] for the laws that have a suction form (toroidal, toroidal-gorge,
+/// young-laplace); the others answer an error naming the requirement.
+impl SuctionLaw for AnyLaw {
+    fn at_suction(
+        &self,
+        radius: f64,
+        gap: f64,
+        suction: f64,
+        contact_angle: f64,
+        surface_tension: f64,
+    ) -> Result<Option<SuctionBridge>, CapillaryError> {
+        match self.suction_law() {
+            Some(law) => law.at_suction(radius, gap, suction, contact_angle, surface_tension),
+            None => Err(CapillaryError::OutOfRange {
+                name: "law",
+                value: f64::NAN,
+                requirement: "a law with a constant-suction form (toroidal, toroidal-gorge, young-laplace)",
+            }),
+        }
+    }
+
+    fn has_suction_form(&self) -> bool {
+        self.suction_law().is_some()
     }
 }
 

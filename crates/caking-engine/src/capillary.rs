@@ -275,7 +275,7 @@ impl<L: BridgeLaw> CapillaryStage<L> {
 }
 
 #[inline(always)]
-fn gap_of(domain: &Domain, particles: &Particles, i: usize, j: usize) -> (Vec3, f64) {
+pub(crate) fn gap_of(domain: &Domain, particles: &Particles, i: usize, j: usize) -> (Vec3, f64) {
     let d = domain.min_image(particles.position[j] - particles.position[i]);
     let dist = d.norm();
     (d * (1.0 / dist), dist - particles.radius[i] - particles.radius[j])

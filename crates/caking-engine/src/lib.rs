@@ -10,7 +10,8 @@
 //! (state), [`neighbours`] (cell list, Verlet list), [`contact`] (seed eq. 5, Hertz, van der
 //! Waals), [`capillary`] (seed eq. 6), [`sim`] (the step, walls, servo walls, damping,
 //! energy account), [`observe`] (measurements, CSV rows, VTK, atomic writes),
-//! [`checkpoint`] (versioned checkpoint and restart), [`dynamics`] (an object-safe view
+//! [`suction`] (bridges at constant suction: humidity via Kelvin), [`checkpoint`]
+//! (versioned checkpoint and restart), [`dynamics`] (an object-safe view
 //! for run-time callers), [`exec`] (deterministic parallelism), [`protocol`] (the REV
 //! protocol of issue 5), [`error`].
 //!
@@ -32,6 +33,7 @@ pub mod observe;
 pub mod particles;
 pub mod protocol;
 pub mod sim;
+pub mod suction;
 pub mod vec3;
 
 pub use capillary::{CapillaryParams, CapillaryStage, Formation, NoCapillary, VolumeRule, Wetting};
@@ -41,4 +43,5 @@ pub use dynamics::Dynamics;
 pub use error::EngineError;
 pub use particles::{Motion, Particles, Sphere};
 pub use sim::{NumericalDamping, Servo, Settings, Simulation, TimeStepCheck, Wall};
+pub use suction::{ConstantSuctionStage, SuctionParams};
 pub use vec3::Vec3;

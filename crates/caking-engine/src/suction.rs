@@ -1,0 +1,381 @@
+//! The capillary stage at constant suction (humidity via Kelvin): each bridge's Laplace
+//! pressure is fixed by the relative humidity, its liquid volume follows from the geometry
+//! at every step, and the liquid held in bridges is tracked as it changes.
+//!
+//! In equilibrium with vapour at relative humidity (water activity) a_w, a meniscus has the
+//! suction Dp = p_gas - p_liquid = -(R_g T / V_m) ln a_w (Kelvin, seed eq. 2; physics.md
+//! section 5; [`caking_capillary::kelvin::Liquid::suction_from_activity`]). The bridge is
+//! then the one of that suction at the current gap: [`SuctionLaw::at_suction`] gives its
+//! filling angle, force and volume (toroidal: seed eqs. 1-4 solved for psi at given Dp;
+//! exact: the Young-Laplace profile). Unlike [`crate::CapillaryStage`] (volume-controlled,
+//! the seed's rule), the volume is not conserved: liquid condenses into a bridge or
+//! evaporates from it as the gap changes, as in the constant-humidity ("open system",
+//! drained) regime of Lian et al. 1993 and Pitois et al. 2000.
+//!
+//! A bridge
+//! - forms by [`Formation::Condensation`] (at the start, every pair with gap <= cut-off
+//!   where a bridge of this suction exists) or [`Formation::OnContact`] (when two spheres
+//!   touch and a bridge exists at gap 0);
+//! - ruptures when no bridge of this suction exists at its gap (the law answers `None`:
+//!   toroidal, the condensation window closed or the suction above its maximum); its last
+//!   volume is counted as evaporated ([`Wetting::released_liquid`]);
+//! - while the spheres overlap, is evaluated at gap 0 (as in the volume-controlled stage).
+//!
+//! [`Bridge::volume`] holds the volume of the last evaluation, so the observers' liquid in
+//! bridges (the sum of the volumes) follows the condensation and evaporation;
+//! [`ConstantSuctionStage::liquid_in_bridges`] gives the same sum.
+//!
+//! The suction laws take equal spheres; for unequal radii the stage passes the effective
+//! radius R* = 2 R1 R2 / (R1 + R2) (physics.md section 1, the closed forms' convention), an
+//! approximation.
+
+use caking_capillary::kelvin::Liquid;
+use caking_capillary::{BridgeLaw, CapillaryError, SuctionLaw};
+
+use crate::capillary::{gap_of, Bridge, BridgeEval, Formation, Wetting};
+use crate::domain::Domain;
+use crate::error::{require_non_negative, require_positive, EngineError};
+use crate::exec::Exec;
+use crate::neighbours::{Adjacency, NeighbourList};
+use crate::particles::Particles;
+use crate::vec3::Vec3;
+
+/// Parameters of the constant-suction capillary stage.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SuctionParams {
+    /// Surface tension gamma [N/m].
+    pub surface_tension: f64,
+    /// Contact angle theta [rad].
+    pub contact_angle: f64,
+    /// Suction Dp = p_gas - p_liquid [Pa] (>= 0: a concave bridge).
+    pub suction: f64,
+    /// Formation rule.
+    pub formation: Formation,
+    /// Viscous bridge damping coefficient c [N s/m] (as in
+    /// [`crate::CapillaryParams::viscous_damping`]); 0 switches it off.
+    pub viscous_damping: f64,
+}
+
+impl SuctionParams {
+    /// The parameters at relative humidity `relative_humidity` a_w in (0, 1] over the
+    /// liquid `liquid` (its surface tension is the bridges'): suction
+    /// Dp = -(R_g T / V_m) ln a_w (Kelvin, seed eq. 2). Water at 25 C and a_w = 0.99 give
+    /// Dp = 1.379 MPa, a Kelvin radius 2 gamma / Dp = 0.1044 um (physics.md section 5:
+    /// u* = Dp R / gamma = 43.8 for R = 2.285 um).
+    pub fn from_humidity(
+        liquid: &Liquid,
+        relative_humidity: f64,
+        contact_angle: f64,
+        formation: Formation,
+        viscous_damping: f64,
+    ) -> Result<Self, EngineError> {
+        if !(relative_humidity > 0.0 && relative_humidity <= 1.0) {
+            return Err(EngineError::InvalidParameter {
+                name: "capillary.humidity".into(),
+                value: relative_humidity,
+                requirement: "in (0, 1] (relative humidity as a fraction)",
+            });
+        }
+        let suction = liquid
+            .suction_from_activity(relative_humidity)
+            .map_err(|e| EngineError::InvalidSetup(format!("capillary.humidity: {e}")))?;
+        let p = SuctionParams {
+            surface_tension: liquid.surface_tension,
+            contact_angle,
+            // -ln(1) = 0 exactly; max() keeps -0.0 out.
+            suction: suction.max(0.0),
+            formation,
+            viscous_damping,
+        };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Checks the numbers.
+    pub fn validate(&self) -> Result<(), EngineError> {
+        require_positive("capillary.surface_tension", self.surface_tension)?;
+        require_non_negative("capillary.contact_angle", self.contact_angle)?;
+        require_non_negative("capillary.suction", self.suction)?;
+        require_non_negative("capillary.viscous_damping", self.viscous_damping)?;
+        if let Formation::Condensation { cutoff_ratio } = self.formation {
+            require_non_negative("capillary.cutoff_ratio", cutoff_ratio)?;
+        }
+        Ok(())
+    }
+}
+
+/// The capillary stage at constant suction with the suction law `L` (see the module docs).
+#[derive(Debug, Clone)]
+pub struct ConstantSuctionStage<L> {
+    /// The bridge law (its suction form).
+    pub law: L,
+    /// Parameters.
+    pub params: SuctionParams,
+    bridges: Vec<Bridge>,
+    eval: Vec<BridgeEval>,
+    eval_pairs: Vec<(u32, u32)>,
+    adjacency: Adjacency,
+    evaporated: f64,
+    /// Number of bridges that ruptured so far.
+    pub ruptures: u64,
+}
+
+/// Effective radius R* = 2 R1 R2 / (R1 + R2) [m].
+fn effective_radius(r1: f64, r2: f64) -> f64 {
+    2.0 * r1 * r2 / (r1 + r2)
+}
+
+impl<L: SuctionLaw + BridgeLaw> ConstantSuctionStage<L> {
+    /// A stage with no bridges yet (they form in [`Wetting::initialise`]). Fails when the
+    /// law has no suction form (a closed form inside an [`caking_capillary::AnyLaw`]).
+    pub fn new(law: L, params: SuctionParams) -> Result<Self, EngineError> {
+        params.validate()?;
+        if !law.has_suction_form() {
+            return Err(EngineError::InvalidSetup(format!(
+                "capillary.law: '{}' has no constant-suction form (humidity needs toroidal, \
+                 toroidal-gorge or young-laplace)",
+                law.name()
+            )));
+        }
+        Ok(ConstantSuctionStage {
+            law,
+            params,
+            bridges: Vec::new(),
+            eval: Vec::new(),
+            eval_pairs: Vec::new(),
+            adjacency: Adjacency::default(),
+            evaporated: 0.0,
+            ruptures: 0,
+        })
+    }
+
+    /// Liquid held in the bridges now [m^3] (the sum of their last volumes).
+    pub fn liquid_in_bridges(&self) -> f64 {
+        self.bridges.iter().map(|b| b.volume).sum()
+    }
+
+    /// The bridge of this stage's suction between particles `i` and `j` at `gap` [m]
+    /// (negative: evaluated at 0), or `None` where none exists.
+    fn bridge_at(
+        &self,
+        particles: &Particles,
+        i: usize,
+        j: usize,
+        gap: f64,
+    ) -> Result<Option<caking_capillary::SuctionBridge>, EngineError> {
+        let r = effective_radius(particles.radius[i], particles.radius[j]);
+        self.law
+            .at_suction(
+                r,
+                gap.max(0.0),
+                self.params.suction,
+                self.params.contact_angle,
+                self.params.surface_tension,
+            )
+            .map_err(|source| EngineError::BridgeLaw { i, j, source })
+    }
+
+    fn form(&self, particles: &Particles, i: u32, j: u32, gap: f64) -> Result<Option<Bridge>, EngineError> {
+        Ok(self
+            .bridge_at(particles, i as usize, j as usize, gap)?
+            .map(|b| Bridge {
+                i,
+                j,
+                volume: b.volume,
+                rupture_gap: f64::INFINITY,
+                hint: b.filling_angle,
+            }))
+    }
+
+    fn refresh_pairs(&mut self, n: usize) {
+        self.eval_pairs.clear();
+        self.eval_pairs.extend(self.bridges.iter().map(|b| (b.i, b.j)));
+        self.adjacency.rebuild(n, &self.eval_pairs);
+    }
+}
+
+impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
+    fn describe(&self) -> Option<String> {
+        let formation = match self.params.formation {
+            Formation::Condensation { .. } => "condensation",
+            Formation::OnContact => "on-contact",
+        };
+        Some(format!(
+            "capillary<{}, {}, constant suction {:.4e} Pa>",
+            self.law.name(),
+            formation,
+            self.params.suction
+        ))
+    }
+
+    fn range(&self, max_radius: f64) -> f64 {
+        match self.params.formation {
+            Formation::Condensation { cutoff_ratio } => cutoff_ratio * max_radius,
+            Formation::OnContact => 0.0,
+        }
+    }
+
+    fn initialise(
+        &mut self,
+        domain: &Domain,
+        particles: &Particles,
+        neighbours: &NeighbourList,
+    ) -> Result<(), EngineError> {
+        let mut bridges = Vec::new();
+        for &(i, j) in &neighbours.pairs {
+            let (_, gap) = gap_of(domain, particles, i as usize, j as usize);
+            let (ri, rj) = (particles.radius[i as usize], particles.radius[j as usize]);
+            let window = match self.params.formation {
+                Formation::Condensation { cutoff_ratio } => cutoff_ratio * effective_radius(ri, rj),
+                Formation::OnContact => 0.0,
+            };
+            if gap <= window {
+                if let Some(b) = self.form(particles, i, j, gap)? {
+                    bridges.push(b);
+                }
+            }
+        }
+        self.bridges = bridges;
+        self.refresh_pairs(particles.len());
+        Ok(())
+    }
+
+    fn compute(
+        &mut self,
+        exec: &Exec,
+        domain: &Domain,
+        particles: &Particles,
+        neighbours: &NeighbourList,
+    ) -> Result<(), EngineError> {
+        let mut changed = false;
+        if let Formation::OnContact = self.params.formation {
+            let mut new = Vec::new();
+            for &(i, j) in &neighbours.pairs {
+                let (_, gap) = gap_of(domain, particles, i as usize, j as usize);
+                if gap <= 0.0
+                    && self
+                        .bridges
+                        .binary_search_by(|b| (b.i, b.j).cmp(&(i, j)))
+                        .is_err()
+                {
+                    if let Some(b) = self.form(particles, i, j, gap)? {
+                        new.push(b);
+                    }
+                }
+            }
+            if !new.is_empty() {
+                self.bridges.extend(new);
+                self.bridges.sort_by_key(|b| (b.i, b.j));
+                changed = true;
+            }
+        }
+        if changed {
+            self.refresh_pairs(particles.len());
+        }
+        self.eval.resize(self.bridges.len(), BridgeEval::default());
+        let params = self.params;
+        let law = &self.law;
+        exec.for_each_mut2(&mut self.bridges, &mut self.eval, |_, b, out| {
+            let (i, j) = (b.i as usize, b.j as usize);
+            let (normal, gap) = gap_of(domain, particles, i, j);
+            *out = BridgeEval {
+                gap,
+                ..BridgeEval::default()
+            };
+            let r = effective_radius(particles.radius[i], particles.radius[j]);
+            match law.at_suction(
+                r,
+                gap.max(0.0),
+                params.suction,
+                params.contact_angle,
+                params.surface_tension,
+            ) {
+                Ok(Some(s)) => {
+                    b.volume = s.volume;
+                    b.hint = s.filling_angle;
+                    out.magnitude = s.force;
+                    out.force = normal * s.force;
+                    if params.viscous_damping > 0.0 {
+                        let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
+                        out.force -= normal * (params.viscous_damping * approach);
+                    }
+                }
+                Ok(None) => out.ruptured = true,
+                Err(_) => out.failed = true,
+            }
+        });
+        if let Some(k) = self.eval.iter().position(|e| e.failed) {
+            let b = self.bridges[k];
+            let source = match self.bridge_at(particles, b.i as usize, b.j as usize, self.eval[k].gap) {
+                Err(EngineError::BridgeLaw { source, .. }) => source,
+                _ => CapillaryError::NoConvergence {
+                    solver: "suction law",
+                    detail: "failed in the parallel loop but not when repeated".into(),
+                },
+            };
+            return Err(EngineError::BridgeLaw {
+                i: b.i as usize,
+                j: b.j as usize,
+                source,
+            });
+        }
+        if self.eval.iter().any(|e| e.ruptured) {
+            let mut k = 0;
+            let eval = &self.eval;
+            let (mut gone, mut count) = (0.0, 0);
+            self.bridges.retain(|b| {
+                let keep = !eval[k].ruptured;
+                if !keep {
+                    gone += b.volume;
+                    count += 1;
+                }
+                k += 1;
+                keep
+            });
+            self.evaporated += gone;
+            self.ruptures += count;
+            self.eval.retain(|e| !e.ruptured);
+            self.refresh_pairs(particles.len());
+        }
+        Ok(())
+    }
+
+    #[inline]
+    fn add_forces(&self, p: usize, force: &mut Vec3) {
+        for &e in self.adjacency.of(p) {
+            let f = self.eval[(e >> 1) as usize].force;
+            if e & 1 == 0 {
+                *force += f;
+            } else {
+                *force -= f;
+            }
+        }
+    }
+
+    fn bridges(&self) -> &[Bridge] {
+        &self.bridges
+    }
+    fn evaluations(&self) -> &[BridgeEval] {
+        &self.eval
+    }
+    fn last_pairs(&self) -> &[(u32, u32)] {
+        &self.eval_pairs
+    }
+    /// Liquid of the bridges that ruptured, at their last volume [m^3] (evaporated).
+    fn released_liquid(&self) -> f64 {
+        self.evaporated
+    }
+    fn restore(&mut self, bridges: Vec<Bridge>, released: f64, n: usize) -> Result<(), EngineError> {
+        if !bridges.windows(2).all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j)) {
+            return Err(EngineError::InvalidSetup(
+                "checkpoint bridges must be sorted by (i, j)".into(),
+            ));
+        }
+        self.bridges = bridges;
+        self.evaporated = released;
+        self.refresh_pairs(n);
+        self.eval.clear();
+        self.eval.resize(self.bridges.len(), BridgeEval::default());
+        Ok(())
+    }
+}
