@@ -305,10 +305,22 @@ pub fn washino_force(
     } else {
         rabinovich_terms(r_eff, dist, volume)
     };
-    2.0 * PI
-        * r_eff
-        * surface_tension
-        * (contact_angle.cos() / (1.0 + ratio) + alpha.sin() * (alpha + contact_angle).sin())
+    // At theta = 0 (the usual case) cos theta = 1 and sin(alpha + theta) = sin alpha
+    // exactly: skip two of the three trigonometric calls, same bits.
+    let (cos_theta, sin_alpha) = (
+        if contact_angle == 0.0 {
+            1.0
+        } else {
+            contact_angle.cos()
+        },
+        alpha.sin(),
+    );
+    let sin_alpha_theta = if contact_angle == 0.0 {
+        sin_alpha
+    } else {
+        (alpha + contact_angle).sin()
+    };
+    2.0 * PI * r_eff * surface_tension * (cos_theta / (1.0 + ratio) + sin_alpha * sin_alpha_theta)
 }
 
 /// LIGGGHTS `washino/capillary/viscous` capillary force [N] while the spheres overlap by

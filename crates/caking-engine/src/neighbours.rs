@@ -214,7 +214,15 @@ impl NeighbourList {
                 }
             }
         }
-        let (members, start, around, cell) = (&g.members, &g.start, &g.around, &g.cell);
+        // Positions and radii in cell order, so that a cell's candidates are read from
+        // contiguous memory.
+        g.sorted.clear();
+        g.sorted.extend(
+            g.members
+                .iter()
+                .map(|&j| (positions[j as usize], radius[j as usize])),
+        );
+        let (members, start, around, cell, sorted) = (&g.members, &g.start, &g.around, &g.cell, &g.sorted);
         exec.fill_chunks(n, &mut self.chunks, |range, out| {
             for i in range {
                 let pi = positions[i];
@@ -227,11 +235,11 @@ impl NeighbourList {
                     }
                     let cc = cc as usize;
                     // Members of a cell are in increasing index order: skip to j > i.
-                    let cell_members = &members[start[cc] as usize..start[cc + 1] as usize];
-                    let after = cell_members.partition_point(|&j| j as usize <= i);
-                    for &j in &cell_members[after..] {
-                        let reach = ri + radius[j as usize] + extra;
-                        if domain.min_image(positions[j as usize] - pi).norm2() < reach * reach {
+                    let (lo, hi) = (start[cc] as usize, start[cc + 1] as usize);
+                    let from = lo + members[lo..hi].partition_point(|&j| j as usize <= i);
+                    for (&j, &(pj, rj)) in members[from..hi].iter().zip(&sorted[from..hi]) {
+                        let reach = ri + rj + extra;
+                        if domain.min_image(pj - pi).norm2() < reach * reach {
                             out.push((i as u32, j));
                         }
                     }
@@ -265,6 +273,7 @@ struct Grid {
     fill: Vec<u32>,
     members: Vec<u32>,
     around: Vec<u32>,
+    sorted: Vec<(Vec3, f64)>,
 }
 
 /// As [`carry_over`], into `out` (cleared first; its storage is reused).

@@ -536,7 +536,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         );
         self.exec.for_each_mut2(&mut force, &mut torque, |i, f, t| {
             let mut fi = Vec3::ZERO;
-            let mut ti = Vec3::ZERO;
+            let mut arms = Vec3::ZERO;
             for &e in adjacency.of(i) {
                 let pf = &pair_force[(e >> 1) as usize];
                 if e & 1 == 0 {
@@ -545,9 +545,11 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                     fi -= pf.force;
                 }
                 if <C::Arm as TorqueArm>::ON {
-                    ti += pf.arm.arm() * radius[i];
+                    arms += pf.arm.arm();
                 }
             }
+            // Torque on i: R_i n x F_t for every contact (the same arm for i and j).
+            let ti = arms * radius[i];
             wetting.add_forces(i, &mut fi);
             for wall in walls {
                 let h = (position[i] - wall.point).dot(wall.normal);
