@@ -81,15 +81,17 @@ impl Fig7Config {
         }
     }
 
-    /// The paper-speed campaign of `--full`: the seed's 1e-4 m/s on 10 000 particles,
-    /// three packings, checked against 2e-4 m/s.
+    /// The paper-speed campaign of `--full`: 10 000 particles, three packings, the six curves
+    /// at 1e-3 m/s and the speed check at the seed's 1e-4 m/s (pulling all eighteen at 1e-4
+    /// m/s would take about 10 times longer, some 150 hours on 2 cores; `--fig7-velocity
+    /// 1e-4` asks for it).
     pub fn full() -> Self {
         Fig7Config {
             particles: 10_000,
-            velocity: 1e-4,
+            velocity: 1e-3,
             dt: DEFAULT_DT,
             seeds: SEEDS[..3].to_vec(),
-            check_velocity: 2e-4,
+            check_velocity: 1e-4,
             check_saturation: 4.0 * NU_REF,
             max_displacement_ratio: MAX_DISPLACEMENT_RATIO,
         }
@@ -351,8 +353,8 @@ pub fn figure7_section(
         ]);
     }
     speed.write_csv(&dir.join("speed.csv"))?;
-    let slowest = speed_rows[0];
-    let speed_diff = (reference.strength() / slowest.strength() - 1.0).abs();
+    let check_run = checks.first().copied().unwrap_or(reference);
+    let speed_diff = (reference.strength() / check_run.strength() - 1.0).abs();
 
     // Checks.
     let mut list = Vec::new();
@@ -423,13 +425,13 @@ pub fn figure7_section(
     list.push(Check::new(
         format!(
             "fig7: strength at {} m/s within 2 % of {} m/s (quasi-static; the studies' criterion)",
-            reference.spec.velocity, slowest.spec.velocity
+            reference.spec.velocity, check_run.spec.velocity
         ),
         speed_diff <= crate::studies_report::CRITERION,
         format!(
             "{:.0} Pa vs {:.0} Pa: {:.2} %",
             reference.strength(),
-            slowest.strength(),
+            check_run.strength(),
             100.0 * speed_diff
         ),
     ));

@@ -893,7 +893,11 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
     }
     if let Some(v) = options.fig7_velocity {
         fig7.velocity = v;
-        fig7.check_velocity = if full { 2.0 * v } else { 0.5 * v };
+        // The check runs at half the speed (the seed's 1e-4 m/s bounds it in `--full`).
+        fig7.check_velocity = match (full, v > 1e-4) {
+            (true, true) => (0.5 * v).max(1e-4),
+            _ => 0.5 * v,
+        };
     }
     if let Some(k) = options.fig7_seeds {
         fig7.seeds = SEEDS[..k].to_vec();
