@@ -254,6 +254,7 @@ pub fn run_phases(
             }
             Phase::Tensile {
                 layer_thickness_radii,
+                failure_fraction,
                 options,
             } => {
                 let layers = match (held.take(), layer_thickness_radii) {
@@ -273,9 +274,11 @@ pub fn run_phases(
                     "{spinner} tensile [{bar:40}] {percent:>3}% {elapsed} eta {eta} {msg}",
                 );
                 // Snapshots at the best peak so far, and at the first sample after it whose
-                // stress is below half the peak (failure); a higher peak later resets both.
+                // stress is below `failure_fraction` of the peak (failure); a higher peak
+                // later resets both.
                 let (mut best, mut peak_vtu, mut failure_vtu) =
                     (f64::NEG_INFINITY, None::<String>, None::<String>);
+                let mut failure_at = None;
                 let curve = sim
                     .tensile(&layers, options, &mut |s, d| {
                         b.set_position(((s.displacement_ratio / total).min(1.0) * 1000.0) as u64);
@@ -288,8 +291,13 @@ pub fn run_phases(
                             best = s.cross_section;
                             peak_vtu = Some(d.vtu());
                             failure_vtu = None;
-                        } else if failure_vtu.is_none() && best > 0.0 && s.cross_section < 0.5 * best {
+                            failure_at = None;
+                        } else if failure_vtu.is_none()
+                            && best > 0.0
+                            && s.cross_section < failure_fraction * best
+                        {
                             failure_vtu = Some(d.vtu());
+                            failure_at = Some(s.displacement_ratio);
                         }
                     })
                     .map_err(|e| {
@@ -301,8 +309,22 @@ pub fn run_phases(
                 if let Some(v) = peak_vtu {
                     write_atomic(&out.join("peak.vtu"), v.as_bytes()).map_err(fail)?;
                 }
-                if let Some(v) = failure_vtu {
-                    write_atomic(&out.join("failure.vtu"), v.as_bytes()).map_err(fail)?;
+                // A failure snapshot of an earlier run must not survive this one.
+                let failure_path = out.join("failure.vtu");
+                match failure_vtu {
+                    Some(v) => write_atomic(&failure_path, v.as_bytes()).map_err(fail)?,
+                    None if failure_path.exists() => std::fs::remove_file(&failure_path).map_err(fail)?,
+                    None => {}
+                }
+                match failure_at {
+                    Some(d) => say(format!(
+                        "  failure (stress below {failure_fraction} of the peak) at {d:.4} R: failure.vtu"
+                    )),
+                    None => say(format!(
+                        "  no failure (stress below {failure_fraction} of the peak) within {} R: end.vtu is the last \
+                         state",
+                        options.max_displacement_ratio
+                    )),
                 }
                 write_atomic(&out.join("end.vtu"), sim.vtu().as_bytes()).map_err(fail)?;
                 let title = format!(

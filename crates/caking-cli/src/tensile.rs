@@ -41,7 +41,7 @@ pub struct TensileArgs {
     /// Speed of the top layer [m/s] (default: the scene's, 0.1; the seed: 1e-4).
     #[arg(long, allow_hyphen_values = true)]
     velocity: Option<f64>,
-    /// Displacement of the top layer at which the test ends, over R (default: the scene's, 0.6).
+    /// Displacement of the top layer at which the test ends, over R (default: the scene's, 1.0).
     #[arg(long, allow_hyphen_values = true)]
     displacement: Option<f64>,
     /// Seed of the packing (default: the scene's, 1).

@@ -118,7 +118,7 @@ fn tiny_scene_text() -> String {
     let text = swap(text, "seed = 1\n", "seed = 3\n");
     let text = swap(text, "saturation = 0.0064", "saturation = 0.0128");
     let text = swap(text, "velocity = 0.1 ", "velocity = 0.3 ");
-    swap(text, "displacement_radii = 0.6", "displacement_radii = 0.1")
+    swap(text, "displacement_radii = 1.0", "displacement_radii = 0.1")
 }
 
 #[test]
@@ -216,4 +216,29 @@ fn unconverged_rest_with_require_converged_fails_and_names_the_phase() {
     // The series written so far is complete.
     let csv = std::fs::read_to_string(dir.join("out/series.csv")).unwrap();
     assert!(csv.lines().count() >= 3, "{csv}");
+}
+
+#[test]
+fn failure_snapshot_is_written_once_the_stress_falls_below_the_fraction() {
+    let dir = temp_dir("failure");
+    // A fraction just under 1: the first sample after the peak that is lower counts as
+    // failure, so the tiny REV's short pull reaches it.
+    let text = tiny_scene_text().replace("failure_fraction = 0.5", "failure_fraction = 0.999");
+    assert!(text.contains("failure_fraction = 0.999"));
+    let scene = dir.join("fail.toml");
+    std::fs::write(&scene, text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_caking"))
+        .args(["run", "--out"])
+        .arg(dir.join("out"))
+        .arg(&scene)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("failure (stress below 0.999 of the peak) at"),
+        "{stderr}"
+    );
+    let vtu = std::fs::read_to_string(dir.join("out/failure.vtu")).unwrap();
+    assert!(vtu.contains("bridge_force"));
 }

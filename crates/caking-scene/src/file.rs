@@ -350,6 +350,9 @@ pub struct TensileTable {
     pub stop_below_fraction: Option<f64>,
     /// Displacement window of the early end, over the radius (default 0.05).
     pub stop_window_radii: Option<f64>,
+    /// Failure: the first sample after the peak whose stress is below this fraction of it
+    /// (default 0.5); its state is written as `failure.vtu`.
+    pub failure_fraction: Option<f64>,
 }
 
 /// `kind = "run"`: plain steps, with the `[output]` series.

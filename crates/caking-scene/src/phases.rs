@@ -76,6 +76,8 @@ pub enum Phase {
         /// Layer thickness over the mean radius [-]; `None`: the layers of the fix_layers
         /// phase before.
         layer_thickness_radii: Option<f64>,
+        /// Failure: the stress falls below this fraction of the peak after it [-].
+        failure_fraction: f64,
         /// Engine options.
         options: TensileOptions,
     },
@@ -154,6 +156,7 @@ impl fmt::Display for Phase {
             ),
             Phase::Tensile {
                 layer_thickness_radii,
+                failure_fraction,
                 options: o,
             } => {
                 match layer_thickness_radii {
@@ -162,8 +165,8 @@ impl fmt::Display for Phase {
                 }
                 write!(
                     f,
-                    ", top layer at {:e} m/s up to {} R, sample every {} steps",
-                    o.velocity, o.max_displacement_ratio, o.sample_every
+                    ", top layer at {:e} m/s up to {} R, sample every {} steps; failure below {} of the peak",
+                    o.velocity, o.max_displacement_ratio, o.sample_every, failure_fraction
                 )?;
                 if let Some(s) = o.stop_below_fraction {
                     write!(
@@ -407,8 +410,17 @@ pub(crate) fn lower_phases(
                 }
                 let stop_window_ratio =
                     positive(bad, n, "stop_window_radii", t.stop_window_radii.unwrap_or(0.05))?;
+                let failure_fraction = t.failure_fraction.unwrap_or(0.5);
+                if !(failure_fraction.is_finite() && failure_fraction > 0.0 && failure_fraction < 1.0) {
+                    return Err(bad(
+                        n,
+                        "failure_fraction",
+                        format!("must be in (0, 1), got {failure_fraction}"),
+                    ));
+                }
                 Phase::Tensile {
                     layer_thickness_radii: thickness,
+                    failure_fraction,
                     options: TensileOptions {
                         velocity,
                         max_displacement_ratio: displacement,

@@ -83,18 +83,21 @@ fn three_phases_lower_in_order_with_their_values() {
     );
     let Phase::Tensile {
         layer_thickness_radii,
+        failure_fraction,
         options,
     } = &scene.phases[2]
     else {
         panic!("{:?}", scene.phases[2])
     };
+    // Given values, and the defaults: layers 2 R, failure below half the peak.
     assert_eq!(
         (
             *layer_thickness_radii,
+            *failure_fraction,
             options.velocity,
             options.max_displacement_ratio
         ),
-        (Some(2.0), 0.2, 0.3)
+        (Some(2.0), 0.5, 0.2, 0.3)
     );
     // The stage starts dry: the phase gives the liquid.
     let sim = scene.build(None).unwrap();
@@ -131,6 +134,12 @@ fn misspelled_phase_key_fails_with_its_line() {
     "exactly one"
 )]
 #[case("max_time = 2e-5", "max_time = -1.0", "phase[2].max_time", "-1")]
+#[case(
+    "velocity = 0.2",
+    "velocity = 0.2\nfailure_fraction = 1.5",
+    "phase[3].failure_fraction",
+    "1.5"
+)]
 #[case(
     "velocity = 0.2",
     "velocity = 0.2\nlayer_thickness_radii = 50.0",
