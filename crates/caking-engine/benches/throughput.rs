@@ -60,6 +60,19 @@ fn packing() -> (Vec<Sphere>, Domain) {
 }
 
 fn time<C: ContactLaw, W: Wetting>(name: &str, threads: usize, steps: u64, mut sim: Simulation<C, W>) {
+    let check = sim.time_step_check();
+    println!(
+        "{name:<16} dt {:.2e} s, critical {:.3e} s, stable estimate {:.3e} s (z = {:.2}){}",
+        check.dt,
+        check.critical,
+        check.stable,
+        check.coordination,
+        if check.beyond_stable {
+            ": dt is beyond it"
+        } else {
+            ""
+        }
+    );
     let (t0, c0) = (Instant::now(), cpu_seconds());
     sim.run(steps).expect("runs");
     let (wall, cpu) = (t0.elapsed().as_secs_f64(), cpu_seconds() - c0);

@@ -42,6 +42,10 @@ pub trait NormalModel: Send + Sync + Clone {
     /// Duration of an undamped contact pi sqrt(m*/k) [s] with the stiffness it has at a
     /// reference overlap (linear: exact; Hertz: at 1e-3 R*).
     fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64;
+    /// Damping ratio zeta of the dashpot, relative to the pair's reduced mass [-].
+    fn damping_ratio(&self) -> f64 {
+        0.0
+    }
 }
 
 /// Linear spring-dashpot F = K delta + C v_n with C = 2 zeta sqrt(K m*) (seed eq. 5; the
@@ -80,6 +84,9 @@ impl NormalModel for LinearSpringDashpot {
     }
     fn contact_time(&self, reduced_mass: f64, _r: f64) -> f64 {
         std::f64::consts::PI * (reduced_mass / self.stiffness).sqrt()
+    }
+    fn damping_ratio(&self) -> f64 {
+        self.damping_ratio
     }
 }
 
@@ -124,6 +131,9 @@ impl NormalModel for Hertz {
     fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64 {
         let k = 2.0 * self.effective_modulus * (reduced_radius * 1e-3 * reduced_radius).sqrt();
         std::f64::consts::PI * (reduced_mass / k).sqrt()
+    }
+    fn damping_ratio(&self) -> f64 {
+        self.damping_ratio
     }
 }
 
@@ -188,6 +198,10 @@ pub trait TangentialModel: Send + Sync + Clone {
     /// K_t / K_n, where the model has a tangential spring.
     fn stiffness_ratio(&self) -> Option<f64> {
         None
+    }
+    /// Tangential damping ratio zeta_t, relative to the pair's reduced mass [-].
+    fn damping_ratio(&self) -> f64 {
+        0.0
     }
 }
 
@@ -289,6 +303,9 @@ impl TangentialModel for Coulomb {
     fn stiffness_ratio(&self) -> Option<f64> {
         Some(self.stiffness_ratio)
     }
+    fn damping_ratio(&self) -> f64 {
+        self.damping_ratio
+    }
 }
 
 /// A full contact law: the engine's pair loop calls [`ContactLaw::pair`].
@@ -308,6 +325,16 @@ pub trait ContactLaw: Send + Sync + Clone {
     fn energy(&self, geometry: &PairGeometry, history: &Self::History) -> f64;
     /// Undamped contact time for this reduced mass and radius [s].
     fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64;
+    /// The oscillation modes of one contact with this reduced mass and radius, for the
+    /// time-step estimate ([`crate::sim::stable_time_step`]): the normal mode and, for a
+    /// law with a tangential spring, the sliding mode. The default: one undamped mode of
+    /// the contact time.
+    fn modes(&self, reduced_mass: f64, reduced_radius: f64) -> Vec<ContactMode> {
+        vec![ContactMode {
+            omega: std::f64::consts::PI / self.contact_time(reduced_mass, reduced_radius),
+            damping_ratio: 0.0,
+        }]
+    }
     /// Whether the law also acts between separated spheres (a compile-time constant: the
     /// pair loop's branch on it vanishes for laws that do not).
     const DISTANT: bool = false;
@@ -386,6 +413,9 @@ impl<L: ContactLaw> ContactLaw for WithVdw<L> {
     fn contact_time(&self, reduced_mass: f64, reduced_radius: f64) -> f64 {
         self.contact.contact_time(reduced_mass, reduced_radius)
     }
+    fn modes(&self, reduced_mass: f64, reduced_radius: f64) -> Vec<ContactMode> {
+        self.contact.modes(reduced_mass, reduced_radius)
+    }
     fn reach(&self) -> f64 {
         self.vdw.cutoff
     }
@@ -445,4 +475,34 @@ impl<N: NormalModel, T: TangentialModel> ContactLaw for Composed<N, T> {
             None => normal,
         }
     }
+    /// Normal: omega_n = pi / t_n (t_n the normal contact time; sqrt(K/m*) for the linear
+    /// spring), zeta_n the dashpot's ratio. Sliding: K_t = ratio K_n on the sliding mass
+    /// m_t = (2/7) m* (translation and spin of both solid spheres, see
+    /// [`ContactLaw::contact_time`]), omega_t = omega_n sqrt(7 ratio / 2); its dashpot
+    /// C_t = 2 zeta_t sqrt(K_t m*) is defined on m*, so on m_t its ratio is
+    /// zeta_t sqrt(m*/m_t) = zeta_t sqrt(7/2).
+    fn modes(&self, reduced_mass: f64, reduced_radius: f64) -> Vec<ContactMode> {
+        let omega = std::f64::consts::PI / self.normal.contact_time(reduced_mass, reduced_radius);
+        let mut modes = vec![ContactMode {
+            omega,
+            damping_ratio: self.normal.damping_ratio(),
+        }];
+        if let Some(ratio) = self.tangential.stiffness_ratio() {
+            modes.push(ContactMode {
+                omega: omega * (3.5 * ratio).sqrt(),
+                damping_ratio: self.tangential.damping_ratio() * 3.5f64.sqrt(),
+            });
+        }
+        modes
+    }
+}
+
+/// One oscillation mode of a contact: angular frequency omega = sqrt(k/m) [rad/s] and
+/// damping ratio zeta = c / (2 sqrt(k m)) [-].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactMode {
+    /// Undamped angular frequency [rad/s].
+    pub omega: f64,
+    /// Damping ratio [-].
+    pub damping_ratio: f64,
 }

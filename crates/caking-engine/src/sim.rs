@@ -19,7 +19,7 @@
 //! ([`NoCapillary`] for a dry scene), so each stage is chosen once, not per pair.
 
 use crate::capillary::{NoCapillary, Wetting};
-use crate::contact::{ContactLaw, PairGeometry, TorqueArm};
+use crate::contact::{ContactLaw, ContactMode, PairGeometry, TorqueArm};
 use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
@@ -101,6 +101,52 @@ pub struct TimeStepCheck {
     pub critical: f64,
     /// Whether dt exceeds the warning fraction.
     pub warning: bool,
+    /// The stability limit of the integrator for a particle in the packing
+    /// ([`stable_time_step`]: damping, sliding mode and coordination included) [s].
+    pub stable: f64,
+    /// Coordination z used for [`TimeStepCheck::stable`]: candidate pairs per particle at
+    /// the start, 2 N_pairs / N, at least 1 [-].
+    pub coordination: f64,
+    /// Whether dt exceeds [`TimeStepCheck::stable`] (a warning: the estimate is an upper
+    /// bound on the stiffest mode, so a run past it may still be stable, but its damped
+    /// modes are not resolved and it may fail to come to rest).
+    pub beyond_stable: bool,
+}
+
+/// Stability limit of the engine's velocity Verlet for one damped mode of angular
+/// frequency `omega` [rad/s] and damping ratio `zeta` [-]:
+/// dt_c = (2 / omega) (sqrt(1 + zeta^2) - zeta) [s].
+///
+/// Derivation: with the dashpot seeing the half-step velocity u = v(t + dt/2), one step of
+/// m x'' = -k x - c v is x' = x + dt u, u' = u - dt (omega^2 x' + 2 zeta omega u), whose
+/// amplification matrix has trace 2 - 2 zeta a - a^2 and determinant 1 - 2 zeta a
+/// (a = omega dt). Both eigenvalues lie in the unit disc iff 2 zeta a <= 2 and
+/// a^2 + 4 zeta a - 4 <= 0, i.e. a <= 2 (sqrt(1 + zeta^2) - zeta) (the second bound is the
+/// tighter); zeta = 0 gives the undamped omega dt <= 2. This is the central-difference
+/// limit of Belytschko, Liu & Moran, Nonlinear Finite Elements (2000), eq. 6.3.17. Written
+/// as 2 / (omega (sqrt(1 + zeta^2) + zeta)) to avoid cancellation at large zeta.
+pub fn damped_critical_step(omega: f64, zeta: f64) -> f64 {
+    2.0 / (omega * ((1.0 + zeta * zeta).sqrt() + zeta))
+}
+
+/// The time-step estimate for a particle held by `coordination` z contacts, each with the
+/// modes `modes`: the smallest [`damped_critical_step`] over the modes with
+/// omega_eff = sqrt(z) omega and zeta_eff = sqrt(z) zeta [s].
+///
+/// Derivation: for springs k_c between particles, the largest eigenvalue of M^-1 K is at
+/// most max_i sum_c k_c (1/m_i + 1/m_j) (Gershgorin's theorem on the rows of M^-1 K), which
+/// is z omega^2 for z equal contacts of omega^2 = k / m* (a 1-D chain, z = 2, reaches it:
+/// its highest mode is 4 k/m = 2 omega^2). Dashpots proportional to the springs
+/// (c = 2 zeta sqrt(k m*) = (2 zeta / omega) k) are damped in that mode with the ratio
+/// (c/k) omega_eff / 2 = zeta sqrt(z). The same bound is taken for the sliding mode (its
+/// springs couple translations and spins the same way). For the seed's REV (zeta_n = 1,
+/// K_t / K_n = 2/7, zeta_t = 1, z ~ 7) the sliding mode binds: about 0.08 / omega_n.
+pub fn stable_time_step(modes: &[ContactMode], coordination: f64) -> f64 {
+    let s = coordination.max(1.0).sqrt();
+    modes
+        .iter()
+        .map(|m| damped_critical_step(s * m.omega, s * m.damping_ratio))
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Above this fraction of the critical step (fewer than ~15 steps per contact) a warning is
@@ -251,14 +297,19 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 limit: DT_HARD_FRACTION,
             });
         }
+        let exec = Exec::new(settings.threads)?;
+        let mut neighbours = NeighbourList::new(range, skin);
+        neighbours.build(&exec, &domain, &particles.position, &particles.radius);
+        let coordination = (2.0 * neighbours.pairs.len() as f64 / particles.len().max(1) as f64).max(1.0);
+        let stable = stable_time_step(&contact.modes(0.5 * m_min, 0.5 * r_min), coordination);
         let time_step = TimeStepCheck {
             dt,
             critical,
             warning: dt > DT_WARNING_FRACTION * critical,
+            stable,
+            coordination,
+            beyond_stable: dt > stable,
         };
-        let exec = Exec::new(settings.threads)?;
-        let mut neighbours = NeighbourList::new(range, skin);
-        neighbours.build(&exec, &domain, &particles.position, &particles.radius);
         let n_walls = settings.walls.len();
         let mut sim = Simulation {
             history: vec![C::History::default(); neighbours.pairs.len()],
