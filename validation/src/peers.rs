@@ -10,6 +10,7 @@
 
 pub mod engine;
 pub mod pull;
+pub mod rev;
 
 use std::collections::BTreeMap;
 use std::path::Path;

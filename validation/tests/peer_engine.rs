@@ -82,3 +82,29 @@ fn bridged_pair_pulled_apart_in_cakings_engine_matches_liggghts_and_yade_through
         results[0].contact_rule_error, results[0].contact_caking_difference
     );
 }
+
+#[test]
+fn rev_tensile_in_cakings_engine_within_the_seed_to_seed_scatter_of_liggghts_and_yade() {
+    use caking_validation::peers::rev;
+    let results = rev::revs(&root()).expect("REV comparison");
+    for c in &results {
+        println!(
+            "{} ({}): peaks {:?}; caking {:.4e} +- {:.2e}, peer {:.4e} +- {:.2e} Pa (tol {:.2e}); \
+             curve difference {:.3e} Pa vs scatter {:.3e} Pa",
+            c.case,
+            c.law,
+            c.peaks,
+            c.caking.0,
+            c.caking.1,
+            c.peer.0,
+            c.peer.1,
+            c.peak_tolerance,
+            c.curve_difference,
+            c.curve_scatter
+        );
+    }
+    assert_eq!(results.len(), 2);
+    for c in &results {
+        assert!(c.passes(), "{} fails", c.case);
+    }
+}

@@ -300,6 +300,77 @@ fn run_case(root: &Path, data_root: &Path, out_root: &Path, case: &Case) -> Resu
             let cmd = format!("stdbuf -o0 -e0 {program} -in input_<k>.in -log log.txt -echo none");
             (inputs, cmd, "forces.csv", csv)
         }
+        Kind::LiggghtsRev | Kind::YadeRev => {
+            let yade = case.kind == Kind::YadeRev;
+            let mut inputs = Vec::new();
+            let mut runs = Vec::new();
+            for seed in cases::rev::SEEDS {
+                let packing = cases::rev::packing(seed)?;
+                let sub = work.join(format!("seed_{seed}"));
+                std::fs::create_dir_all(&sub)?;
+                let (data_name, data, input_name, input) = if yade {
+                    let data_name = format!("packing_{seed}.txt");
+                    let d = packing.domain();
+                    let mut params = cases::yade_params(case);
+                    params["file"] = serde_json::json!(data_name);
+                    params["box_min"] = serde_json::json!(d.min);
+                    params["box_max"] = serde_json::json!(d.max);
+                    let text = cases::fill(&template, &[("PARAMS", serde_json::to_string(&params)?)])?;
+                    (
+                        data_name,
+                        packing.to_yade_string(),
+                        format!("input_{seed}.py"),
+                        text,
+                    )
+                } else {
+                    let data_name = format!("packing_{seed}.data");
+                    let data = packing
+                        .to_liggghts_string(cases::rev::DENSITY)
+                        .map_err(|e| anyhow::anyhow!("{e}"))?;
+                    let text = cases::liggghts_rev_input(&template, &packing, &data_name)?;
+                    (data_name, data, format!("input_{seed}.in"), text)
+                };
+                std::fs::write(sub.join(&data_name), &data)?;
+                std::fs::write(sub.join(&input_name), &input)?;
+                println!("   seed {seed}: {} spheres, running {program} ...", packing.len());
+                let t = std::time::Instant::now();
+                let out = if yade {
+                    run_in(&sub, &[program, "-n", "-j1", "-x", &input_name], "log.txt")?;
+                    std::fs::read_to_string(sub.join("raw.csv"))?
+                } else {
+                    run_in(
+                        &sub,
+                        &[
+                            "stdbuf",
+                            "-o0",
+                            "-e0",
+                            program,
+                            "-in",
+                            &input_name,
+                            "-log",
+                            "log.txt",
+                            "-echo",
+                            "none",
+                        ],
+                        "screen.txt",
+                    )?;
+                    std::fs::read_to_string(sub.join("stress.txt"))?
+                };
+                println!("   seed {seed}: {:.1} s", t.elapsed().as_secs_f64());
+                let d = packing.domain();
+                let area = (d.max[0] - d.min[0]) * (d.max[1] - d.min[1]);
+                runs.push((seed, area, out));
+                inputs.push((data_name, data));
+                inputs.push((input_name, input));
+            }
+            let csv = convert::rev(yade, &runs)?;
+            let cmd = if yade {
+                format!("{program} -n -j1 -x input_<seed>.py")
+            } else {
+                format!("stdbuf -o0 -e0 {program} -in input_<seed>.in -log log.txt -echo none")
+            };
+            (inputs, cmd, "tensile.csv", csv)
+        }
         Kind::LiggghtsCollision | Kind::LiggghtsPull => {
             let pull = case.kind == Kind::LiggghtsPull;
             let text = if pull {

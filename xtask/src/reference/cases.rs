@@ -74,6 +74,10 @@ pub enum Kind {
     YadePull,
     /// LIGGGHTS bridged pair pulled apart (cgs dump file).
     LiggghtsPull,
+    /// YADE REV tensile test, one run per packing seed.
+    YadeRev,
+    /// LIGGGHTS REV tensile test, one run per packing seed.
+    LiggghtsRev,
 }
 
 /// One reference case.
@@ -185,6 +189,79 @@ pub mod pull {
     }
 }
 
+/// Parameters of the REV tensile test across the three engines (SI): a caking-packing
+/// packing of equal spheres per seed, periodic in x and y, open in z, radii inflated by
+/// `INFLATE` in every engine (the relaxed packing has no touching pair, and YADE forms
+/// bridges only on contact: the inflation makes every pair with s <= 2 (INFLATE - 1) R
+/// touch), frictionless linear spring-dashpot, bottom layer still, top layer pulled.
+pub mod rev {
+    /// Packing seeds (the seed-to-seed scatter sets the comparison's tolerance).
+    pub const SEEDS: [u64; 3] = [1, 2, 3];
+    /// Spheres per packing.
+    pub const COUNT: usize = 600;
+    /// Packing porosity (close to caking-packing's jamming limit, so that many pairs nearly touch).
+    pub const POROSITY: f64 = 0.38;
+    /// Packing radius [m] (before inflation).
+    pub const RADIUS: f64 = super::RADIUS;
+    /// Radius factor applied in every engine.
+    pub const INFLATE: f64 = 1.0015;
+    /// Density [kg/m^3].
+    pub const DENSITY: f64 = 1500.0;
+    /// Pair contact stiffness K [N/m].
+    pub const KN: f64 = 100.0;
+    /// Damping ratio zeta of the contact dashpot (C = 2 zeta sqrt(K m/2)).
+    pub const DAMPING_RATIO: f64 = 0.3;
+    /// washino's bridging window and caking's condensation cut-off, over R.
+    pub const WINDOW: f64 = 0.3;
+    /// Time step [s] (critical pi sqrt(m*/K) = 1.9e-8 s).
+    pub const DT: f64 = 3e-9;
+    /// Steps with both layers still before the pull.
+    pub const RELAX: usize = 1000;
+    /// Steps of the pull.
+    pub const PULL: usize = 3000;
+    /// Top-layer speed [m/s] (0.39 R over the pull).
+    pub const SPEED: f64 = 0.1;
+    /// Output every this many steps.
+    pub const EVERY: usize = 50;
+    /// Layer thickness over R: particles whose centre is within it of the box bottom or top.
+    pub const LAYER: f64 = 2.5;
+
+    /// Inflated radius [m].
+    pub fn radius() -> f64 {
+        RADIUS * INFLATE
+    }
+    /// Particle mass at the inflated radius [kg].
+    pub fn mass() -> f64 {
+        4.0 / 3.0 * std::f64::consts::PI * radius().powi(3) * DENSITY
+    }
+    /// Pair damping C [N s/m].
+    pub fn damping() -> f64 {
+        2.0 * DAMPING_RATIO * (KN * mass() / 2.0).sqrt()
+    }
+    /// Bridge volume [m^3]: V^(1/3) = WINDOW R (inflated), so washino's window and rupture
+    /// coincide with the 0.3 R cut-off; the same volume for YADE's Willett_numeric.
+    pub fn bridge_volume() -> f64 {
+        (WINDOW * radius()).powi(3)
+    }
+    /// washino liquid content giving that volume (bond volume 0.05 (Vi + Vj)).
+    pub fn washino_content() -> f64 {
+        bridge_volume() / (0.1 * 4.0 / 3.0 * std::f64::consts::PI * radius().powi(3))
+    }
+    /// The packing of `seed`.
+    pub fn packing(seed: u64) -> anyhow::Result<caking_packing::Packing> {
+        let request = caking_packing::PackRequest {
+            count: COUNT,
+            porosity: POROSITY,
+            sizes: caking_packing::SizeDistribution::Mono { radius: RADIUS },
+            periodic: [true, true, false],
+            seed,
+        };
+        let (p, _) = caking_packing::pack(&request, &mut |_| {})
+            .map_err(|e| anyhow::anyhow!("packing seed {seed}: {e}"))?;
+        Ok(p)
+    }
+}
+
 /// All cases, in the order they run.
 pub fn all() -> Vec<Case> {
     vec![
@@ -260,8 +337,32 @@ pub fn all() -> Vec<Case> {
             check_tolerance: CHECK_TOLERANCE,
             kind: Kind::LiggghtsPull,
         },
+        Case {
+            tool: Tool::Liggghts,
+            name: "rev_tensile",
+            template_dir: "rev_tensile",
+            template: "template.in",
+            description: "LIGGGHTS REV tensile test, seeds 1-3: 600 equal spheres from caking-packing (porosity 0.38, periodic x y), radii x 1.0015, frictionless hooke/stiffness K = 100 N/m zeta 0.3, washino bridges on every pair within 0.3 R (V^(1/3) = 0.3 R), bottom layer still, top layer pulled at 0.1 m/s after 1000 relaxation steps, dt = 3e-9 s (cgs run, converted to SI)",
+            check_tolerance: REV_CHECK_TOLERANCE,
+            kind: Kind::LiggghtsRev,
+        },
+        Case {
+            tool: Tool::Yade,
+            name: "rev_tensile",
+            template_dir: "rev_tensile",
+            template: "template.py",
+            description: "YADE REV tensile test, seeds 1-3: the same packings, radii, contact, layers and pull as liggghts/rev_tensile, ViscElCap Willett_numeric bridges of the same volume formed on contact",
+            check_tolerance: REV_CHECK_TOLERANCE,
+            kind: Kind::YadeRev,
+        },
     ]
 }
+
+/// Relative tolerance of `--check` on the REV cases (scaled by each column's largest
+/// magnitude where a value is small): many-body runs; a one-thread run of the same package
+/// on the same input is deterministic, so a rerun should reproduce the data bitwise, and
+/// the bound only leaves room for another libm or CPU that changes the chaotic trajectory.
+pub const REV_CHECK_TOLERANCE: f64 = 1e-10;
 
 /// Gap schedule of the double-precision curves, as fractions of YADE's own rupture distance
 /// s_c: 39 log-spaced points from 1e-5 s_c, then 0.5 .. 0.999 s_c, then one point at
@@ -333,6 +434,13 @@ pub fn yade_params(case: &Case) -> Value {
                    "bridge_volume": V_STAR * particle_volume(), "surface_tension": SURFACE_TENSION,
                    "x0": 2.0 * RADIUS * (1.0 - OVERLAP0), "speed": SPEED, "dt": DT,
                    "steps": STEPS, "every": EVERY})
+        }
+        Kind::YadeRev => {
+            use rev::*;
+            json!({"density": DENSITY, "kn": KN, "cn": damping(), "bridge_volume": bridge_volume(),
+                   "surface_tension": SURFACE_TENSION, "inflate": INFLATE, "layer": LAYER * radius(),
+                   "skin": 0.2 * radius(), "dt": DT, "relax": RELAX, "pull": PULL, "speed": SPEED,
+                   "every": EVERY})
         }
         _ => unreachable!("not a YADE case"),
     }
@@ -457,6 +565,40 @@ pub fn liggghts_pull_input(template: &str) -> anyhow::Result<String> {
             ("SPEED", format!("{:e}", SPEED * 100.0)),    // m/s -> cm/s
             ("EVERY", format!("{EVERY}")),
             ("STEPS", format!("{STEPS}")),
+        ],
+    )
+}
+
+/// Filled LIGGGHTS REV input for one seed's packing (`data`: the read_data file name).
+pub fn liggghts_rev_input(
+    template: &str,
+    pk: &caking_packing::Packing,
+    data: &str,
+) -> anyhow::Result<String> {
+    use rev::*;
+    let d = pk.domain();
+    let cm = 100.0;
+    fill(
+        template,
+        &[
+            ("INFLATE", format!("{INFLATE}")),
+            ("LIQUID", format!("{:e}", washino_content())),
+            ("LAYER", format!("{LAYER} R")),
+            ("SPEED", format!("{:e}", SPEED * cm)),
+            ("RELAX", format!("{RELAX}")),
+            ("PULL", format!("{PULL}")),
+            ("EVERY", format!("{EVERY}")),
+            ("DATA", data.to_string()),
+            ("DIAMETER", format!("{:e}", 2.0 * radius() * cm)),
+            ("DENSITY", format!("{:e}", DENSITY * 1e-3)),
+            ("SKIN", format!("{:e}", 0.2 * radius() * cm)),
+            ("KN", format!("{:e}", KN * 1e3)),
+            ("GAMMAN", format!("{:e}", damping() * 1e3)),
+            ("GAMMA", format!("{:e}", SURFACE_TENSION * 1e3)),
+            ("MAXSEP", format!("{}", 1.0 + WINDOW / 2.0)),
+            ("DT", format!("{DT:e}")),
+            ("ZBOT", format!("{:e}", (d.min[2] + LAYER * radius()) * cm)),
+            ("ZTOP", format!("{:e}", (d.max[2] - LAYER * radius()) * cm)),
         ],
     )
 }

@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 
 use anyhow::{bail, ensure, Context, Result};
 
-use super::cases::{self, collision, pull};
+use super::cases::{self, collision, pull, rev};
 
 /// Centimetre in metres.
 const CM: f64 = 0.01;
@@ -298,5 +298,49 @@ pub fn liggghts_pull(text: &str) -> Result<String> {
     }
     ensure!(live >= 100, "only {live} rows with a bridge at a positive gap");
     ensure!(broke, "the bridge never ruptured");
+    Ok(out)
+}
+
+/// Converts the REV tensile outputs (one per seed: LIGGGHTS stress.txt in dyn, or YADE
+/// raw.csv in N) to SI rows: seed, step, top-layer displacement [m] (0 while relaxing),
+/// tensile stress on the top layer -F_z,top / A and on the bottom layer F_z,bottom / A
+/// [Pa] (tension positive; A = L_x L_y), and YADE's live bridges (-1 where the peer does not
+/// report them).
+pub fn rev(yade: bool, runs: &[(u64, f64, String)]) -> Result<String> {
+    let mut out = String::from("seed,step,displacement,stress_top,stress_bottom,bridges\n");
+    for (seed, area, text) in runs {
+        let mut n = 0;
+        let mut peak = 0.0f64;
+        for line in text.lines() {
+            if line.starts_with('#') || line.starts_with("step") || line.trim().is_empty() {
+                continue;
+            }
+            let f: Vec<&str> = if yade {
+                line.split(',').collect()
+            } else {
+                line.split_whitespace().collect()
+            };
+            ensure!(f.len() >= 3, "seed {seed}: short row {line}");
+            let step: usize = f[0].parse::<f64>().with_context(|| format!("step {}", f[0]))? as usize;
+            let unit = if yade { 1.0 } else { DYNE };
+            let (ft, fb) = (parse(f[1])? * unit, parse(f[2])? * unit);
+            ensure!(
+                ft.is_finite() && fb.is_finite(),
+                "seed {seed} step {step}: non-finite force"
+            );
+            let bridges: i64 = if yade { f[3].parse()? } else { -1 };
+            let disp = step.saturating_sub(rev::RELAX) as f64 * rev::DT * rev::SPEED;
+            let top = if ft == 0.0 { 0.0 } else { -ft / area };
+            let bottom = if fb == 0.0 { 0.0 } else { fb / area };
+            peak = peak.max(top);
+            writeln!(out, "{seed},{step},{disp:e},{top:e},{bottom:e},{bridges}")?;
+            n += 1;
+        }
+        ensure!(
+            n >= (rev::RELAX + rev::PULL) / rev::EVERY,
+            "seed {seed}: only {n} rows"
+        );
+        ensure!(peak > 0.0, "seed {seed}: no tensile stress at all (no bridges?)");
+    }
     Ok(out)
 }
