@@ -540,8 +540,15 @@ fn yade_plot(root: &Path, out: &Path) -> Result<()> {
     )
 }
 
-/// Adds the "Peer codes" checks and section to `report`, writing `out/peers/`.
+/// Adds the "Peer codes" checks and section to `report`, writing `out/peers/`; the REV
+/// tensile comparison runs caking's engine six times (~15 s on one thread).
 pub fn peer_section(root: &Path, out: &Path, report: &mut Report) -> Result<()> {
+    peer_section_with(root, out, report, true)
+}
+
+/// As [`peer_section`], the REV tensile comparison only when `rev` (the unit test leaves
+/// it to `tests/peer_engine.rs`, which asserts it).
+pub fn peer_section_with(root: &Path, out: &Path, report: &mut Report, rev: bool) -> Result<()> {
     eprintln!("[validate] peer codes (committed reference-data)");
     let (pairs, scrit) = yade_pairs(root)?;
     let hard = yade_hard(root)?;
@@ -673,8 +680,87 @@ pub fn peer_section(root: &Path, out: &Path, report: &mut Report) -> Result<()> 
         ));
     }
     engine_sections(root, out, &mut md, &mut checks_after)?;
+    if rev {
+        rev_section(root, out, &mut md, &mut checks_after)?;
+    }
     report.checks(checks_after);
     report.section("Peer codes: YADE and LIGGGHTS", &md);
+    Ok(())
+}
+
+/// caking's engine in the REV tensile test against both peers, appended to the peer
+/// section's markdown (checks into `checks`).
+fn rev_section(root: &Path, out: &Path, md: &mut String, checks: &mut Vec<Check>) -> Result<()> {
+    let t = std::time::Instant::now();
+    let revs = rev::revs(root)?;
+    rev::plot_revs(out, &revs)?;
+    md.push_str(
+        "\n### REV tensile test in all three engines (`liggghts/rev_tensile`, `yade/rev_tensile`)\n\n\
+         One caking-packing packing per seed (1, 2, 3: 600 equal spheres, R = 2.285 um, porosity \
+         0.38, periodic x y, open z), exported with caking-packing's LIGGGHTS and YADE exporters; \
+         radii x 1.0015 in every engine (the relaxed packing has no touching pair; YADE forms \
+         bridges only on contact); frictionless linear spring-dashpot K = 100 N/m, zeta 0.3; \
+         bottom layer (centres within 2.5 R) still, top layer still for 1000 steps then pulled \
+         at 0.1 m/s for 3000 steps, dt = 3e-9 s; stress = layer reaction / (L_x L_y), mean of \
+         top and bottom, moving average over 5 samples (250 steps). Matched rules: LIGGGHTS \
+         washino with bridges on every pair within 0.3 R (V^(1/3) = 0.3 R) against caking's \
+         Washino formed by condensation within 0.3 R, its force while overlapping set to \
+         washino's A11 value 2 pi R_eff gamma; YADE Willett numeric formed on contact against \
+         caking's WillettNumeric on contact, no capillary force while overlapping (YADE's rule). \
+         Not matched: LIGGGHTS's washino is stateless and bridges pairs that come within 0.3 R \
+         later; caking's condensation does not. Tolerance from the seed-to-seed scatter: the \
+         mean peak stresses within the larger sample standard deviation over seeds, and the \
+         mean RMS difference of the curves within the peer's own mean RMS difference between \
+         seeds. Many-body trajectories are chaotic, so only statistics are compared; the \
+         paired (same-packing) peak differences are listed for what they show.\n\n\
+         | peer | caking law | peak per seed, caking / peer [kPa] | mean caking [kPa] | mean peer [kPa] | tol. [kPa] | curve RMS diff. / scatter [kPa] | result |\n\
+         |---|---|---|---|---|---|---|---|\n",
+    );
+    for c in &revs {
+        let per_seed: Vec<String> = c
+            .peaks
+            .iter()
+            .map(|(s, a, b)| {
+                format!(
+                    "{s}: {:.2} / {:.2} ({:+.1} %)",
+                    a * 1e-3,
+                    b * 1e-3,
+                    100.0 * (a - b) / b
+                )
+            })
+            .collect();
+        md.push_str(&format!(
+            "| {} | {} | {} | {:.2} +- {:.2} | {:.2} +- {:.2} | {:.2} | {:.2} / {:.2} | {} |\n",
+            c.case,
+            c.law,
+            per_seed.join("; "),
+            c.caking.0 * 1e-3,
+            c.caking.1 * 1e-3,
+            c.peer.0 * 1e-3,
+            c.peer.1 * 1e-3,
+            c.peak_tolerance * 1e-3,
+            c.curve_difference * 1e-3,
+            c.curve_scatter * 1e-3,
+            if c.passes() { "pass" } else { "**FAIL**" }
+        ));
+        checks.push(Check::new(
+            format!(
+                "REV tensile, caking {} vs {}: mean peak within the seed-to-seed scatter, curves within the peer's seed-to-seed curve scatter",
+                c.law, c.case
+            ),
+            c.passes(),
+            format!(
+                "mean peak {:.4e} vs {:.4e} Pa (tol {:.2e}); curve RMS difference {:.3e} vs scatter {:.3e} Pa",
+                c.caking.0, c.peer.0, c.peak_tolerance, c.curve_difference, c.curve_scatter
+            ),
+        ));
+    }
+    md.push_str(&format!(
+        "\n![REV vs LIGGGHTS](peers/rev_liggghts.svg)\n\n![REV vs YADE](peers/rev_yade.svg)\n\n\
+         Solid: peer; dashed: caking; one colour per seed. Series: `peers/rev_liggghts.csv`, \
+         `peers/rev_yade.csv`. caking's six runs took {:.1} s here.\n",
+        t.elapsed().as_secs_f64()
+    ));
     Ok(())
 }
 
@@ -814,7 +900,7 @@ mod tests {
         let root = crate::workspace_root();
         let out = std::env::temp_dir().join(format!("caking-peers-{}", std::process::id()));
         let mut report = Report::default();
-        peer_section(&root, &out, &mut report).expect("peer section");
+        peer_section_with(&root, &out, &mut report, false).expect("peer section");
         assert_eq!(report.failures(), 0, "peer checks failed");
         assert!(out.join("peers/yade_pairs.svg").is_file());
         assert!(out.join("peers/yade_pairs.csv").is_file());
