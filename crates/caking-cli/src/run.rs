@@ -108,7 +108,9 @@ pub fn check_main(args: CheckArgs) -> Result<(), CliError> {
     println!("contacts: {}", o.contacts);
     println!("bridges: {} (liquid {:.4e} m^3)", o.bridges, o.liquid_in_bridges);
     let rupture = sim.bridges().iter().map(|b| b.rupture_gap).fold(0.0, f64::max);
-    if o.bridges > 0 {
+    if o.bridges > 0 && !rupture.is_finite() {
+        println!("bridge rupture gap: none fixed (a bridge breaks where its law has none: at constant suction, where no bridge of that suction exists)");
+    } else if o.bridges > 0 {
         println!(
             "bridge rupture gap: up to {:.4e} m ({:.3} R_max; bridges live in their own list: no search range)",
             rupture,

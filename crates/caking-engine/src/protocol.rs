@@ -904,8 +904,9 @@ pub fn distribute_humidity<C: ContactLaw, L: BridgeLaw>(
 }
 
 /// A wetting stage that the liquid phases can fill: implemented by [`CapillaryStage`] (any
-/// law) and by [`crate::capillary::NoCapillary`], where they are an error (a dry scene has no
-/// bridges to fill).
+/// law), and by [`crate::capillary::NoCapillary`] and [`crate::suction::ConstantSuctionStage`],
+/// where they are an error (a dry scene has no bridges to fill; at constant suction the
+/// humidity sets the liquid).
 pub trait LiquidStage: Wetting + Sized {
     /// [`distribute_liquid`] on a simulation with this stage.
     fn distribute_saturation<C: ContactLaw>(
@@ -961,6 +962,32 @@ impl LiquidStage for crate::capillary::NoCapillary {
         _: f64,
     ) -> Result<HumidityReport, EngineError> {
         Err(dry_error())
+    }
+}
+
+fn suction_error() -> EngineError {
+    EngineError::InvalidSetup(
+        "distribute_liquid: the capillary stage holds a constant suction (humidity), which sets each \
+         bridge's liquid itself"
+            .into(),
+    )
+}
+
+impl<L: caking_capillary::SuctionLaw + BridgeLaw> LiquidStage for crate::suction::ConstantSuctionStage<L> {
+    fn distribute_saturation<C: ContactLaw>(
+        _: &mut Simulation<C, Self>,
+        _: f64,
+        _: f64,
+    ) -> Result<LiquidReport, EngineError> {
+        Err(suction_error())
+    }
+    fn distribute_humidity<C: ContactLaw>(
+        _: &mut Simulation<C, Self>,
+        _: f64,
+        _: &caking_capillary::kelvin::Liquid,
+        _: f64,
+    ) -> Result<HumidityReport, EngineError> {
+        Err(suction_error())
     }
 }
 

@@ -185,6 +185,16 @@ pub struct CapillaryTable {
     pub volume: Option<f64>,
     /// Saturation degree nu [-] spread equally over the initial bridges.
     pub saturation: Option<f64>,
+    /// Relative humidity a_w in (0, 1] (instead of `volume` or `saturation`): a stage at
+    /// constant suction Dp = -(R_g T / V_m) ln a_w (Kelvin), each bridge's volume following
+    /// its gap (condensing and evaporating). Needs a law with a suction form (toroidal,
+    /// toroidal-gorge, young-laplace).
+    pub humidity: Option<f64>,
+    /// Temperature for the Kelvin equation [K] (default 298.15; only with `humidity`).
+    pub temperature: Option<f64>,
+    /// Molar volume of the liquid for the Kelvin equation [m^3/mol] (default water,
+    /// 1.8069e-5; only with `humidity`).
+    pub molar_volume: Option<f64>,
     /// Viscous bridge damping [N s/m] (default 0: off, as in the seed).
     pub viscous_damping: Option<f64>,
 }

@@ -20,7 +20,7 @@ pub mod phases;
 
 use std::path::{Path, PathBuf};
 
-pub use lower::{ContactChoice, Scene, WetChoice};
+pub use lower::{ContactChoice, Scene, WetChoice, WetRule};
 pub use particles_csv::{read_particles_csv, ParticleFile};
 
 /// Why a scene cannot be used.

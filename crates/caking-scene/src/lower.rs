@@ -31,8 +31,18 @@ pub enum ContactChoice {
 pub struct WetChoice {
     /// The law.
     pub law: LawKind,
-    /// The stage's parameters.
-    pub params: CapillaryParams,
+    /// The stage's rule and parameters.
+    pub rule: WetRule,
+}
+
+/// How the bridges' liquid is set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WetRule {
+    /// Fixed volume per bridge (`volume`, `saturation`, or a distribute_liquid phase): the
+    /// seed's [`CapillaryStage`].
+    Volume(CapillaryParams),
+    /// Constant suction from `humidity` (Kelvin): [`caking_engine::ConstantSuctionStage`].
+    Suction(caking_engine::SuctionParams),
 }
 
 /// A kinematic group.
@@ -290,35 +300,6 @@ impl Scene {
                     .phases
                     .iter()
                     .any(|p| matches!(p, crate::file::PhaseTable::DistributeLiquid(_)));
-                let volume = match (c.volume, c.saturation) {
-                    (Some(_), _) | (_, Some(_)) if distributes => {
-                        let key = if c.volume.is_some() {
-                            "volume"
-                        } else {
-                            "saturation"
-                        };
-                        return Err(bad(
-                            "capillary",
-                            key,
-                            "not used with a distribute_liquid phase, which gives the liquid: remove it"
-                                .into(),
-                        ));
-                    }
-                    // No liquid before the distribute_liquid phase: the stage is built with a
-                    // placeholder volume and its bridges removed at once (see `finish`).
-                    (None, None) if distributes => {
-                        VolumeRule::PerBridge(PLACEHOLDER_VOLUME_STAR * r_max.powi(3))
-                    }
-                    (Some(v), None) => VolumeRule::PerBridge(v),
-                    (None, Some(s)) => VolumeRule::Saturation(s),
-                    _ => {
-                        return Err(bad(
-                            "capillary",
-                            "volume",
-                            "give exactly one of `volume` or `saturation`".into(),
-                        ))
-                    }
-                };
                 let theta = c.contact_angle_deg.unwrap_or(0.0);
                 if !(0.0..90.0).contains(&theta) {
                     return Err(bad(
@@ -327,15 +308,128 @@ impl Scene {
                         format!("must be in [0, 90), got {theta}"),
                     ));
                 }
-                let params = CapillaryParams {
-                    surface_tension: c.surface_tension.unwrap_or(0.072),
-                    contact_angle: theta.to_radians(),
-                    formation,
-                    volume,
-                    viscous_damping: c.viscous_damping.unwrap_or(0.0),
-                };
-                params.validate().map_err(|e| engine_error(path, text, e))?;
-                Some(WetChoice { law, params })
+                if c.humidity.is_none() {
+                    for (key, v) in [("temperature", c.temperature), ("molar_volume", c.molar_volume)] {
+                        if v.is_some() {
+                            return Err(bad(
+                                "capillary",
+                                key,
+                                "only with `humidity` (the Kelvin equation)".into(),
+                            ));
+                        }
+                    }
+                }
+                if let Some(a) = c.humidity {
+                    if let Some(key) = [
+                        ("volume", c.volume.is_some()),
+                        ("saturation", c.saturation.is_some()),
+                    ]
+                    .into_iter()
+                    .find_map(|(k, given)| given.then_some(k))
+                    {
+                        return Err(bad(
+                            "capillary",
+                            key,
+                            "give one of `volume`, `saturation` or `humidity` (constant suction)".into(),
+                        ));
+                    }
+                    if distributes {
+                        return Err(bad(
+                            "capillary",
+                            "humidity",
+                            "a constant-suction stage sets the liquid itself: remove the distribute_liquid phase \
+                             (or give the humidity there, for bridges of fixed volume)"
+                                .into(),
+                        ));
+                    }
+                    if !(a.is_finite() && a > 0.0 && a <= 1.0) {
+                        return Err(bad(
+                            "capillary",
+                            "humidity",
+                            format!("must be in (0, 1] (a fraction, not per cent), got {a}"),
+                        ));
+                    }
+                    let water = caking_capillary::kelvin::Liquid::water_25c();
+                    let positive_or = |key: &str, v: Option<f64>, d: f64| -> Result<f64, SceneError> {
+                        let v = v.unwrap_or(d);
+                        if v.is_finite() && v > 0.0 {
+                            Ok(v)
+                        } else {
+                            Err(bad("capillary", key, format!("must be finite and > 0, got {v}")))
+                        }
+                    };
+                    let liquid = caking_capillary::kelvin::Liquid::new(
+                        positive_or("surface_tension", c.surface_tension, 0.072)?,
+                        positive_or("molar_volume", c.molar_volume, water.molar_volume)?,
+                        positive_or("temperature", c.temperature, water.temperature)?,
+                    )
+                    .map_err(|e| bad("capillary", "humidity", e.to_string()))?;
+                    if caking_capillary::AnyLaw::new(law).suction_law().is_none() {
+                        return Err(bad(
+                            "capillary",
+                            "law",
+                            format!(
+                                "'{}' has no constant-suction form; with `humidity` use toroidal, toroidal-gorge or \
+                                 young-laplace",
+                                c.law
+                            ),
+                        ));
+                    }
+                    let params = caking_engine::SuctionParams::from_humidity(
+                        &liquid,
+                        a,
+                        theta.to_radians(),
+                        formation,
+                        c.viscous_damping.unwrap_or(0.0),
+                    )
+                    .map_err(|e| engine_error(path, text, e))?;
+                    Some(WetChoice {
+                        law,
+                        rule: WetRule::Suction(params),
+                    })
+                } else {
+                    let volume = match (c.volume, c.saturation) {
+                        (Some(_), _) | (_, Some(_)) if distributes => {
+                            let key = if c.volume.is_some() {
+                                "volume"
+                            } else {
+                                "saturation"
+                            };
+                            return Err(bad(
+                                "capillary",
+                                key,
+                                "not used with a distribute_liquid phase, which gives the liquid: remove it"
+                                    .into(),
+                            ));
+                        }
+                        // No liquid before the distribute_liquid phase: the stage is built with a
+                        // placeholder volume and its bridges removed at once (see `finish`).
+                        (None, None) if distributes => {
+                            VolumeRule::PerBridge(PLACEHOLDER_VOLUME_STAR * r_max.powi(3))
+                        }
+                        (Some(v), None) => VolumeRule::PerBridge(v),
+                        (None, Some(s)) => VolumeRule::Saturation(s),
+                        _ => {
+                            return Err(bad(
+                                "capillary",
+                                "volume",
+                                "give exactly one of `volume` or `saturation`".into(),
+                            ))
+                        }
+                    };
+                    let params = CapillaryParams {
+                        surface_tension: c.surface_tension.unwrap_or(0.072),
+                        contact_angle: theta.to_radians(),
+                        formation,
+                        volume,
+                        viscous_damping: c.viscous_damping.unwrap_or(0.0),
+                    };
+                    params.validate().map_err(|e| engine_error(path, text, e))?;
+                    Some(WetChoice {
+                        law,
+                        rule: WetRule::Volume(params),
+                    })
+                }
             }
         };
         let mut walls = Vec::with_capacity(f.walls.len());
@@ -557,8 +651,22 @@ impl Scene {
                 Simulation::new(particles, self.domain, contact, NoCapillary, settings)
                     .map_err(|e| self.engine(e))?,
             ),
-            Some(w) => {
-                let stage = CapillaryStage::new(AnyLaw::new(w.law), w.params).map_err(|e| self.engine(e))?;
+            Some(WetChoice {
+                law,
+                rule: WetRule::Suction(params),
+            }) => {
+                let stage = caking_engine::ConstantSuctionStage::new(AnyLaw::new(*law), *params)
+                    .map_err(|e| self.engine(e))?;
+                Box::new(
+                    Simulation::new(particles, self.domain, contact, stage, settings)
+                        .map_err(|e| self.engine(e))?,
+                )
+            }
+            Some(WetChoice {
+                law,
+                rule: WetRule::Volume(params),
+            }) => {
+                let stage = CapillaryStage::new(AnyLaw::new(*law), *params).map_err(|e| self.engine(e))?;
                 let mut sim = Simulation::new(particles, self.domain, contact, stage, settings)
                     .map_err(|e| self.engine(e))?;
                 if self.liquid_from_phase() {

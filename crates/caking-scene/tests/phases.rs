@@ -284,3 +284,74 @@ fn dry_scene_refuses_liquid_through_the_protocol_object() {
     let err = sim.distribute_saturation(0.01, 0.3).unwrap_err();
     assert!(err.to_string().contains("no capillary stage"), "{err}");
 }
+
+/// REV at constant suction: `[capillary] humidity`, no distribute_liquid phase.
+fn suction_rev() -> String {
+    REV.replace("law = \"toroidal\"\n", "law = \"toroidal\"\nhumidity = 0.999\n")
+        .replace(
+            "[[phase]]\nkind = \"distribute_liquid\"\nsaturation = 0.0256\n",
+            "",
+        )
+}
+
+#[test]
+fn capillary_humidity_builds_a_constant_suction_stage() {
+    let scene = load(&write("suction.toml", &suction_rev())).unwrap();
+    let sim = scene.build(None).unwrap();
+    let schedule = sim.schedule().join(" -> ");
+    assert!(schedule.contains("capillary"), "{schedule}");
+    // Condensation at the Kelvin suction of a_w = 0.999 (u* = 4.36): pairs near contact
+    // hold a bridge from the start (physics.md section 5: a bridge exists at s = 0.1 R).
+    assert!(!sim.bridges().is_empty());
+    let liquid: f64 = sim.bridges().iter().map(|b| b.volume).sum();
+    assert!(liquid > 0.0 && liquid.is_finite());
+    let mut p = scene.build_protocol(None).unwrap();
+    let err = p.distribute_saturation(0.01, 0.3).unwrap_err();
+    assert!(err.to_string().contains("constant suction"), "{err}");
+}
+
+#[rstest::rstest]
+#[case(
+    "humidity = 0.999",
+    "humidity = 0.999\nvolume = 1e-20",
+    "capillary.volume",
+    "humidity"
+)]
+#[case("humidity = 0.999", "humidity = 99.9", "capillary.humidity", "99.9")]
+#[case(
+    "law = \"toroidal\"",
+    "law = \"rabinovich\"",
+    "capillary.law",
+    "no constant-suction form"
+)]
+#[case(
+    "humidity = 0.999",
+    "humidity = 0.999\ntemperature = -3.0",
+    "capillary.temperature",
+    "-3"
+)]
+fn bad_capillary_humidity_is_named(
+    #[case] from: &str,
+    #[case] to: &str,
+    #[case] key: &str,
+    #[case] needle: &str,
+) {
+    let text = suction_rev().replacen(from, to, 1);
+    let err = load(&write("bad-suction.toml", &text)).expect_err("bad humidity");
+    let msg = err.to_string();
+    assert!(msg.contains(key) && msg.contains(needle), "{msg}");
+    assert!(line_of(&err).is_some(), "{msg}");
+}
+
+#[test]
+fn capillary_humidity_with_a_distribute_phase_is_refused() {
+    let text = REV.replace("law = \"toroidal\"\n", "law = \"toroidal\"\nhumidity = 0.999\n");
+    let err = load(&write("both.toml", &text)).expect_err("two sources of liquid");
+    assert!(err.to_string().contains("capillary.humidity"), "{err}");
+    let text = REV.replace(
+        "law = \"toroidal\"\n",
+        "law = \"toroidal\"\ntemperature = 300.0\n",
+    );
+    let err = load(&write("temp.toml", &text)).expect_err("temperature without humidity");
+    assert!(err.to_string().contains("capillary.temperature"), "{err}");
+}
