@@ -168,9 +168,12 @@ pub fn check_packing(root: &Path, seed: u64, packing: &Packing) -> Result<()> {
     Ok(())
 }
 
-/// One tensile curve: (displacement [m], stress on the top layer, on the bottom layer [Pa]),
-/// one row per output step, the relaxation rows at displacement 0.
+/// One tensile run: (step, displacement [m], stress on the top layer, on the bottom layer
+/// [Pa]), one row per output step, the relaxation rows at displacement 0.
 pub type TensileRows = Vec<(usize, f64, f64, f64)>;
+
+/// A smoothed curve: (displacement [m], stress [Pa]).
+pub type SmoothCurve = Vec<(f64, f64)>;
 
 fn wet_radius() -> f64 {
     RADIUS * INFLATE
@@ -272,7 +275,7 @@ pub fn peer_tensile(root: &Path, rel: &str) -> Result<Vec<(u64, TensileRows)>> {
 
 /// The smoothed curve of the pull: mean of the top and bottom stresses (their difference is
 /// the sample's inertia), moving average over [`SMOOTHING`] samples, pull rows only.
-pub fn smoothed(rows: &TensileRows) -> Vec<(f64, f64)> {
+pub fn smoothed(rows: &TensileRows) -> SmoothCurve {
     let pull: Vec<(f64, f64)> = rows
         .iter()
         .filter(|r| r.0 > RELAX)
@@ -332,7 +335,7 @@ pub struct RevComparison {
     /// (the curve tolerance).
     pub curve_scatter: f64,
     /// Smoothed curves for the plot: (seed, caking, peer).
-    pub curves: Vec<(u64, Vec<(f64, f64)>, Vec<(f64, f64)>)>,
+    pub curves: Vec<(u64, SmoothCurve, SmoothCurve)>,
 }
 
 impl RevComparison {
