@@ -333,6 +333,29 @@ pub fn run_phases(
                     options.velocity
                 );
                 crate::curve::write(out, &curve, &title).map_err(CliError::Failure)?;
+                let first = &curve.samples[0];
+                let last = &curve.samples[curve.samples.len() - 1];
+                let pk = curve.peak_sample();
+                let summary = serde_json::json!({
+                    "strength_pa": curve.strength,
+                    "peak_displacement_ratio": pk.displacement_ratio,
+                    "coordination_at_peak": pk.coordination,
+                    "mean_bridge_force_at_peak_n": pk.mean_bridge_force,
+                    "bridges_at_peak": pk.bridges,
+                    "start_stress_pa": first.cross_section,
+                    "end_stress_pa": last.cross_section,
+                    "end_displacement_ratio": last.displacement_ratio,
+                    "failure_fraction": failure_fraction,
+                    "failure_displacement_ratio": failure_at,
+                    "velocity_m_per_s": curve.velocity,
+                    "area_m2": curve.area,
+                    "mean_radius_m": curve.radius,
+                    "particles": sim.particles().len(),
+                    "steps": curve.steps,
+                    "wall_time_s": t.elapsed().as_secs_f64(),
+                });
+                let json = serde_json::to_string_pretty(&summary).map_err(fail)?;
+                write_atomic(&out.join("tensile.json"), json.as_bytes()).map_err(fail)?;
                 let pk = curve.peak_sample();
                 say(format!(
                     "  strength {:.4e} Pa at {:.4} R; k = {:.3}, mean bridge force {:.4e} N; {} steps",

@@ -25,7 +25,7 @@ const SCENE: &str = include_str!("../../../scenes/rev-tensile.toml");
                   monosized spheres R = 2.285 um, rho = 1500 kg/m^3, a random packing at porosity 0.5, \
                   periodic in x and y, open in z; toroidal bridges within 0.3 R; K_n = 100 N/m, friction \
                   0.3, dt = 2.5e-9 s; layers 2 R thick held while it equilibrates. Writes scene.toml, \
-                  tensile.csv, tensile.svg, series.csv and start/peak/failure/end.vtu into --out."
+                  tensile.csv, tensile.svg, tensile.json, series.csv and start/peak/failure/end.vtu into --out."
 )]
 pub struct TensileArgs {
     /// Saturation degree nu = liquid volume / pore volume (the seed: 0.0064 to 0.1283).

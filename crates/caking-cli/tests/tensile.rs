@@ -77,6 +77,12 @@ fn small_rev_gives_a_strength_and_a_curve() {
         assert!(vtu.contains("<VTKFile type=\"UnstructuredGrid\"") && vtu.contains("bridge_force"));
         assert!(!vtu.contains("NaN") && !vtu.contains("inf"), "{name}");
     }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("tensile.json")).unwrap()).unwrap();
+    // The summary's strength is the printed one (6 digits printed).
+    let s = summary["strength_pa"].as_f64().unwrap();
+    assert!((s / strength - 1.0).abs() < 1e-5, "{summary}");
+    assert_eq!(summary["particles"], 200);
     let svg = std::fs::read_to_string(dir.join("tensile.svg")).unwrap();
     assert!(
         svg.starts_with("<svg") && svg.contains("polyline") && svg.contains("peak "),
