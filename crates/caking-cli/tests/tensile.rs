@@ -248,3 +248,44 @@ fn failure_snapshot_is_written_once_the_stress_falls_below_the_fraction() {
     let vtu = std::fs::read_to_string(dir.join("out/failure.vtu")).unwrap();
     assert!(vtu.contains("bridge_force"));
 }
+
+#[test]
+fn three_phase_scene_runs_and_writes_the_tensile_curve() {
+    let dir = temp_dir("three");
+    // distribute_liquid, equilibrate, tensile: the tensile phase fixes its own layers.
+    let text = tiny_scene_text();
+    let start = text
+        .find("[[phase]]\nkind = \"fix_layers\"")
+        .expect("fix_layers block");
+    let end = start + text[start..].find("\n\n").expect("block end") + 2;
+    let text = format!("{}{}", &text[..start], &text[end..]).replace(
+        "kind = \"tensile\" ",
+        "layer_thickness_radii = 2.0\nkind = \"tensile\" ",
+    );
+    let scene = dir.join("three.toml");
+    std::fs::write(&scene, &text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_caking"))
+        .args(["run", "--out"])
+        .arg(dir.join("out"))
+        .arg(&scene)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}\n{text}");
+    for (k, kind) in ["distribute_liquid", "equilibrate", "tensile"].iter().enumerate() {
+        assert!(
+            stderr.contains(&format!("phase {}/3: {kind}:", k + 1)),
+            "{stderr}"
+        );
+    }
+    let csv = std::fs::read_to_string(dir.join("out/tensile.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    // Samples from zero displacement to the requested 0.1 R, every value finite.
+    assert_eq!(rows[0][0], 0.0);
+    assert!(rows.last().unwrap()[0] >= 0.1);
+    assert!(rows.iter().flatten().all(|v| v.is_finite()));
+}
