@@ -755,6 +755,27 @@ fn rev_section(root: &Path, out: &Path, md: &mut String, checks: &mut Vec<Check>
             ),
         ));
     }
+    if let Some(y) = revs.iter().find(|c| !c.first_bridges.is_empty()) {
+        let counts: Vec<String> = y
+            .first_bridges
+            .iter()
+            .map(|(s, a, b)| format!("seed {s}: {a} / {b}"))
+            .collect();
+        let ok = y.first_bridges.len() == rev::SEEDS.len()
+            && y.first_bridges
+                .iter()
+                .all(|&(_, a, b)| ((a - b).abs() as f64) <= 0.01 * b as f64);
+        md.push_str(&format!(
+            "\nBridges formed on contact, caking / YADE, 50 steps in: {} (within 1 %: {}).\n",
+            counts.join(", "),
+            if ok { "pass" } else { "**FAIL**" }
+        ));
+        checks.push(Check::new(
+            "REV tensile: caking and YADE form the same bridges on contact (counts within 1 % at step 50)",
+            ok,
+            counts.join(", "),
+        ));
+    }
     md.push_str(&format!(
         "\n![REV vs LIGGGHTS](peers/rev_liggghts.svg)\n\n![REV vs YADE](peers/rev_yade.svg)\n\n\
          Solid: peer; dashed: caking; one colour per seed. Series: `peers/rev_liggghts.csv`, \

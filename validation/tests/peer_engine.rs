@@ -107,4 +107,19 @@ fn rev_tensile_in_cakings_engine_within_the_seed_to_seed_scatter_of_liggghts_and
     for c in &results {
         assert!(c.passes(), "{} fails", c.case);
     }
+    // The formation rule is matched: caking and YADE form their bridges on the touching
+    // pairs of the same packing. 50 steps in, a few contacts have been made since (the
+    // dynamics differ in detail), so the counts agree to 1 % rather than exactly.
+    let yade = &results[1];
+    println!(
+        "YADE first-sample bridges (seed, caking, YADE): {:?}",
+        yade.first_bridges
+    );
+    assert_eq!(yade.first_bridges.len(), 3);
+    for &(seed, ours, theirs) in &yade.first_bridges {
+        assert!(
+            (ours - theirs).abs() as f64 <= 0.01 * theirs as f64,
+            "seed {seed}: caking {ours} bridges, YADE {theirs}"
+        );
+    }
 }

@@ -33,6 +33,8 @@ use caking_engine::{
 };
 use caking_packing::{pack, PackRequest, Packing, SizeDistribution};
 
+use caking_engine::Wetting as _;
+
 use super::{num, rows, text};
 use crate::plot::{self, Curve, PlotSpec};
 use crate::table::Table;
@@ -169,8 +171,9 @@ pub fn check_packing(root: &Path, seed: u64, packing: &Packing) -> Result<()> {
 }
 
 /// One tensile run: (step, displacement [m], stress on the top layer, on the bottom layer
-/// [Pa]), one row per output step, the relaxation rows at displacement 0.
-pub type TensileRows = Vec<(usize, f64, f64, f64)>;
+/// [Pa], live bridges or -1 where the peer does not report them), one row per output step,
+/// the relaxation rows at displacement 0.
+pub type TensileRows = Vec<(usize, f64, f64, f64, i64)>;
 
 /// A smoothed curve: (displacement [m], stress [Pa]).
 pub type SmoothCurve = Vec<(f64, f64)>;
@@ -248,7 +251,7 @@ pub fn caking_tensile<L: BridgeLaw>(packing: &Packing, law: L, formation: Format
             let ft: f64 = top.iter().map(|&i| f[i].z).sum();
             let fb: f64 = bottom.iter().map(|&i| f[i].z).sum();
             let disp = n.saturating_sub(RELAX) as f64 * DT * SPEED;
-            out.push((n, disp, -ft / area, fb / area));
+            out.push((n, disp, -ft / area, fb / area, sim.wetting.bridges().len() as i64));
         }
     }
     Ok(out)
@@ -264,6 +267,7 @@ pub fn peer_tensile(root: &Path, rel: &str) -> Result<Vec<(u64, TensileRows)>> {
             num(&r, "displacement")?,
             num(&r, "stress_top")?,
             num(&r, "stress_bottom")?,
+            text(&r, "bridges")?.parse().context("bridges")?,
         );
         match out.last_mut() {
             Some((s, v)) if *s == seed => v.push(row),
@@ -334,6 +338,10 @@ pub struct RevComparison {
     /// Mean over pairs of seeds of the RMS difference between the peer's own curves [Pa]
     /// (the curve tolerance).
     pub curve_scatter: f64,
+    /// Per seed where the peer reports them: (seed, caking's live bridges, the peer's) at the
+    /// first output step (50 steps in: the bridges formed on the touching pairs of the
+    /// inflated packing, plus the few contacts made since).
+    pub first_bridges: Vec<(u64, i64, i64)>,
     /// Smoothed curves for the plot: (seed, caking, peer).
     pub curves: Vec<(u64, SmoothCurve, SmoothCurve)>,
 }
@@ -371,6 +379,7 @@ pub fn compare<L: BridgeLaw + Clone>(
         peak_tolerance: 0.0,
         curve_difference: 0.0,
         curve_scatter: 0.0,
+        first_bridges: Vec::new(),
         curves: Vec::new(),
     };
     for (seed, peer_rows) in &peer {
@@ -383,6 +392,9 @@ pub fn compare<L: BridgeLaw + Clone>(
             peer_rows.len(),
             ours.len()
         );
+        if peer_rows[0].4 >= 0 {
+            c.first_bridges.push((*seed, ours[0].4, peer_rows[0].4));
+        }
         let (sc, sp) = (smoothed(&ours), smoothed(peer_rows));
         c.peaks.push((*seed, peak(&sc), peak(&sp)));
         c.curve_difference += rms_diff(&sc, &sp) / SEEDS.len() as f64;
