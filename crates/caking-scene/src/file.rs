@@ -267,9 +267,12 @@ pub struct GroupTable {
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputTable {
-    /// Steps between CSV rows (default: steps / 100).
+    /// Steps between CSV rows (default: steps / 100). With `[[phase]]` tables this is the
+    /// cadence of the `run` phases (default: their steps / 100); every phase also adds a row
+    /// at its end.
     pub csv_every: Option<u64>,
-    /// Steps between VTK snapshots (default 0: none).
+    /// Steps between VTK snapshots (default 0: none); with phases, during `run` phases (the
+    /// tensile phase writes its own snapshots).
     pub vtk_every: Option<u64>,
     /// Steps between checkpoints (default 0: none); each overwrites `checkpoint.txt`
     /// atomically, so the last good one survives a failed run.
