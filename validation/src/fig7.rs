@@ -446,7 +446,7 @@ pub fn figure7_section(
          critical step), toroidal bridges within 0.3 R, K_n = 100 N/m, friction 0.3. These settings \
          are the defaults chosen from the accuracy/cost studies (next section). Strength = peak of \
          the cross-section stress (the seed's measure); Rumpf with k = 2 N_b / N and the mean bridge \
-         force at the peak, porosity {} (the box's). Nothing is tuned. The table gives the mean over \
+         force at the peak, porosity {:.4} (the box's). Nothing is tuned. The table gives the mean over \
          the packings; std is the sample standard deviation between packings and `range` their \
          lowest and highest strength. `start` is the first packing's stress at zero displacement: \
          the REV equilibrates between its two fixed layers, so its capillary contraction leaves it \

@@ -508,8 +508,9 @@ pub fn run_job(job: &Job) -> Result<Outcome> {
     })
 }
 
-/// Runs longer than this many particle-steps (about 10 minutes on one core) report their
-/// progress every 0.05 R of displacement when logging.
+/// Runs longer than this many particle-steps (about 15 minutes on one quiet core) report
+/// the start of their pull and then their progress every 0.05 R of displacement or every
+/// 10 minutes, when logging.
 pub const LONG_RUN_COST: f64 = 9e8;
 
 /// [`run_job`], with progress lines on stderr for long runs when `log`.
@@ -518,14 +519,18 @@ fn run_job_logged(job: &Job, log: bool) -> Result<Outcome> {
         Job::Rev(s) if log && s.estimated_cost() > LONG_RUN_COST => {
             let t = Instant::now();
             let name = describe(job);
-            let mut next = 0.05;
+            let (mut next, mut last) = (0.0, 0.0);
             let run = run_rev(s, &mut |d| {
-                if d >= next {
+                let now = t.elapsed().as_secs_f64();
+                if d >= next || now - last >= 600.0 {
                     eprintln!(
-                        "    {name}: d/R = {d:.2} after {:.0} s",
-                        t.elapsed().as_secs_f64()
+                        "    {name}: {}d/R = {d:.4} after {now:.0} s",
+                        if d == 0.0 { "equilibrated, pulling; " } else { "" }
                     );
-                    next += 0.05;
+                    while next <= d {
+                        next += 0.05;
+                    }
+                    last = now;
                 }
             })?;
             Ok(Outcome::Rev(Box::new(run)))

@@ -921,8 +921,10 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
     }
     let cost: f64 = unique.iter().map(|j| j.estimated_cost()).sum();
     let longest = unique.iter().map(|j| j.estimated_cost()).fold(0.0, f64::max);
-    // 1.5e6 particle-steps per second on one core (README: seed REV throughput).
-    let rate = 1.5e6;
+    // About 1e6 particle-steps per second on one core of this machine when it is quiet
+    // (1 000-particle runs of ~8 000 steps in 7-9 s); three to four times less under a
+    // load of 5-6 (the cost section reports the rate measured).
+    let rate = 1e6;
     eprintln!(
         "[validate] figure 7{}: {} runs, about {:.2e} particle-steps: ~{:.0} min on {workers} workers \
          at {rate:.1e} particle-steps/s each (longest run ~{:.0} min)",
