@@ -122,8 +122,11 @@ fn bench_rev(c: &mut Criterion) {
 }
 
 /// The pair loop of `Composed<LinearSpringDashpot, Off>` written by hand: same pairs, same
-/// per-pair output buffer, same per-particle gather, the same two O(N) passes the engine
-/// makes each step (Verlet-skin displacement check, non-finite check), no traits.
+/// per-pair output buffer (a force per pair, as `PairForce<()>`), same per-particle gather
+/// over the same adjacency, the same two O(N) passes the engine makes each step
+/// (Verlet-skin displacement check, non-finite check), and the engine's arithmetic
+/// (reciprocal of the distance, damping 2 zeta sqrt(K) sqrt(m*)), with no traits, no
+/// generic stages and no schedule.
 fn hand_written_forces(
     p: &Particles,
     domain: &Domain,
@@ -133,7 +136,8 @@ fn hand_written_forces(
     force: &mut [Vec3],
     reference: &[Vec3],
 ) {
-    let damping = 2.0 * 1.0;
+    let zeta = 1.0;
+    let sqrt_k = K.sqrt();
     let skin2 = 0.25 * (0.1 * R) * (0.1 * R);
     let moved = p
         .position
@@ -151,10 +155,10 @@ fn hand_written_forces(
             continue;
         }
         let dist = d2.sqrt();
-        let n = d / dist;
+        let n = d * (1.0 / dist);
         let m = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
         let vn = (p.velocity[i] - p.velocity[j]).dot(n);
-        let f = K * (sum - dist) + damping * (K * m).sqrt() * vn;
+        let f = K * (sum - dist) + 2.0 * zeta * sqrt_k * m.sqrt() * vn;
         out[k] = -(n * f);
     }
     for (i, f) in force.iter_mut().enumerate() {
@@ -174,7 +178,10 @@ fn hand_written_forces(
 
 fn bench_zero_cost(c: &mut Criterion) {
     let mut g = c.benchmark_group("dry_forces");
-    g.sample_size(30);
+    // 100 samples over 10 s each: the machine is shared, so many short samples give a
+    // median that load spikes move little.
+    g.sample_size(100)
+        .measurement_time(std::time::Duration::from_secs(10));
     let (spheres, domain) = rev_spheres([20, 20, 25]);
     // Compress the lattice slightly so that every lattice bond is a contact.
     let spheres: Vec<Sphere> = spheres
@@ -209,6 +216,21 @@ fn bench_zero_cost(c: &mut Criterion) {
     let mut out = vec![Vec3::ZERO; pairs.len()];
     let mut force = vec![Vec3::ZERO; sim.particles.len()];
     let reference = sim.particles.position.clone();
+    // The same arithmetic: the hand-written loop gives the engine's forces exactly.
+    sim.compute_forces().expect("ok");
+    hand_written_forces(
+        &sim.particles,
+        &sim.domain,
+        &pairs,
+        &adjacency,
+        &mut out,
+        &mut force,
+        &reference,
+    );
+    assert!(
+        force == sim.particles.force,
+        "the hand-written loop must compute the engine's forces"
+    );
     g.bench_function("hand-written", |b| {
         b.iter(|| {
             hand_written_forces(
@@ -223,6 +245,45 @@ fn bench_zero_cost(c: &mut Criterion) {
         })
     });
     g.finish();
+    // Interleaved: engine and hand-written calls alternate, so that a change of load on a
+    // shared machine hits both alike; the median of the per-round ratios and its quartiles.
+    let rounds = 400;
+    let mut ratios = Vec::with_capacity(rounds);
+    let (mut best_engine, mut best_hand) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..rounds {
+        let t = std::time::Instant::now();
+        for _ in 0..5 {
+            sim.compute_forces().expect("ok");
+        }
+        let engine = t.elapsed().as_secs_f64();
+        let t = std::time::Instant::now();
+        for _ in 0..5 {
+            hand_written_forces(
+                &sim.particles,
+                &sim.domain,
+                &pairs,
+                &adjacency,
+                &mut out,
+                &mut force,
+                &reference,
+            );
+        }
+        let hand = t.elapsed().as_secs_f64();
+        best_engine = best_engine.min(engine / 5.0);
+        best_hand = best_hand.min(hand / 5.0);
+        ratios.push(engine / hand);
+    }
+    ratios.sort_by(f64::total_cmp);
+    eprintln!(
+        "dry forces, interleaved over {rounds} rounds: engine / hand-written time ratio median {:.3} \
+         (quartiles {:.3} .. {:.3}); fastest call {:.1} us vs {:.1} us (ratio {:.3})",
+        ratios[rounds / 2],
+        ratios[rounds / 4],
+        ratios[3 * rounds / 4],
+        1e6 * best_engine,
+        1e6 * best_hand,
+        best_engine / best_hand
+    );
 }
 
 trait BridgeCount {

@@ -524,50 +524,55 @@ impl LawVisitor for EvalLoop<'_> {
         let failed = std::sync::atomic::AtomicBool::new(false);
         let ruptured = std::sync::atomic::AtomicBool::new(false);
         let flag = |f: &std::sync::atomic::AtomicBool| f.store(true, std::sync::atomic::Ordering::Relaxed);
-        exec.for_each_mut2(bridges, eval, |_, b, out| {
-            let (i, j) = (b.i as usize, b.j as usize);
-            let (normal, gap) = gap_of(domain, particles, i, j);
-            *out = BridgeEval {
-                gap,
-                ..BridgeEval::default()
-            };
-            if gap > b.rupture_gap {
-                out.ruptured = true;
-                flag(&ruptured);
-                return;
-            }
-            let input = BridgeInput {
-                radius1: particles.radius[i],
-                radius2: particles.radius[j],
-                // Never NaN: a NaN gap gives 0 here, and the non-finite check of the
-                // positions stops the step.
-                gap: gap.max(0.0),
-                volume: b.volume,
-                contact_angle: params.contact_angle,
-                surface_tension: params.surface_tension,
-            };
-            // The fixed inputs were validated when the bridge formed (`rupture_gap`) or was
-            // restored (volume checked); the gap is finite and non-negative.
-            match law.evaluate_prevalidated(&input, b.rupture_gap, &mut b.hint) {
-                Ok(BridgeOutcome::Bridge(f)) => {
-                    out.magnitude = f.force;
-                    out.force = normal * f.force;
-                    if params.viscous_damping > 0.0 {
-                        let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
-                        out.force -= normal * (params.viscous_damping * approach);
-                    }
-                }
-                Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture)) => {
+        exec.for_each_mut2(
+            bridges,
+            eval,
+            #[inline(always)]
+            |_, b, out| {
+                let (i, j) = (b.i as usize, b.j as usize);
+                let (normal, gap) = gap_of(domain, particles, i, j);
+                *out = BridgeEval {
+                    gap,
+                    ..BridgeEval::default()
+                };
+                if gap > b.rupture_gap {
                     out.ruptured = true;
                     flag(&ruptured);
+                    return;
                 }
-                Ok(BridgeOutcome::NoBridge(_)) => {}
-                Err(_) => {
-                    out.failed = true;
-                    flag(&failed);
+                let input = BridgeInput {
+                    radius1: particles.radius[i],
+                    radius2: particles.radius[j],
+                    // Never NaN: a NaN gap gives 0 here, and the non-finite check of the
+                    // positions stops the step.
+                    gap: gap.max(0.0),
+                    volume: b.volume,
+                    contact_angle: params.contact_angle,
+                    surface_tension: params.surface_tension,
+                };
+                // The fixed inputs were validated when the bridge formed (`rupture_gap`) or was
+                // restored (volume checked); the gap is finite and non-negative.
+                match law.evaluate_prevalidated(&input, b.rupture_gap, &mut b.hint) {
+                    Ok(BridgeOutcome::Bridge(f)) => {
+                        out.magnitude = f.force;
+                        out.force = normal * f.force;
+                        if params.viscous_damping > 0.0 {
+                            let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
+                            out.force -= normal * (params.viscous_damping * approach);
+                        }
+                    }
+                    Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture)) => {
+                        out.ruptured = true;
+                        flag(&ruptured);
+                    }
+                    Ok(BridgeOutcome::NoBridge(_)) => {}
+                    Err(_) => {
+                        out.failed = true;
+                        flag(&failed);
+                    }
                 }
-            }
-        });
+            },
+        );
         (failed.into_inner(), ruptured.into_inner())
     }
 }

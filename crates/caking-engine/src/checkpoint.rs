@@ -14,7 +14,7 @@
 use std::fmt::Write as _;
 
 use crate::capillary::{Bridge, Wetting};
-use crate::contact::ContactLaw;
+use crate::contact::{ContactLaw, TorqueArm};
 use crate::error::EngineError;
 use crate::neighbours::carry_over;
 use crate::sim::Simulation;
@@ -164,7 +164,12 @@ where
             self.particles.velocity[i] = Vec3::new(f[3], f[4], f[5]);
             self.particles.angular_velocity[i] = Vec3::new(f[6], f[7], f[8]);
             self.particles.force[i] = Vec3::new(f[9], f[10], f[11]);
-            self.particles.torque[i] = Vec3::new(f[12], f[13], f[14]);
+            // A law without torques never writes them (the step keeps them zero).
+            self.particles.torque[i] = if <C::Arm as TorqueArm>::ON {
+                Vec3::new(f[12], f[13], f[14])
+            } else {
+                Vec3::ZERO
+            };
         }
         let (l, wl) = next("walls")?;
         let nw = int(l, wl.get(1).copied().unwrap_or(""))?;

@@ -47,6 +47,7 @@ impl Exec {
     }
 
     /// Calls `f(index, &mut item)` for every item of `items`, in parallel when worthwhile.
+    #[inline]
     pub fn for_each_mut<T: Send, F: Fn(usize, &mut T) + Sync + Send>(&self, items: &mut [T], f: F) {
         match &self.pool {
             Some(pool) if items.len() >= SERIAL_BELOW => pool.install(|| {
@@ -61,6 +62,7 @@ impl Exec {
     }
 
     /// As [`Exec::for_each_mut`] over two slices of equal length zipped.
+    #[inline]
     pub fn for_each_mut2<A: Send, B: Send, F: Fn(usize, &mut A, &mut B) + Sync + Send>(
         &self,
         a: &mut [A],
@@ -85,6 +87,7 @@ impl Exec {
     }
 
     /// Whether `f(i)` holds for some i in 0..n (the answer does not depend on the order).
+    #[inline]
     pub fn any<F: Fn(usize) -> bool + Sync + Send>(&self, n: usize, f: F) -> bool {
         match &self.pool {
             Some(pool) if n >= SERIAL_BELOW => {
@@ -95,6 +98,7 @@ impl Exec {
     }
 
     /// `(0..n).map(f).collect()`, in parallel when worthwhile (order kept).
+    #[inline]
     pub fn map<T: Send, F: Fn(usize) -> T + Sync + Send>(&self, n: usize, f: F) -> Vec<T> {
         match &self.pool {
             Some(pool) if n >= SERIAL_BELOW => pool.install(|| (0..n).into_par_iter().map(f).collect()),

@@ -103,9 +103,11 @@ impl NeighbourList {
         }
         let limit2 = 0.25 * self.skin * self.skin;
         let reference = &self.reference;
-        exec.any(positions.len(), |i| {
-            domain.min_image(positions[i] - reference[i]).norm2() > limit2
-        })
+        exec.any(
+            positions.len(),
+            #[inline(always)]
+            |i| domain.min_image(positions[i] - reference[i]).norm2() > limit2,
+        )
     }
 
     /// Builds the list with a cell grid. Allocation-free once warm: the cell arrays, the

@@ -385,8 +385,11 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         self.kick(0.5 * dt);
         let p = &mut self.particles;
         let (velocity, domain) = (&p.velocity, &self.domain);
-        self.exec
-            .for_each_mut(&mut p.position, |i, x| *x = domain.wrap(*x + velocity[i] * dt));
+        self.exec.for_each_mut(
+            &mut p.position,
+            #[inline(always)]
+            |i, x| *x = domain.wrap(*x + velocity[i] * dt),
+        );
         for w in &mut self.walls {
             w.point += w.velocity * dt;
         }
@@ -449,19 +452,21 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         let p = &mut self.particles;
         let (force, torque, motion) = (&p.force, &p.torque, &p.motion);
         let (inv_mass, inv_inertia, group_velocity) = (&p.inv_mass, &p.inv_inertia, &p.group_velocity);
-        self.exec
-            .for_each_mut2(&mut p.velocity, &mut p.angular_velocity, |i, v, w| {
-                match motion[i] {
-                    Motion::Free => {
-                        *v += force[i] * (inv_mass[i] * h);
-                        *w += torque[i] * (inv_inertia[i] * h);
-                    }
-                    Motion::Kinematic { group } => {
-                        *v = group_velocity[group];
-                        *w = Vec3::ZERO;
-                    }
+        self.exec.for_each_mut2(
+            &mut p.velocity,
+            &mut p.angular_velocity,
+            #[inline(always)]
+            |i, v, w| match motion[i] {
+                Motion::Free => {
+                    *v += force[i] * (inv_mass[i] * h);
+                    *w += torque[i] * (inv_inertia[i] * h);
                 }
-            });
+                Motion::Kinematic { group } => {
+                    *v = group_velocity[group];
+                    *w = Vec3::ZERO;
+                }
+            },
+        );
     }
 
     /// Recomputes every force and torque of the current state.
@@ -494,8 +499,11 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             let pairs = &self.neighbours.pairs;
             let dt = self.dt;
             let (vel, ang) = (&self.particles.velocity, &self.particles.angular_velocity);
-            self.exec
-                .for_each_mut2(&mut self.pair_force, &mut self.history, |k, out, hist| {
+            self.exec.for_each_mut2(
+                &mut self.pair_force,
+                &mut self.history,
+                #[inline(always)]
+                |k, out, hist| {
                     let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
                     let d = domain.min_image(particles.position[j] - particles.position[i]);
                     let (ri, rj) = (particles.radius[i], particles.radius[j]);
@@ -537,7 +545,8 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                         force,
                         arm: C::Arm::from_arm(normal.cross(tangential)),
                     };
-                });
+                },
+            );
         }
         // Capillary stage.
         self.wetting
@@ -557,9 +566,11 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             self.wall_force[w] = -total;
         }
         let (force, position) = (&self.particles.force, &self.particles.position);
-        if self.exec.any(force.len(), |i| {
-            !(force[i].is_finite() && position[i].is_finite())
-        }) {
+        if self.exec.any(
+            force.len(),
+            #[inline(always)]
+            |i| !(force[i].is_finite() && position[i].is_finite()),
+        ) {
             let ids: Vec<usize> = (0..self.particles.len())
                 .filter(|&i| !(self.particles.force[i].is_finite() && self.particles.position[i].is_finite()))
                 .take(16)
@@ -585,7 +596,9 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             &self.particles.velocity,
             &self.particles.radius,
         );
-        self.exec.for_each_mut2(&mut force, &mut torque, |i, f, t| {
+        // One particle's total force and torque, in a fixed order (determinism).
+        // (Only one of the two loops below is compiled per law, so it has one caller.)
+        let total = |i: usize| -> (Vec3, Vec3) {
             let mut fi = Vec3::ZERO;
             let mut arms = Vec3::ZERO;
             for &e in adjacency.of(i) {
@@ -619,9 +632,23 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 fi.y -= d.coefficient * fi.y.abs() * v.y.signum();
                 fi.z -= d.coefficient * fi.z.abs() * v.z.signum();
             }
-            *f = fi;
-            *t = ti;
-        });
+            (fi, ti)
+        };
+        if <C::Arm as TorqueArm>::ON {
+            self.exec.for_each_mut2(
+                &mut force,
+                &mut torque,
+                #[inline(always)]
+                |i, f, t| (*f, *t) = total(i),
+            );
+        } else {
+            // No torques exist: the torque array stays zero and is not written.
+            self.exec.for_each_mut(
+                &mut force,
+                #[inline(always)]
+                |i, f| *f = total(i).0,
+            );
+        }
         self.particles.force = force;
         self.particles.torque = torque;
     }
