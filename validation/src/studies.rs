@@ -86,8 +86,8 @@ pub struct RevSpec {
 }
 
 /// Steps the equilibration of the seed's REV takes at dt = 2.5e-9 s (measured on 1 000
-/// particles: about 8 000); only used to order the jobs, longest first.
-const EQUILIBRATION_STEPS_AT_REF_DT: f64 = 8000.0;
+/// particles: about 2 500); used to order the jobs, longest first, and for the estimates.
+const EQUILIBRATION_STEPS_AT_REF_DT: f64 = 2500.0;
 /// The time step of that estimate [s].
 const REF_DT: f64 = 2.5e-9;
 

@@ -443,8 +443,9 @@ pub fn studies_section(
             r.map_or("-".into(), |r| format!("{:.1}", r.wall_time_s)),
             e.map_or("-".into(), |e| format!("{:.1}", e.wall_time_s)),
         ));
-        if let Some(d) = dep {
-            dep_curve.push((frac, 100.0 * d.abs().max(1e-4)));
+        // The reference itself (departure 0) has no place on a log axis.
+        if let Some(d) = dep.filter(|d| *d != 0.0) {
+            dep_curve.push((frac, 100.0 * d.abs()));
         }
         if let Some(e) = e {
             energy_curve.push((frac, 100.0 * e.max_relative_error.max(1e-9)));
@@ -485,7 +486,7 @@ pub fn studies_section(
         },
         &[
             Curve {
-                label: "|strength departure| (floor 1e-4 %)".into(),
+                label: "|strength departure from the finest step|".into(),
                 points: dep_curve,
                 dashed: false,
                 colour: 0,
