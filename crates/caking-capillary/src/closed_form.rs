@@ -336,11 +336,13 @@ pub fn washino_force_overlap(
 ) -> f64 {
     let r_eff = radius1 * radius2 / (radius1 + radius2);
     let dist = -overlap;
-    2.0 * PI
-        * r_eff
-        * surface_tension
-        * contact_angle.cos()
-        * (1.0 - dist * (PI * r_eff / (2.0 * volume)).sqrt())
+    // cos 0 = 1 exactly: the usual theta = 0 skips the call, same bits.
+    let cos_theta = if contact_angle == 0.0 {
+        1.0
+    } else {
+        contact_angle.cos()
+    };
+    2.0 * PI * r_eff * surface_tension * cos_theta * (1.0 - dist * (PI * r_eff / (2.0 * volume)).sqrt())
 }
 
 /// LIGGGHTS's effective contact angle [rad] of two particle types: `0.5 theta_i theta_j`,
