@@ -844,8 +844,8 @@ pub fn studies_section(
             "- **Together.** Each setting is within 2 % on its own. If the three departures simply added \
              (speed {}, time step {} from the extrapolation, size {}), the default figure-7 strength would \
              lie {} from the converged value; the size and seed terms are themselves uncertain by their \
-             standard errors (about 1-2 %). Halving the step would take the time-step term to about a third \
-             and double the cost of every run, which the 15-minute budget does not hold.\n",
+             standard errors (about 1-2 %). Halving the step (next row of the time-step table) shrinks the time-step term but \
+             doubles the cost of every run, which the 15-minute budget does not hold.\n",
             default_speed.map_or("-".into(), |r| pct(r.strength() / s0 - 1.0)),
             match (default_dt_run, extrapolated) {
                 (Some(r), Some(x)) => pct(r.strength() / x - 1.0),
