@@ -334,6 +334,17 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         sim.wetting
             .initialise(&sim.domain, &sim.particles, &sim.neighbours)?;
         sim.compute_forces()?;
+        if settings.energy {
+            // The balance starts from the state just built: its kinetic and elastic energy,
+            // and the capillary forces the first step's trapezoid needs.
+            let start = sim.observe();
+            sim.energy = Some(EnergyAccount {
+                initial: start.kinetic_energy + start.elastic_energy,
+                work_capillary: 0.0,
+                work_gravity: 0.0,
+                capillary_force: sim.capillary_forces(),
+            });
+        }
         Ok(sim)
     }
 

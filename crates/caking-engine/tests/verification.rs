@@ -732,14 +732,37 @@ fn energy_balance_closes_for_an_undamped_bridged_pair() {
     // Work of the bridge from gap 0.1 R to contact: the integral of f0 (1 - s / s_r) ds.
     let s0 = 0.1 * R;
     let w_to_contact = law.f0 * (s0 - s0 * s0 / (2.0 * law.rupture));
+    assert!(
+        sim.energy_account().is_some(),
+        "energy: true must start an account"
+    );
     let mut max_ke: f64 = 0.0;
     let mut worst: f64 = 0.0;
+    let mut max_work: f64 = 0.0;
     for _ in 0..20_000 {
         sim.advance().unwrap();
         let o = sim.observe();
+        // f64::max would skip a NaN: the balance must be a number at every step.
+        assert!(
+            o.dissipated.is_finite(),
+            "dissipated is {} at step {}",
+            o.dissipated,
+            o.step
+        );
         max_ke = max_ke.max(o.kinetic_energy);
         worst = worst.max(o.dissipated.abs());
+        max_work = max_work.max(o.work_capillary);
     }
+    // The account saw the bridge's work (it is not a balance of zeros). The bridge keeps
+    // pulling with f0 while the spheres overlap (the law at gap 0), so its work peaks at the
+    // deepest overlap d, where the spring holds it all: K d^2 / 2 = W_contact + f0 d.
+    let d_max = (law.f0 + (law.f0 * law.f0 + 2.0 * K * w_to_contact).sqrt()) / K;
+    let w_max = w_to_contact + law.f0 * d_max;
+    // 1e-2: the same sampling allowance as the kinetic-energy check above.
+    assert!(
+        (max_work - w_max).abs() < 1e-2 * w_max,
+        "capillary work {max_work} vs {w_max}"
+    );
     // The pair reached contact with (about) the bridge's work as kinetic energy.
     assert!(
         (max_ke - w_to_contact).abs() < 1e-2 * w_to_contact,
