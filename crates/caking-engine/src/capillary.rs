@@ -410,24 +410,9 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             });
         }
         {
-            let mut k = 0;
-            let eval = &self.eval;
-            let mut released = 0.0;
-            let mut count = 0;
-            self.bridges.retain(|b| {
-                let keep = !eval[k].ruptured;
-                if !keep {
-                    released += b.volume;
-                    count += 1;
-                }
-                k += 1;
-                keep
-            });
+            let (released, count) = drop_ruptured(&mut self.bridges, &mut self.eval);
             self.released += released;
             self.ruptures += count;
-            // Forces of this step come from `eval` (ruptured ones are zero); the gather
-            // below walks the live list, so rebuild the evaluations to match it.
-            self.eval.retain(|e| !e.ruptured);
             self.eval_pairs.clear();
             self.eval_pairs.extend(self.bridges.iter().map(|b| (b.i, b.j)));
             self.adjacency.rebuild(particles.len(), &self.eval_pairs);
@@ -437,14 +422,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
 
     #[inline]
     fn add_forces(&self, p: usize, force: &mut Vec3) {
-        for &e in self.adjacency.of(p) {
-            let f = self.eval[(e >> 1) as usize].force;
-            if e & 1 == 0 {
-                *force += f;
-            } else {
-                *force -= f;
-            }
-        }
+        add_bridge_forces(&self.adjacency, &self.eval, p, force);
     }
 
     fn bridges(&self) -> &[Bridge] {
@@ -488,6 +466,41 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             }
         }
         Ok(())
+    }
+}
+
+/// Removes the bridges whose evaluation says ruptured, and their evaluations, keeping the
+/// order of the rest (forces of this step come from `eval`, ruptured ones are zero; the
+/// gather walks the live list, so the evaluations must match it). Returns the liquid of the
+/// removed bridges [m^3] and their count. Shared by the fixed-volume and constant-suction
+/// stages.
+pub(crate) fn drop_ruptured(bridges: &mut Vec<Bridge>, eval: &mut Vec<BridgeEval>) -> (f64, u64) {
+    let mut k = 0;
+    let (mut released, mut count) = (0.0, 0);
+    bridges.retain(|b| {
+        let keep = !eval[k].ruptured;
+        if !keep {
+            released += b.volume;
+            count += 1;
+        }
+        k += 1;
+        keep
+    });
+    eval.retain(|e| !e.ruptured);
+    (released, count)
+}
+
+/// Adds to `force` the bridge forces on particle `p`: `adjacency` lists its bridges as
+/// `2 k + (0 if p is the bridge's i, 1 if its j)`, `eval[k].force` acts on i, minus it on j.
+#[inline(always)]
+pub(crate) fn add_bridge_forces(adjacency: &Adjacency, eval: &[BridgeEval], p: usize, force: &mut Vec3) {
+    for &e in adjacency.of(p) {
+        let f = eval[(e >> 1) as usize].force;
+        if e & 1 == 0 {
+            *force += f;
+        } else {
+            *force -= f;
+        }
     }
 }
 

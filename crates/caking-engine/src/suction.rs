@@ -32,7 +32,7 @@
 use caking_capillary::kelvin::Liquid;
 use caking_capillary::{BridgeLaw, CapillaryError, SuctionLaw};
 
-use crate::capillary::{gap_of, Bridge, BridgeEval, Formation, Wetting};
+use crate::capillary::{add_bridge_forces, drop_ruptured, gap_of, Bridge, BridgeEval, Formation, Wetting};
 use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
@@ -320,21 +320,9 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
             });
         }
         if self.eval.iter().any(|e| e.ruptured) {
-            let mut k = 0;
-            let eval = &self.eval;
-            let (mut gone, mut count) = (0.0, 0);
-            self.bridges.retain(|b| {
-                let keep = !eval[k].ruptured;
-                if !keep {
-                    gone += b.volume;
-                    count += 1;
-                }
-                k += 1;
-                keep
-            });
+            let (gone, count) = drop_ruptured(&mut self.bridges, &mut self.eval);
             self.evaporated += gone;
             self.ruptures += count;
-            self.eval.retain(|e| !e.ruptured);
             self.refresh_pairs(particles.len());
         }
         Ok(())
@@ -342,14 +330,7 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
 
     #[inline]
     fn add_forces(&self, p: usize, force: &mut Vec3) {
-        for &e in self.adjacency.of(p) {
-            let f = self.eval[(e >> 1) as usize].force;
-            if e & 1 == 0 {
-                *force += f;
-            } else {
-                *force -= f;
-            }
-        }
+        add_bridge_forces(&self.adjacency, &self.eval, p, force);
     }
 
     fn bridges(&self) -> &[Bridge] {
