@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use anyhow::{anyhow, Result};
-use caking_engine::observe::write_atomic;
+use caking_atomic::write as write_atomic;
 use caking_engine::protocol::TensileCurve;
 use plotters::prelude::*;
 

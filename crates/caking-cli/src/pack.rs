@@ -112,8 +112,18 @@ pub fn main(args: PackArgs) -> Result<(), CliError> {
         histogram_max: args.histogram_max,
         histogram_bins: args.histogram_bins,
     };
-    // Check the statistics options before spending time on the packing.
+    // Check the statistics options and the outputs before spending time on the packing.
     check_stats_options(&options)?;
+    let mut outputs = caking_atomic::Outputs::new();
+    for (flag, path) in [
+        ("--out", Some(&args.out)),
+        ("--liggghts", args.liggghts.as_ref()),
+        ("--yade", args.yade.as_ref()),
+    ] {
+        if let Some(path) = path {
+            outputs.add(flag, path).map_err(|e| CliError::Usage(anyhow!(e)))?;
+        }
+    }
 
     let bar = indicatif::ProgressBar::new(1000);
     bar.set_style(

@@ -6,7 +6,8 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::anyhow;
-use caking_engine::observe::{csv_header, csv_row, write_atomic};
+use caking_atomic::write as write_atomic;
+use caking_engine::observe::{csv_header, csv_row};
 use caking_engine::protocol::{Protocol, TensileCurve};
 use caking_engine::Dynamics;
 use caking_scene::phases::{LiquidSource, Phase};

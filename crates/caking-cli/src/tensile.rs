@@ -9,7 +9,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::anyhow;
-use caking_engine::observe::write_atomic;
+use caking_atomic::write as write_atomic;
 use toml::{Table, Value};
 
 use crate::CliError;

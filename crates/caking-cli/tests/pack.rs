@@ -240,3 +240,52 @@ fn same_seed_writes_the_same_bytes_and_the_table_names_the_statistics() {
     assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn colliding_outputs_and_special_files_are_refused_before_any_work() {
+    let dir = temp_dir("collide");
+    let same = dir.join("same.csv");
+    std::fs::write(&same, "keep").unwrap();
+    let base = [
+        "pack",
+        "--n",
+        "20",
+        "--porosity",
+        "0.5",
+        "--radius",
+        "2e-6",
+        "--periodic",
+        "none",
+    ];
+    let spelled = format!("{}/./same.csv", dir.display());
+    let cases: [(Vec<&str>, &str); 3] = [
+        (
+            vec![
+                "--out",
+                same.to_str().unwrap(),
+                "--liggghts",
+                same.to_str().unwrap(),
+            ],
+            "--liggghts",
+        ),
+        (
+            vec!["--out", same.to_str().unwrap(), "--yade", spelled.as_str()],
+            "--yade",
+        ),
+        (vec!["--out", "/dev/null"], "special file"),
+    ];
+    for (extra, needle) in cases {
+        let mut args = base.to_vec();
+        args.extend(&extra);
+        let o = caking(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert_eq!(std::fs::read_to_string(&same).unwrap(), "keep", "{args:?}");
+    }
+    assert!(!std::fs::symlink_metadata("/dev/null")
+        .unwrap()
+        .file_type()
+        .is_file());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -9,7 +9,7 @@
 //! Modules: [`vec3`] (the vector type), [`domain`] (box, periodicity), [`particles`]
 //! (state), [`neighbours`] (cell list, Verlet list), [`contact`] (seed eq. 5, Hertz, van der
 //! Waals), [`capillary`] (seed eq. 6), [`sim`] (the step, walls, servo walls, damping,
-//! energy account), [`observe`] (measurements, CSV rows, VTK, atomic writes),
+//! energy account), [`observe`] (measurements, CSV rows, VTK),
 //! [`suction`] (bridges at constant suction: humidity via Kelvin), [`checkpoint`]
 //! (versioned checkpoint and restart), [`dynamics`] (an object-safe view
 //! for run-time callers), [`exec`] (deterministic parallelism), [`protocol`] (the REV

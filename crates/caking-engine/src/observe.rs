@@ -1,13 +1,10 @@
-//! Measurements of a simulation state, and the files they go to (CSV series, VTK
-//! snapshots), written atomically (temporary file, then rename).
+//! Measurements of a simulation state, and the text of the files they go to (CSV series, VTK
+//! snapshots); callers write that text with the one atomic writer, `caking_atomic::write`.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
 
 use crate::capillary::Wetting;
 use crate::contact::{ContactLaw, PairGeometry};
-use crate::error::EngineError;
 use crate::sim::Simulation;
 use crate::vec3::Vec3;
 
@@ -243,25 +240,4 @@ pub fn csv_row(o: &Observables) -> String {
         let _ = write!(s, ",{:e},{:e},{:e}", f.x, f.y, f.z);
     }
     s
-}
-
-/// Writes `contents` to `path` atomically: a temporary file in the same folder, flushed,
-/// then renamed over the target (so a reader never sees a half-written file).
-pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), EngineError> {
-    let io = |e: std::io::Error| EngineError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    };
-    let mut tmp = PathBuf::from(path);
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    tmp.set_file_name(format!(".{name}.tmp"));
-    {
-        let mut f = std::fs::File::create(&tmp).map_err(io)?;
-        f.write_all(contents).map_err(io)?;
-        f.sync_all().map_err(io)?;
-    }
-    std::fs::rename(&tmp, path).map_err(io)
 }

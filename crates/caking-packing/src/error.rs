@@ -61,6 +61,9 @@ pub enum PackingError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// An output could not be written, or would replace something that is not a regular file.
+    #[error(transparent)]
+    Write(#[from] caking_atomic::WriteError),
     /// A malformed line in a packing file.
     #[error("{}:{line}: {message}", path.display())]
     Parse {

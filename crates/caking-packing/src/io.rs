@@ -20,8 +20,7 @@
 //! same `f64`, so a packing survives a write and a read bit for bit.
 
 use std::fmt::Write as _;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::{Domain, Packing, PackingError};
 
@@ -158,39 +157,10 @@ impl Packing {
     }
 }
 
-/// Writes `bytes` to `path` atomically: a temporary file in the same folder, flushed to
-/// disk, then renamed over `path`, so a reader never sees a half-written file.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PackingError> {
-    let io = |source| PackingError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let name = path.file_name().ok_or_else(|| {
-        io(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a file name",
-        ))
-    })?;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let mut tmp_name = std::ffi::OsString::from(".");
-    tmp_name.push(name);
-    tmp_name.push(format!(".tmp{}", std::process::id()));
-    let tmp = dir.join(tmp_name);
-    let result = (|| {
-        let mut file = std::fs::File::create(&tmp)?;
-        file.write_all(bytes)?;
-        file.sync_all()?;
-        drop(file);
-        std::fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io(e));
-    }
-    Ok(())
+/// Writes `bytes` to `path` with the one atomic writer (`caking_atomic::write`: a temporary
+/// file in the same folder, then a rename; never over anything but a regular file).
+fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PackingError> {
+    caking_atomic::write(path, bytes).map_err(PackingError::from)
 }
 
 fn parse_csv(text: &str, path: &Path) -> Result<Packing, PackingError> {

@@ -71,7 +71,7 @@
 //!
 //! [`Packing::write_csv`] and [`Packing::read_csv`] (see [`io`] for the format),
 //! [`Packing::write_liggghts`] (cgs, `atom_style granular`) and [`Packing::write_yade`]
-//! (`ymport.text`). All writers are atomic ([`write_atomically`]).
+//! (`ymport.text`). All writers are atomic (`caking_atomic::write`).
 
 // Loops over the three axes index several arrays at once; `for k in 0..3` says that best.
 #![allow(clippy::needless_range_loop)]
@@ -92,7 +92,6 @@ pub use generate::{
     pack, pack_with, validate, PackOptions, PackReport, PackRequest, Progress, StageTiming, MAX_COUNT,
     MAX_OVERLAP, MAX_POROSITY, MIN_POROSITY, RELAX_TOLERANCE,
 };
-pub use io::write_atomically;
 pub use packing::Packing;
 pub use psd::{SizeDistribution, MAX_SIZE_RATIO};
 pub use stats::{statistics, BondOrder, Fabric, GapHistogram, Shell, Statistics, StatsOptions};
