@@ -12,12 +12,12 @@ use caking_capillary::{BridgeInput, BridgeLaw, LawKind};
 use crate::bridge_figures::{SEED_RADIUS, WATER_GAMMA};
 use crate::table::Table;
 
-/// Bridge volumes of the grid, V* = V / V_particle (issue 2: 1e-4 to 0.05), ten per
+/// Bridge volumes of the grid, V* = V / V_particle (1e-4 to 0.05, the range the project promises), ten per
 /// factor 500, log-spaced: 1e-4 x 500^(i/9).
 pub const GRID_VOLUMES: [f64; 10] = [
     1e-4, 1.995e-4, 3.98e-4, 7.94e-4, 1.585e-3, 3.16e-3, 6.3e-3, 1.257e-2, 2.507e-2, 5e-2,
 ];
-/// Contact angles of the grid [deg] (issue 2).
+/// Contact angles of the grid [deg].
 pub const GRID_THETAS: [f64; 3] = [0.0, 20.0, 40.0];
 /// Gaps of the grid as fractions of the exact rupture gap, contact to just before rupture.
 pub const GRID_GAP_FRACTIONS: [f64; 25] = [

@@ -25,7 +25,7 @@ use crate::plot::{self, Curve, PlotSpec};
 use crate::report::{Check, Report};
 use crate::table::Table;
 
-/// Relative tolerance against YADE's double pair curves (issue 6). Both sides evaluate the
+/// Relative tolerance against YADE's double pair curves. Both sides evaluate the
 /// same closed form in f64 from the same doubles (YADE's recorded gap, its phys.theta in
 /// radians, the volume it was given), so they can differ only by rounding: a different
 /// operation order or libm call (e.g. `powi(3)` for `pow(x, 3.0)`) costs a few ulps times
@@ -38,7 +38,7 @@ pub const YADE_REL_TOL: f64 = 1e-9;
 /// `pow(V*, 2.0/3.0)`, the project `cbrt`; the two differ by a few ulps (1/3.0 is not 1/3).
 pub const RUPTURE_REL_TOL: f64 = 1e-14;
 
-/// Relative tolerance against LIGGGHTS (issue 6). The run is in cgs and converted to SI:
+/// Relative tolerance against LIGGGHTS. The run is in cgs and converted to SI:
 /// the conversion and LIGGGHTS's own operation order add ~1e-15; the bond volume is the one
 /// LIGGGHTS used (its 1333.333333 for 4000/3 included, see the xtask). 1e-6 is the issue's
 /// figure; a wrong radius convention (R vs R/2) or volume rule fails it by far.

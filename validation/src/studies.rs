@@ -1,4 +1,4 @@
-//! REV runs for figure 7 and the four accuracy/cost studies of issue 5: a run is a
+//! REV runs for figure 7 and the four accuracy/cost studies: a run is a
 //! [`RevSpec`] (packing size and seed, saturation, wall speed, time step, bridge law), an
 //! energy-balance check is an [`EnergySpec`]; [`run_jobs`] runs a list of them on worker
 //! threads (each simulation single-threaded, independent runs in parallel: the efficient

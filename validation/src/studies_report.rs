@@ -1,4 +1,4 @@
-//! What accuracy costs in time (issue 5 item 4): four studies on the seed's REV, each a
+//! What accuracy costs in time (the accuracy/cost studies): four studies on the seed's REV, each a
 //! table and an SVG plot in the report with the wall time of every run, and the choice of
 //! the figure-7 defaults from them (strength within [`CRITERION`] of the converged value
 //! at the least cost):

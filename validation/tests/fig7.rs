@@ -60,7 +60,7 @@ fn strength_rises_with_saturation_and_rumpf_uses_the_runs_statistics() {
 }
 
 /// The section on 40-particle REVs (two packings): `strength.csv` has exactly the columns
-/// of issue 5 and one row per saturation holding the mean over the packings; every curve
+/// the report promises and one row per saturation holding the mean over the packings; every curve
 /// and the per-packing table are written; the section and its checks are in the report.
 #[test]
 fn figure7_section_writes_the_issue_columns_and_seed_means() {

@@ -1,6 +1,5 @@
 //! `cargo xtask bench [--peers] [--steps N] [--threads 1,2] [--repeat K] [--caking LIST]`: throughput of caking's engine on
-//! the seed's REV, side by side with LIGGGHTS 3.8.0 and YADE 2023.02a on the same packing
-//! (issue 4 item 9, issue 6 item 3).
+//! the seed's REV, side by side with LIGGGHTS 3.8.0 and YADE 2023.02a on the same packing.
 //!
 //! One command, in order:
 //! 1. the REV packing from caking-packing (10 000 spheres, R = 2.285 um, porosity 0.5,

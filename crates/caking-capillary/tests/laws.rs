@@ -124,7 +124,7 @@ fn toroidal_contact_force_matches_physics_md(#[case] volume_star: f64, #[case] e
 
 #[test]
 fn toroidal_force_star_at_volume_star_001_is_2456() {
-    // Issue 2's CLI check: `caking bridge --model toroidal --gap 0 --volume-star 0.01`
+    // The README's CLI check: `caking bridge --model toroidal --gap 0 --volume-star 0.01`
     // gives F* near 2.456 (= 0.7817 pi, physics.md); half a unit of the last digit.
     let input = BridgeInput::from_star(R, 0.0, 0.01, 0.0, GAMMA);
     let f = force_star(

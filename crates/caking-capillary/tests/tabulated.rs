@@ -23,8 +23,7 @@ fn exact_curve(v_star: f64, theta: f64, gaps: &[f64]) -> Vec<Option<f64>> {
 }
 
 /// Off-grid points (none of these V*, theta or s/s_c is a node): the table must stay within
-/// 0.5 % of the exact force, the accuracy the project promises for the tabulated law
-/// (issue 2).
+/// 0.5 % of the exact force, the accuracy the project promises for the tabulated law.
 #[rstest]
 fn table_within_half_percent_of_exact_off_grid(
     #[values(1.7e-5, 3.3e-4, 0.0061, 0.047, 0.093)] v_star: f64,

@@ -194,7 +194,7 @@ fn small_pack_writes_its_files_and_prints_json_statistics() {
     let text = std::fs::read_to_string(&csv).unwrap();
     assert!(text.starts_with("# box_min = "));
     assert!(text.contains("# periodic = true true false\n# seed = 3\n"));
-    // Issue 3: the porosity recomputed from the file's own box and radii is within 0.002.
+    // The promised accuracy: the porosity recomputed from the file's own box and radii is within 0.002.
     assert!((porosity_of_file(&text) - 0.5).abs() <= 0.002);
     assert_eq!(text.lines().filter(|l| !l.starts_with('#')).count(), 401);
 

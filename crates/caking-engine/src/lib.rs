@@ -12,8 +12,8 @@
 //! energy account), [`observe`] (measurements, CSV rows, VTK),
 //! [`suction`] (bridges at constant suction: humidity via Kelvin), [`checkpoint`]
 //! (versioned checkpoint and restart), [`dynamics`] (an object-safe view
-//! for run-time callers), [`exec`] (deterministic parallelism), [`protocol`] (the REV
-//! protocol of issue 5), [`error`].
+//! for run-time callers), [`exec`] (deterministic parallelism), [`protocol`] (the seed's REV
+//! protocol), [`error`].
 //!
 //! Zero cost: a disabled part is a type, not a flag. [`Off`] (no tangential force) has
 //! history `()` and stores no torque; [`NoCapillary`] is zero-sized and its stage methods

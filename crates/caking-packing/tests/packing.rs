@@ -253,9 +253,9 @@ fn generated_packing_meets_porosity_overlap_and_box_bounds(
 ) {
     let p = generate(&request(n, porosity, periodic, 7));
     assert_eq!(p.len(), n);
-    // Issue 3: within +-0.002 of the target (by construction it is exact to rounding).
+    // The promised accuracy: within +-0.002 of the target (by construction it is exact to rounding).
     assert!((p.porosity() - porosity).abs() <= 0.002);
-    // Issue 3: largest overlap under 1e-3 R, checked by an all-pairs scan with minimum images.
+    // The promise: largest overlap under 1e-3 R, checked by an all-pairs scan with minimum images.
     let (worst, _) = brute_force(&p, 0.0);
     assert!(worst < 1e-3, "largest overlap {worst}");
     // No sphere outside a wall; periodic centres inside the box.
@@ -304,7 +304,7 @@ fn seed_porosity_packing_is_isotropic_and_amorphous() {
     let shell = &s.shells[0];
     // Cell-list statistics agree with the all-pairs count.
     assert_eq!(shell.pairs, brute_force(&p, 0.3).1);
-    // Issue 3: fabric within 5 % of isotropic. With ~13 000 bonds the sampling error of an
+    // The promise: fabric within 5 % of isotropic. With ~13 000 bonds the sampling error of an
     // eigenvalue is ~1 % of 1/3, so 5 % has a wide margin.
     let f = shell.fabric.as_ref().unwrap();
     assert!(f.anisotropy < 0.05, "anisotropy {}", f.anisotropy);

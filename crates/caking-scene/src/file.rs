@@ -86,7 +86,7 @@ pub struct ParticlesTable {
 }
 
 /// `[particles.packing]`: a seeded random packing of `count` spheres at `porosity` made by
-/// caking-packing (growth and relaxation, issue 3) when the scene loads; the box is the
+/// caking-packing (growth and relaxation) when the scene loads; the box is the
 /// packing's, periodic along `[domain] periodic` (default all axes) and bounded elsewhere.
 /// Sizes: `radius` (monosized), or `radius_min` and `radius_max` (uniform), or `median`
 /// and `sigma` (log-normal, ln r normal, truncated at 3 sigma).

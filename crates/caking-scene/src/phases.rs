@@ -1,4 +1,4 @@
-//! The scene's protocol phases (`[[phase]]` tables, issue 5): validated values, run in order
+//! The scene's protocol phases (`[[phase]]` tables): validated values, run in order
 //! by the CLI through [`caking_engine::protocol::Protocol`].
 //!
 //! ```toml

@@ -219,7 +219,7 @@ fn packing_table_makes_a_random_packing_at_its_porosity() {
         .iter()
         .map(|s| 4.0 / 3.0 * std::f64::consts::PI * s.radius.powi(3))
         .sum();
-    // caking-packing sizes the box for the porosity exactly (issue 3); rounding only.
+    // caking-packing sizes the box for the porosity exactly; rounding only.
     assert!((1.0 - solid / (l.x * l.y * l.z) - 0.5).abs() < 1e-9);
     // The same seed gives the same packing, a different one another.
     let again = load(&write("pk2.toml", REV)).unwrap();

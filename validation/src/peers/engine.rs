@@ -23,7 +23,7 @@ pub const COLLISION_RADIUS: f64 = 2.285e-6;
 pub const COLLISION_DENSITY: f64 = 1500.0;
 
 /// Largest |overlap_caking - overlap_LIGGGHTS| / (v / w_d) allowed over the whole
-/// collision (issue 6: "within 1e-6 of the peers"). Same integrator, same dt, same
+/// collision (the promise: "within 1e-6 of the peers"). Same integrator, same dt, same
 /// velocity seen by the dashpot: only rounding differs. LIGGGHTS's positions are cgs
 /// doubles ~4.6e-4 cm whose difference gives an overlap of ~1e-9 cm, so the dumped overlap
 /// carries ~1e-16 x 4.6e-4 / 1e-9 ~ 5e-11 relative error, far below 1e-6.

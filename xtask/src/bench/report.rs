@@ -9,7 +9,7 @@ use serde_json::json;
 use super::caking::PackingFiles;
 use super::{loadavg, BenchScene, Measurement};
 
-/// Issue 4's targets: caking at least this many times LIGGGHTS on one thread ...
+/// The project's targets: caking at least this many times LIGGGHTS on one thread ...
 pub const TARGET_RATIO: f64 = 2.0;
 /// ... and at least this speed-up from one to two threads.
 pub const TARGET_SPEEDUP: f64 = 1.7;

@@ -116,7 +116,7 @@ pub const YADE_LAWS: [&str; 6] = [
     "Lambert",
     "Soulie",
 ];
-/// Bridge volume over particle volume of the pair curves (issue 6).
+/// Bridge volume over particle volume of the pair curves.
 pub const V_STARS: [f64; 4] = [1e-5, 1e-3, 1e-2, 5e-2];
 /// Contact angles of the YADE pair curves [deg] (YADE takes degrees).
 pub const THETAS_DEG: [f64; 2] = [0.0, 20.0];
