@@ -13,7 +13,7 @@
 //! [`suction`] (bridges at constant suction: humidity via Kelvin), [`checkpoint`]
 //! (versioned checkpoint and restart), [`dynamics`] (an object-safe view
 //! for run-time callers), [`exec`] (deterministic parallelism), [`protocol`] (the seed's REV
-//! protocol), [`error`].
+//! protocol), [`tensile`] (the tensile test, resumable), [`error`].
 //!
 //! Zero cost: a disabled part is a type, not a flag. [`Off`] (no tangential force) has
 //! history `()` and stores no torque; [`NoCapillary`] is zero-sized and its stage methods
@@ -34,6 +34,7 @@ pub mod particles;
 pub mod protocol;
 pub mod sim;
 pub mod suction;
+pub mod tensile;
 pub mod vec3;
 
 pub use capillary::{CapillaryParams, CapillaryStage, Formation, NoCapillary, VolumeRule, Wetting};

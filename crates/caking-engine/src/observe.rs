@@ -201,29 +201,32 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
     }
 }
 
-/// The CSV header of [`csv_row`].
+/// The CSV header of [`csv_row`]: every column named with its unit (`_s`, `_j`, `_m3`,
+/// `_pa`, `_n`; counts and the phase's kind have none), after the step and the phase.
 pub fn csv_header(walls: usize) -> String {
     let mut s = String::from(
-        "step,time,kinetic_energy,elastic_energy,contacts,bridges,liquid_in_bridges,liquid_released,\
-         stress_xx,stress_yy,stress_zz,stress_xy,stress_xz,stress_yz,work_capillary,work_gravity,dissipated",
+        "step,phase,time_s,kinetic_energy_j,elastic_energy_j,contacts,bridges,liquid_in_bridges_m3,\
+         liquid_released_m3,stress_xx_pa,stress_yy_pa,stress_zz_pa,stress_xy_pa,stress_xz_pa,stress_yz_pa,\
+         work_capillary_j,work_gravity_j,dissipated_j",
     );
     for w in 0..walls {
-        let _ = write!(s, ",wall{w}_fx,wall{w}_fy,wall{w}_fz");
+        let _ = write!(s, ",wall{w}_fx_n,wall{w}_fy_n,wall{w}_fz_n");
     }
     s
 }
 
-/// One CSV row of observables (full precision).
-pub fn csv_row(o: &Observables) -> String {
+/// One CSV row of observables (full precision) in the phase of kind `phase`. Quantities the
+/// run does not track (the energy columns without energy tracking, NaN in [`Observables`])
+/// are left empty rather than written as NaN.
+pub fn csv_row(o: &Observables, phase: &str) -> String {
     let st = &o.stress;
-    let mut s = format!(
-        "{},{:e},{:e},{:e},{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
-        o.step,
+    let mut s = format!("{},{phase}", o.step);
+    let values = [
         o.time,
         o.kinetic_energy,
         o.elastic_energy,
-        o.contacts,
-        o.bridges,
+        f64::NAN,
+        f64::NAN,
         o.liquid_in_bridges,
         o.liquid_released,
         st[0][0],
@@ -234,8 +237,22 @@ pub fn csv_row(o: &Observables) -> String {
         st[1][2],
         o.work_capillary,
         o.work_gravity,
-        o.dissipated
-    );
+        o.dissipated,
+    ];
+    for (k, v) in values.iter().enumerate() {
+        match k {
+            3 => {
+                let _ = write!(s, ",{}", o.contacts);
+            }
+            4 => {
+                let _ = write!(s, ",{}", o.bridges);
+            }
+            _ if v.is_nan() => s.push(','),
+            _ => {
+                let _ = write!(s, ",{v:e}");
+            }
+        }
+    }
     for f in &o.wall_forces {
         let _ = write!(s, ",{:e},{:e},{:e}", f.x, f.y, f.z);
     }

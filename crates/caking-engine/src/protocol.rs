@@ -3,25 +3,8 @@
 //! minimum of kinetic energy), and [`tensile`] (bottom layer fixed, top layer pulled up),
 //! with the stress measures of the tensile curve.
 //!
-//! Geometry: the box must be open (not periodic) along z; x and y may be periodic. The
-//! boundary layers are kinematic groups ([`Particles::add_group`]): the particles whose
-//! centre lies within `layer_thickness` of the box bottom (top) follow the fixed (moving)
-//! wall, as in the seed ("the particles of both lower and upper sides are subjected to the
-//! same kinematic conditions as the fixed and mobile walls").
-//!
-//! Stress measures of one state, tension positive, A = L_x L_y the box cross-section:
-//! - **cross-section** (the seed's): the z-resultant of the forces (bridge + contact) that
-//!   the particles above the plane z = z_mid exert on those below, over A; z_mid is the
-//!   middle between the two layers' current reference heights;
-//! - **reactions**: the z-force on the driven (top) layer from the particles outside it,
-//!   over A (sign flipped so that tension is positive), and likewise for the fixed layer;
-//! - **Love-Weber** sigma_zz of [`Simulation::observe`] (box volume).
-//!
-//! At quasi-static equilibrium, with no gravity and no walls, the force balance of the slab
-//! between any two horizontal planes makes the three first measures equal; the inertia of
-//! the sample makes them differ in a dynamic test, which is how the test speed is judged.
-//!
-//! [`Particles::add_group`]: crate::particles::Particles::add_group
+//! The tensile test itself (layers, stress measures, the pull) is in [`crate::tensile`],
+//! re-exported here.
 
 use caking_capillary::BridgeLaw;
 
@@ -32,8 +15,12 @@ use crate::particles::Motion;
 use crate::sim::Simulation;
 use crate::vec3::Vec3;
 
+pub use crate::tensile::{
+    measure, tensile, tensile_observed, Layers, Pull, Role, StressSample, TensileCurve, TensileOptions,
+};
+
 /// What [`distribute_liquid`] did.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LiquidReport {
     /// Saturation degree nu [-].
     pub saturation: f64,
@@ -120,7 +107,7 @@ pub fn capillary_energy_scale<C: ContactLaw, W: Wetting>(sim: &Simulation<C, W>)
 }
 
 /// Settings of [`equilibrate`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EquilibrateOptions {
     /// Threshold on the kinetic energy relative to [`capillary_energy_scale`]: converged when
     /// KE < `relative_threshold` x N_b F_mean R_mean over a whole window. Default 1e-6.
@@ -156,7 +143,7 @@ impl Default for EquilibrateOptions {
 }
 
 /// How [`equilibrate`] ended.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Equilibrium {
     /// Whether the kinetic energy stayed below the threshold over a whole window.
     pub converged: bool,
@@ -187,7 +174,7 @@ pub fn equilibrate<C: ContactLaw, W: Wetting>(
 }
 
 /// One kinetic-energy sample of [`equilibrate_observed`].
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RestSample {
     /// Simulated time since the phase started [s].
     pub time: f64,
@@ -235,418 +222,89 @@ fn run_to_rest<C: ContactLaw, W: Wetting>(
     options: &EquilibrateOptions,
     progress: &mut dyn FnMut(&RestSample),
 ) -> Result<Equilibrium, EngineError> {
-    let window = options.window_critical_steps * sim.time_step_check().critical;
-    let (t0, s0) = (sim.time, sim.step);
-    let mut below_since: Option<f64> = None;
-    let mut converged = false;
-    let (mut ke, mut threshold);
-    let factor = options
-        .quench_critical_steps
-        .map(|q| (-sim.dt / (q * sim.time_step_check().critical)).exp());
+    let mut rest = Rest::start(sim, options);
     loop {
+        let (sample, end) = rest.sample(sim, options)?;
+        progress(&sample);
+        if let Some(e) = end {
+            return Ok(e);
+        }
+    }
+}
+
+/// An equilibration in progress, between two kinetic-energy samples: what the rest of the
+/// phase depends on beyond the simulation's state, so that a checkpoint holding it resumes
+/// [`equilibrate`] with the same bits.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Rest {
+    /// Simulated time at the start of the phase [s].
+    pub start_time: f64,
+    /// Step at the start of the phase.
+    pub start_step: u64,
+    /// Time [s] since which the kinetic energy has stayed below the threshold, if it has.
+    pub below_since: Option<f64>,
+    /// The window [s]: `window_critical_steps` critical steps of the state at the start.
+    pub window: f64,
+    /// Velocity factor of the quench per step, exp(-dt / tau) (from the critical step at the
+    /// start), if it acts.
+    pub quench_factor: Option<f64>,
+}
+
+impl Rest {
+    /// Starts an equilibration at the current state; the critical step of this state sets
+    /// the window and the quench for the whole phase (the options are checked by
+    /// [`equilibrate_observed`]).
+    pub fn start<C: ContactLaw, W: Wetting>(sim: &Simulation<C, W>, options: &EquilibrateOptions) -> Rest {
+        let critical = sim.time_step_check().critical;
+        Rest {
+            start_time: sim.time,
+            start_step: sim.step,
+            below_since: None,
+            window: options.window_critical_steps * critical,
+            quench_factor: options
+                .quench_critical_steps
+                .map(|q| (-sim.dt / (q * critical)).exp()),
+        }
+    }
+
+    /// Runs `check_every` steps (with the quench) and samples the kinetic energy; the
+    /// [`Equilibrium`] once the phase has ended (converged, or the time limit reached).
+    pub fn sample<C: ContactLaw, W: Wetting>(
+        &mut self,
+        sim: &mut Simulation<C, W>,
+        options: &EquilibrateOptions,
+    ) -> Result<(RestSample, Option<Equilibrium>), EngineError> {
         for _ in 0..options.check_every {
             sim.advance()?;
-            if let Some(f) = factor {
+            if let Some(f) = self.quench_factor {
                 quench(sim, f);
             }
         }
-        ke = sim.particles.kinetic_energy();
-        threshold = options.relative_threshold * capillary_energy_scale(sim);
-        progress(&RestSample {
-            time: sim.time - t0,
+        let ke = sim.particles.kinetic_energy();
+        let threshold = options.relative_threshold * capillary_energy_scale(sim);
+        let sample = RestSample {
+            time: sim.time - self.start_time,
             kinetic_energy: ke,
             threshold,
-        });
+        };
+        let mut converged = false;
         if ke < threshold || (threshold == 0.0 && ke == 0.0) {
-            let since = *below_since.get_or_insert(sim.time);
-            if sim.time - since >= window {
-                converged = true;
-                break;
-            }
+            let since = *self.below_since.get_or_insert(sim.time);
+            converged = sim.time - since >= self.window;
         } else {
-            below_since = None;
+            self.below_since = None;
         }
-        if sim.time - t0 >= options.max_time {
-            break;
-        }
-    }
-    Ok(Equilibrium {
-        converged,
-        steps: sim.step - s0,
-        time: sim.time - t0,
-        kinetic_energy: ke,
-        threshold,
-        bridges: sim.wetting.evaluations().len(),
-        mean_bridge_force: mean_bridge_force(sim),
-    })
-}
-
-/// Role of a particle in the tensile test.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Role {
-    /// Free particle of the sample.
-    Free,
-    /// Member of the fixed bottom layer.
-    Bottom,
-    /// Member of the driven top layer.
-    Top,
-}
-
-/// The two kinematic boundary layers of the tensile test.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Layers {
-    /// Role of each particle.
-    pub role: Vec<Role>,
-    /// Kinematic group of the bottom layer.
-    pub bottom_group: usize,
-    /// Kinematic group of the top layer.
-    pub top_group: usize,
-    /// Particles in the bottom layer.
-    pub bottom_count: usize,
-    /// Particles in the top layer.
-    pub top_count: usize,
-    /// Reference height of the bottom layer (box bottom) [m].
-    pub z_bottom: f64,
-    /// Reference height of the top layer at fixing time (box top) [m].
-    pub z_top: f64,
-    /// Layer thickness [m].
-    pub thickness: f64,
-}
-
-impl Layers {
-    /// Makes the particles whose centre is within `thickness` of the box bottom (top) a
-    /// kinematic group at rest (both groups start at rest; [`tensile`] sets the top one
-    /// moving). Particles already kinematic are left in their group and counted as free
-    /// for the stress measures only if outside both layers.
-    ///
-    /// Errors: `thickness` not positive, a box periodic in z, an empty layer, or layers that
-    /// overlap (thickness over half the box height).
-    pub fn fix<C: ContactLaw, W: Wetting>(
-        sim: &mut Simulation<C, W>,
-        thickness: f64,
-    ) -> Result<Self, EngineError> {
-        require_positive("tensile.layer_thickness", thickness)?;
-        if sim.domain.periodic[2] {
-            return Err(EngineError::InvalidSetup(
-                "tensile: the box must not be periodic along z (the layers are its bottom and top)".into(),
-            ));
-        }
-        let (z_bottom, z_top) = (sim.domain.min.z, sim.domain.max.z);
-        if 2.0 * thickness >= z_top - z_bottom {
-            return Err(EngineError::InvalidParameter {
-                name: "tensile.layer_thickness".into(),
-                value: thickness,
-                requirement: "less than half the box height",
-            });
-        }
-        let p = &mut sim.particles;
-        let bottom_group = p.add_group(Vec3::ZERO);
-        let top_group = p.add_group(Vec3::ZERO);
-        let mut role = vec![Role::Free; p.len()];
-        let (mut nb, mut nt) = (0, 0);
-        for (i, r) in role.iter_mut().enumerate() {
-            let z = p.position[i].z;
-            if z - z_bottom <= thickness {
-                p.set_kinematic(i, bottom_group)?;
-                *r = Role::Bottom;
-                nb += 1;
-            } else if z_top - z <= thickness {
-                p.set_kinematic(i, top_group)?;
-                *r = Role::Top;
-                nt += 1;
-            }
-        }
-        if nb == 0 || nt == 0 {
-            return Err(EngineError::InvalidSetup(format!(
-                "tensile: empty layer (bottom {nb}, top {nt} particles) for thickness {thickness:e} m"
-            )));
-        }
-        Ok(Layers {
-            role,
-            bottom_group,
-            top_group,
-            bottom_count: nb,
-            top_count: nt,
-            z_bottom,
-            z_top,
-            thickness,
-        })
-    }
-}
-
-/// Settings of [`tensile`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TensileOptions {
-    /// Velocity of the top layer along +z [m/s] (the seed: 1e-4).
-    pub velocity: f64,
-    /// Displacement of the top layer at which the test ends, over the mean radius [-].
-    pub max_displacement_ratio: f64,
-    /// End earlier once, after the peak, the cross-section stress has stayed below this
-    /// fraction of the peak for `stop_window_ratio` (softened); `None`: run to the end.
-    pub stop_below_fraction: Option<f64>,
-    /// Displacement over the radius during which the stress must stay below
-    /// `stop_below_fraction` x peak before the early end [-].
-    pub stop_window_ratio: f64,
-    /// Steps between samples of the curve.
-    pub sample_every: u64,
-}
-
-impl Default for TensileOptions {
-    fn default() -> Self {
-        TensileOptions {
-            velocity: 1e-4,
-            max_displacement_ratio: 1.0,
-            stop_below_fraction: None,
-            stop_window_ratio: 0.05,
-            sample_every: 50,
-        }
-    }
-}
-
-/// The stress measures of one state of the tensile test (tension positive).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct StressSample {
-    /// Time since the start of the pull [s].
-    pub time: f64,
-    /// Displacement of the top layer [m].
-    pub displacement: f64,
-    /// Displacement over the mean radius [-].
-    pub displacement_ratio: f64,
-    /// Cross-section stress at z_mid (bridges + contacts) [Pa].
-    pub cross_section: f64,
-    /// Bridge part of the cross-section stress [Pa] (the seed's "resultant of capillary
-    /// force acting on the cross section").
-    pub cross_section_capillary: f64,
-    /// Reaction on the driven (top) layer over the area [Pa].
-    pub reaction_top: f64,
-    /// Reaction on the fixed (bottom) layer over the area [Pa].
-    pub reaction_bottom: f64,
-    /// Love-Weber sigma_zz [Pa] (box volume).
-    pub love_weber_zz: f64,
-    /// Live bridges.
-    pub bridges: usize,
-    /// Coordination number k = 2 N_b / N (bridges per particle, each bridge counted at
-    /// both ends) [-].
-    pub coordination: f64,
-    /// Mean bridge force [N].
-    pub mean_bridge_force: f64,
-    /// Kinetic energy of the free particles [J].
-    pub kinetic_energy: f64,
-}
-
-/// A tensile curve and its peak.
-#[derive(Debug, Clone, PartialEq)]
-pub struct TensileCurve {
-    /// Samples in order (the first at zero displacement).
-    pub samples: Vec<StressSample>,
-    /// Index of the sample with the largest cross-section stress.
-    pub peak: usize,
-    /// Strength: the peak cross-section stress [Pa].
-    pub strength: f64,
-    /// Cross-section area A = L_x L_y [m^2].
-    pub area: f64,
-    /// Top-layer velocity [m/s].
-    pub velocity: f64,
-    /// Mean radius [m].
-    pub radius: f64,
-    /// Steps run.
-    pub steps: u64,
-}
-
-impl TensileCurve {
-    /// The sample at the peak.
-    pub fn peak_sample(&self) -> &StressSample {
-        &self.samples[self.peak]
-    }
-
-    /// Whether the curve rises to an interior peak and softens: the peak exceeds the first
-    /// sample by `rise` x peak, is not the last sample, and the last sample is below
-    /// `(1 - soften)` x peak.
-    pub fn rises_peaks_softens(&self, rise: f64, soften: f64) -> bool {
-        let first = self.samples[0].cross_section;
-        let last = self.samples[self.samples.len() - 1].cross_section;
-        self.strength > 0.0
-            && self.strength - first >= rise * self.strength
-            && self.peak + 1 < self.samples.len()
-            && last <= (1.0 - soften) * self.strength
-    }
-}
-
-/// The stress measures of the current state (from the forces of the last step).
-/// `displacement` is the top layer's displacement since it was fixed [m]; z_mid is
-/// (z_bottom + z_top + displacement) / 2.
-pub fn measure<C: ContactLaw, W: Wetting>(
-    sim: &Simulation<C, W>,
-    layers: &Layers,
-    displacement: f64,
-    with_love_weber: bool,
-) -> StressSample {
-    let p = &sim.particles;
-    let l = sim.domain.lengths();
-    let area = l.x * l.y;
-    let z_mid = 0.5 * (layers.z_bottom + layers.z_top + displacement);
-    let role = &layers.role;
-    // Accumulators: force on the lower particle from the upper across z_mid, force on the
-    // top layer and on the bottom layer from outside.
-    let (mut cross, mut cross_cap, mut top, mut bottom) = (0.0, 0.0, 0.0, 0.0);
-    let mut add = |i: usize, j: usize, f_on_i: f64, capillary: bool| {
-        let (zi, zj) = (p.position[i].z, p.position[j].z);
-        if (zi < z_mid) != (zj < z_mid) {
-            // Force on the lower particle, z component.
-            let f_lower = if zi < zj { f_on_i } else { -f_on_i };
-            cross += f_lower;
-            if capillary {
-                cross_cap += f_lower;
-            }
-        }
-        match (role[i], role[j]) {
-            (Role::Top, r) if r != Role::Top => top += f_on_i,
-            (r, Role::Top) if r != Role::Top => top -= f_on_i,
-            _ => {}
-        }
-        match (role[i], role[j]) {
-            (Role::Bottom, r) if r != Role::Bottom => bottom += f_on_i,
-            (r, Role::Bottom) if r != Role::Bottom => bottom -= f_on_i,
-            _ => {}
-        }
-    };
-    for (k, &(i, j)) in sim.neighbours.pairs.iter().enumerate() {
-        let pf = &sim.pair_force[k];
-        if pf.touching() {
-            add(i as usize, j as usize, pf.force.z, false);
-        }
-    }
-    let evals = sim.wetting.evaluations();
-    for (&(i, j), e) in sim.wetting.last_pairs().iter().zip(evals) {
-        add(i as usize, j as usize, e.force.z, true);
-    }
-    let n_b = evals.len();
-    StressSample {
-        time: 0.0,
-        displacement,
-        displacement_ratio: displacement / mean_radius(sim),
-        cross_section: cross / area,
-        cross_section_capillary: cross_cap / area,
-        reaction_top: -top / area,
-        reaction_bottom: bottom / area,
-        love_weber_zz: if with_love_weber {
-            sim.observe().stress[2][2]
-        } else {
-            f64::NAN
-        },
-        bridges: n_b,
-        coordination: 2.0 * n_b as f64 / p.len() as f64,
-        mean_bridge_force: mean_bridge_force(sim),
-        kinetic_energy: p.kinetic_energy(),
-    }
-}
-
-fn mean_radius<C: ContactLaw, W: Wetting>(sim: &Simulation<C, W>) -> f64 {
-    sim.particles.radius.iter().sum::<f64>() / sim.particles.len() as f64
-}
-
-/// The tensile test: the top layer moves up at `velocity` (the bottom layer stays fixed)
-/// until its displacement reaches `max_displacement_ratio` x R (or the curve has softened,
-/// see [`TensileOptions::stop_below_fraction`]); a sample every `sample_every` steps, each
-/// passed to `progress`. The strength is the peak cross-section stress (the seed).
-pub fn tensile<C: ContactLaw, W: Wetting>(
-    sim: &mut Simulation<C, W>,
-    layers: &Layers,
-    options: &TensileOptions,
-    progress: &mut dyn FnMut(&StressSample),
-) -> Result<TensileCurve, EngineError> {
-    tensile_observed(sim, layers, options, &mut |s, _| progress(s))
-}
-
-/// [`tensile`], with the simulation passed to `observe` beside each sample (read-only), so
-/// that a caller can snapshot the state at the peak (e.g. [`Simulation::vtu`]) while the
-/// test runs. The first call is at zero displacement.
-pub fn tensile_observed<C: ContactLaw, W: Wetting>(
-    sim: &mut Simulation<C, W>,
-    layers: &Layers,
-    options: &TensileOptions,
-    observe: &mut dyn FnMut(&StressSample, &Simulation<C, W>),
-) -> Result<TensileCurve, EngineError> {
-    let v = require_positive("tensile.velocity", options.velocity)?;
-    let max_ratio = require_positive("tensile.max_displacement_ratio", options.max_displacement_ratio)?;
-    if let Some(f) = options.stop_below_fraction {
-        if !(f.is_finite() && f > 0.0 && f < 1.0) {
-            return Err(EngineError::InvalidParameter {
-                name: "tensile.stop_below_fraction".into(),
-                value: f,
-                requirement: "in (0, 1)",
-            });
-        }
-    }
-    if options.sample_every == 0 {
-        return Err(EngineError::InvalidParameter {
-            name: "tensile.sample_every".into(),
-            value: 0.0,
-            requirement: "at least 1",
+        let end = (converged || sim.time - self.start_time >= options.max_time).then(|| Equilibrium {
+            converged,
+            steps: sim.step - self.start_step,
+            time: sim.time - self.start_time,
+            kinetic_energy: ke,
+            threshold,
+            bridges: sim.wetting.evaluations().len(),
+            mean_bridge_force: mean_bridge_force(sim),
         });
+        Ok((sample, end))
     }
-    if layers.role.len() != sim.particles.len() {
-        return Err(EngineError::InvalidSetup(format!(
-            "tensile: layers for {} particles, simulation has {}",
-            layers.role.len(),
-            sim.particles.len()
-        )));
-    }
-    let r = mean_radius(sim);
-    let l = sim.domain.lengths();
-    let area = l.x * l.y;
-    let p = &mut sim.particles;
-    p.group_velocity[layers.top_group] = Vec3::new(0.0, 0.0, v);
-    p.group_velocity[layers.bottom_group] = Vec3::ZERO;
-    for i in 0..p.len() {
-        if let Motion::Kinematic { group } = p.motion[i] {
-            p.velocity[i] = p.group_velocity[group];
-        }
-    }
-    let (t0, s0) = (sim.time, sim.step);
-    let mut samples = Vec::new();
-    let mut first = measure(sim, layers, 0.0, true);
-    first.time = 0.0;
-    observe(&first, sim);
-    samples.push(first);
-    let (mut peak, mut strength) = (0, first.cross_section);
-    let mut below_since: Option<f64> = None;
-    loop {
-        sim.run(options.sample_every)?;
-        let t = sim.time - t0;
-        let d = v * t;
-        let mut s = measure(sim, layers, d, true);
-        s.time = t;
-        observe(&s, sim);
-        samples.push(s);
-        if s.cross_section > strength {
-            strength = s.cross_section;
-            peak = samples.len() - 1;
-            below_since = None;
-        }
-        if d >= max_ratio * r {
-            break;
-        }
-        if let Some(f) = options.stop_below_fraction {
-            if peak > 0 && s.cross_section < f * strength {
-                let since = *below_since.get_or_insert(d);
-                if d - since >= options.stop_window_ratio * r {
-                    break;
-                }
-            } else {
-                below_since = None;
-            }
-        }
-    }
-    Ok(TensileCurve {
-        samples,
-        peak,
-        strength,
-        area,
-        velocity: v,
-        radius: r,
-        steps: sim.step - s0,
-    })
 }
 
 /// The seed's REV materials and numerics (seed section 3.2; physics.md sections 6-7):
@@ -750,7 +408,7 @@ pub fn seed_rev(
 }
 
 /// What [`distribute_humidity`] did.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HumidityReport {
     /// Relative humidity (water activity) a_w [-].
     pub humidity: f64,
@@ -1014,6 +672,14 @@ pub trait Protocol: crate::dynamics::Dynamics {
         options: &EquilibrateOptions,
         progress: &mut dyn FnMut(&RestSample),
     ) -> Result<Equilibrium, EngineError>;
+    /// [`Rest::sample`].
+    fn rest_sample(
+        &mut self,
+        rest: &mut Rest,
+        options: &EquilibrateOptions,
+    ) -> Result<(RestSample, Option<Equilibrium>), EngineError>;
+    /// [`Rest::start`].
+    fn rest_start(&self, options: &EquilibrateOptions) -> Rest;
     /// [`Layers::fix`].
     fn fix_layers(&mut self, thickness: f64) -> Result<Layers, EngineError>;
     /// [`tensile_observed`], the simulation seen through [`crate::dynamics::Dynamics`].
@@ -1023,6 +689,21 @@ pub trait Protocol: crate::dynamics::Dynamics {
         options: &TensileOptions,
         observe: &mut dyn FnMut(&StressSample, &dyn crate::dynamics::Dynamics),
     ) -> Result<TensileCurve, EngineError>;
+    /// [`Pull::start`]: the tensile test's first sample, the top layer set moving.
+    fn pull_start(&mut self, layers: &Layers, options: &TensileOptions) -> Result<Pull, EngineError>;
+    /// [`Pull::sample`]: the next sample; `true` once the pull has ended.
+    fn pull_sample(
+        &mut self,
+        pull: &mut Pull,
+        layers: &Layers,
+        options: &TensileOptions,
+    ) -> Result<bool, EngineError>;
+    /// [`Pull::curve`].
+    fn pull_curve(&self, pull: &Pull) -> TensileCurve;
+    /// [`Layers::reapply`].
+    fn reapply_layers(&mut self, layers: &Layers) -> Result<(), EngineError>;
+    /// [`Layers::set_moving`].
+    fn set_layers_moving(&mut self, layers: &Layers, velocity: f64);
     /// Mean particle radius [m].
     fn mean_radius(&self) -> f64;
     /// Liquid in the bridges and liquid released by ruptures [m^3].
@@ -1059,6 +740,16 @@ where
     ) -> Result<Equilibrium, EngineError> {
         equilibrate_observed(self, options, progress)
     }
+    fn rest_sample(
+        &mut self,
+        rest: &mut Rest,
+        options: &EquilibrateOptions,
+    ) -> Result<(RestSample, Option<Equilibrium>), EngineError> {
+        rest.sample(self, options)
+    }
+    fn rest_start(&self, options: &EquilibrateOptions) -> Rest {
+        Rest::start(self, options)
+    }
     fn fix_layers(&mut self, thickness: f64) -> Result<Layers, EngineError> {
         Layers::fix(self, thickness)
     }
@@ -1070,8 +761,28 @@ where
     ) -> Result<TensileCurve, EngineError> {
         tensile_observed(self, layers, options, &mut |s, sim| observe(s, sim))
     }
+    fn pull_start(&mut self, layers: &Layers, options: &TensileOptions) -> Result<Pull, EngineError> {
+        Pull::start(self, layers, options)
+    }
+    fn pull_sample(
+        &mut self,
+        pull: &mut Pull,
+        layers: &Layers,
+        options: &TensileOptions,
+    ) -> Result<bool, EngineError> {
+        pull.sample(self, layers, options)
+    }
+    fn pull_curve(&self, pull: &Pull) -> TensileCurve {
+        pull.curve(self)
+    }
+    fn reapply_layers(&mut self, layers: &Layers) -> Result<(), EngineError> {
+        layers.reapply(self)
+    }
+    fn set_layers_moving(&mut self, layers: &Layers, velocity: f64) {
+        layers.set_moving(self, velocity)
+    }
     fn mean_radius(&self) -> f64 {
-        mean_radius(self)
+        crate::tensile::mean_radius(self)
     }
     fn liquid(&self) -> (f64, f64) {
         (
