@@ -1,13 +1,15 @@
 //! The scene file's structure: serde types that mirror the TOML, every one with
-//! `deny_unknown_fields` so that a misspelled key is an error with its line.
+//! `deny_unknown_fields` so that a misspelled key is an error with its line. They
+//! serialise back to TOML ([`SceneFile::to_toml`]), so programs that make scenes (the
+//! `caking tensile` shortcut, validation, the benches) build a value, not TOML text.
 //!
 //! Absent optional tables mean absent stages: no `[friction]`, no tangential force; no
 //! `[capillary]`, no capillary stage; no `[gravity]`, no gravity.
 
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
 /// A whole scene file.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
     /// Time stepping.
@@ -29,20 +31,20 @@ pub struct SceneFile {
     /// Van der Waals attraction (absent: none).
     pub van_der_waals: Option<VanDerWaalsTable>,
     /// Planar walls.
-    #[serde(default, rename = "wall")]
+    #[serde(default, rename = "wall", skip_serializing_if = "Vec::is_empty")]
     pub walls: Vec<WallTable>,
     /// Kinematic particle groups.
-    #[serde(default, rename = "group")]
+    #[serde(default, rename = "group", skip_serializing_if = "Vec::is_empty")]
     pub groups: Vec<GroupTable>,
     /// Output.
     pub output: Option<OutputTable>,
     /// Protocol phases, run in order (absent: `[simulation] steps` plain steps).
-    #[serde(default, rename = "phase")]
+    #[serde(default, rename = "phase", skip_serializing_if = "Vec::is_empty")]
     pub phases: Vec<PhaseTable>,
 }
 
 /// `[simulation]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationTable {
     /// Time step [s].
@@ -58,7 +60,7 @@ pub struct SimulationTable {
 }
 
 /// `[domain]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DomainTable {
     /// Lower corner [m] (default: from the particle file's `# box_min`).
@@ -70,7 +72,7 @@ pub struct DomainTable {
 }
 
 /// `[particles]`: exactly one of `spheres`, `file`, `lattice`, `packing`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ParticlesTable {
     /// Density [kg/m^3].
@@ -90,7 +92,7 @@ pub struct ParticlesTable {
 /// packing's, periodic along `[domain] periodic` (default all axes) and bounded elsewhere.
 /// Sizes: `radius` (monosized), or `radius_min` and `radius_max` (uniform), or `median`
 /// and `sigma` (log-normal, ln r normal, truncated at 3 sigma).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PackingTable {
     /// Number of spheres.
@@ -112,7 +114,7 @@ pub struct PackingTable {
 }
 
 /// One inline sphere.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SphereTable {
     /// Centre [m].
@@ -125,7 +127,7 @@ pub struct SphereTable {
 
 /// `[particles.lattice]`: `count` spheres per axis on a simple cubic lattice filling a
 /// periodic cube at `porosity`, each centre displaced by a seeded uniform jitter.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LatticeTable {
     /// Spheres per axis.
@@ -141,7 +143,7 @@ pub struct LatticeTable {
 }
 
 /// `[contact]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactTable {
     /// `linear` (seed eq. 5) or `hertz`.
@@ -155,7 +157,7 @@ pub struct ContactTable {
 }
 
 /// `[friction]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FrictionTable {
     /// Coulomb coefficient mu.
@@ -168,7 +170,7 @@ pub struct FrictionTable {
 }
 
 /// `[capillary]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CapillaryTable {
     /// Law name (caking-capillary's names: `toroidal`, `willett-numeric`, ...).
@@ -200,7 +202,7 @@ pub struct CapillaryTable {
 }
 
 /// `[gravity]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GravityTable {
     /// Acceleration [m/s^2].
@@ -208,7 +210,7 @@ pub struct GravityTable {
 }
 
 /// `[van_der_waals]`: Hamaker attraction F = A R* / (6 D^2), D = max(gap, min_gap).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct VanDerWaalsTable {
     /// Hamaker constant [J].
@@ -220,7 +222,7 @@ pub struct VanDerWaalsTable {
 }
 
 /// `[numerical_damping]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NumericalDampingTable {
     /// Cundall's local damping coefficient in [0, 1).
@@ -228,7 +230,7 @@ pub struct NumericalDampingTable {
 }
 
 /// `[[wall]]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WallTable {
     /// A point on the plane [m].
@@ -246,7 +248,7 @@ pub struct WallTable {
 }
 
 /// `[[group]]`: particles whose centre lies in a slab move kinematically.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct GroupTable {
     /// Name (for output).
@@ -264,7 +266,7 @@ pub struct GroupTable {
 }
 
 /// `[output]`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputTable {
     /// Steps between CSV rows (default: steps / 100). With `[[phase]]` tables this is the
@@ -280,7 +282,7 @@ pub struct OutputTable {
 }
 
 /// One `[[phase]]` of the protocol; `kind` picks the table's keys.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum PhaseTable {
     /// `kind = "distribute_liquid"`.
@@ -298,7 +300,7 @@ pub enum PhaseTable {
 /// `kind = "distribute_liquid"`: liquid into bridges on every pair within the `[capillary]`
 /// cut-off (replacing any bridges), each bridge's volume then fixed. One of `saturation`
 /// and `humidity`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DistributeLiquidTable {
     /// Saturation degree nu = liquid / pore volume [-], spread equally (the seed).
@@ -314,7 +316,7 @@ pub struct DistributeLiquidTable {
 }
 
 /// `kind = "equilibrate"`: run until the kinetic energy stays below a threshold.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EquilibrateTable {
     /// Threshold on the kinetic energy over the capillary energy scale N_b F_mean R_mean
@@ -338,7 +340,7 @@ pub struct EquilibrateTable {
 /// `kind = "fix_layers"`: the particles within a layer thickness of the box bottom and top
 /// become kinematic and held at rest (the seed's REV "placed between two walls" while it
 /// equilibrates); a later tensile phase pulls the top one.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct FixLayersTable {
     /// Thickness of each layer over the mean radius [-] (default 2).
@@ -346,7 +348,7 @@ pub struct FixLayersTable {
 }
 
 /// `kind = "tensile"`: bottom layer fixed, top layer pulled up along +z.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TensileTable {
     /// Thickness of each boundary layer over the mean radius [-] (default 2; not with a
@@ -369,9 +371,58 @@ pub struct TensileTable {
 }
 
 /// `kind = "run"`: plain steps, with the `[output]` series.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunTable {
     /// Number of steps.
     pub steps: u64,
+}
+
+impl SceneFile {
+    /// The scene as TOML text (the keys that are set; defaults stay implicit).
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        toml::to_string(self)
+    }
+
+    /// The first phase of a kind, to change it.
+    fn phase_mut(&mut self, kind: &str) -> Option<&mut PhaseTable> {
+        self.phases.iter_mut().find(|p| p.kind() == kind)
+    }
+
+    /// The `distribute_liquid` phase, if any.
+    pub fn distribute_liquid_mut(&mut self) -> Option<&mut DistributeLiquidTable> {
+        match self.phase_mut("distribute_liquid")? {
+            PhaseTable::DistributeLiquid(t) => Some(t),
+            _ => None,
+        }
+    }
+
+    /// The `tensile` phase, if any.
+    pub fn tensile_mut(&mut self) -> Option<&mut TensileTable> {
+        match self.phase_mut("tensile")? {
+            PhaseTable::Tensile(t) => Some(t),
+            _ => None,
+        }
+    }
+
+    /// The `equilibrate` phase, if any.
+    pub fn equilibrate_mut(&mut self) -> Option<&mut EquilibrateTable> {
+        match self.phase_mut("equilibrate")? {
+            PhaseTable::Equilibrate(t) => Some(t),
+            _ => None,
+        }
+    }
+}
+
+impl PhaseTable {
+    /// The kind as written in the scene.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            PhaseTable::DistributeLiquid(_) => "distribute_liquid",
+            PhaseTable::Equilibrate(_) => "equilibrate",
+            PhaseTable::FixLayers(_) => "fix_layers",
+            PhaseTable::Tensile(_) => "tensile",
+            PhaseTable::Run(_) => "run",
+        }
+    }
 }

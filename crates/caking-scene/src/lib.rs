@@ -13,10 +13,12 @@
 //!
 //! Shipped examples live in the repository's `scenes/` folder.
 
+pub mod experiment;
 pub mod file;
 mod lower;
 mod particles_csv;
 pub mod phases;
+pub mod seed;
 
 use std::path::{Path, PathBuf};
 

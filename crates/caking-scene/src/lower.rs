@@ -565,6 +565,11 @@ impl Scene {
         })
     }
 
+    /// The scene's TOML text (what its run folder's manifest hashes).
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
     /// The observers a run writes, for the schedule line.
     pub fn observers(&self) -> Vec<&'static str> {
         let mut v = vec!["csv"];

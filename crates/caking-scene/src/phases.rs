@@ -1,5 +1,5 @@
 //! The scene's protocol phases (`[[phase]]` tables): validated values, run in order
-//! by the CLI through [`caking_engine::protocol::Protocol`].
+//! by [`crate::experiment::Experiment`] through [`caking_engine::protocol::Protocol`].
 //!
 //! ```toml
 //! [[phase]]
