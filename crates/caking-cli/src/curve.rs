@@ -1,10 +1,7 @@
 //! The tensile curve for users: CSV (every stress measure) and an SVG plot (plotters, the
-//! validation report's style), both written atomically.
-
-use std::path::Path;
+//! validation report's style); the run's observer writes them atomically.
 
 use anyhow::{anyhow, Result};
-use caking_atomic::write as write_atomic;
 use caking_engine::protocol::TensileCurve;
 use plotters::prelude::*;
 
@@ -163,11 +160,4 @@ pub fn svg_text(curve: &TensileCurve, title: &str) -> Result<String> {
         root.present().map_err(|x| e(&x))?;
     }
     Ok(svg)
-}
-
-/// Writes `tensile.csv` and `tensile.svg` into `dir`.
-pub fn write(dir: &Path, curve: &TensileCurve, title: &str) -> Result<()> {
-    write_atomic(&dir.join("tensile.csv"), csv_text(curve)?.as_bytes()).map_err(|e| anyhow!(e))?;
-    write_atomic(&dir.join("tensile.svg"), svg_text(curve, title)?.as_bytes()).map_err(|e| anyhow!(e))?;
-    Ok(())
 }

@@ -2,6 +2,7 @@
 
 mod bridge;
 mod curve;
+mod folder;
 mod pack;
 mod phases;
 mod run;
@@ -40,6 +41,9 @@ pub enum CliError {
     Usage(anyhow::Error),
     /// The work itself failed.
     Failure(anyhow::Error),
+    /// SIGINT or SIGTERM stopped the run after a checkpoint (exit 130, as a shell reports
+    /// an interrupted command).
+    Interrupted(anyhow::Error),
 }
 
 impl From<anyhow::Error> for CliError {
@@ -72,6 +76,10 @@ fn main() -> ExitCode {
         Err(CliError::Failure(e)) => {
             eprintln!("error: {e:#}");
             ExitCode::from(1)
+        }
+        Err(CliError::Interrupted(e)) => {
+            eprintln!("{e:#}");
+            ExitCode::from(130)
         }
     }
 }

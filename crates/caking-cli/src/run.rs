@@ -1,13 +1,18 @@
 //! `caking run` and `caking check`: load a scene file, print its resolved schedule, run it
 //! with CSV series and VTK snapshots.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::anyhow;
 use caking_engine::{Dynamics, Motion};
+use caking_scene::experiment::{Experiment, RunError, RunOutcome};
+use caking_scene::phases::Phase;
+use caking_scene::series::SeriesFile;
 use caking_scene::{Scene, SceneError};
 
+use crate::folder::{RunFolder, Status};
+use crate::phases::Files;
 use crate::CliError;
 
 /// Arguments of `caking run`.
@@ -24,9 +29,13 @@ pub struct RunArgs {
     /// No progress bar and no summary.
     #[arg(long)]
     pub quiet: bool,
-    /// Continue from a checkpoint written by this scene (`checkpoint.txt`).
+    /// Continue from a checkpoint written by this scene (`checkpoint.txt`): a run killed
+    /// or interrupted resumes with the same bits, appending to its series.
     #[arg(long)]
     pub restart: Option<PathBuf>,
+    /// Replace the files of another run in the output folder (refused otherwise).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Arguments of `caking check`.
@@ -140,22 +149,6 @@ pub fn check_main(args: CheckArgs) -> Result<(), CliError> {
 /// Runs `caking run`.
 pub fn run_main(args: RunArgs) -> Result<(), CliError> {
     let scene = caking_scene::load(&args.scene).map_err(scene_error)?;
-    if args.threads == Some(0) {
-        return Err(crate::usage!("--threads must be at least 1"));
-    }
-    let mut sim = scene.build_protocol(args.threads).map_err(scene_error)?;
-    if let Some(r) = &args.restart {
-        if !scene.phases.is_empty() {
-            return Err(crate::usage!(
-                "--restart {}: only for scenes without [[phase]] tables (a checkpoint does not record the phase)",
-                r.display()
-            ));
-        }
-        let text =
-            std::fs::read_to_string(r).map_err(|e| crate::usage!("cannot read {}: {e}", r.display()))?;
-        sim.restore(&text)
-            .map_err(|e| crate::usage!("{}: {e}", r.display()))?;
-    }
     let stem = args
         .scene
         .file_stem()
@@ -165,48 +158,139 @@ pub fn run_main(args: RunArgs) -> Result<(), CliError> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&stem));
-    std::fs::create_dir_all(&out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
-    if !args.quiet {
-        println!("schedule: {}", schedule_line(&scene, sim.as_dynamics()));
-    }
-    warn_dt(sim.as_dynamics());
-    let start = Instant::now();
-    let first = sim.step();
-    if scene.phases.is_empty() {
-        let mut series = crate::phases::Series::start(&out, sim.as_dynamics())?;
-        let cadence = crate::phases::Cadence {
-            csv_every: scene.csv_every,
-            vtk_every: scene.vtk_every,
-            checkpoint_every: scene.checkpoint_every,
-        };
-        crate::phases::run_steps(sim.as_mut(), scene.steps, &cadence, &mut series, &out, args.quiet)?;
-    } else {
-        let outcome = crate::phases::run_phases(&scene, sim.as_mut(), &out, args.quiet)?;
-        if let (Some(c), false) = (&outcome.curve, args.quiet) {
-            let pk = c.peak_sample();
-            println!(
-                "strength {:.6e} Pa at displacement {:.4} R; k = {:.3}, mean bridge force {:.4e} N; curve: {}",
-                c.strength,
-                pk.displacement_ratio,
-                pk.coordination,
-                pk.mean_bridge_force,
-                out.join("tensile.csv").display()
-            );
-        }
-    }
-    let secs = start.elapsed().as_secs_f64();
-    if !args.quiet {
-        let n = sim.particles().len() as f64;
-        let steps = sim.step() - first;
+    let options = Execute {
+        threads: args.threads,
+        out: &out,
+        quiet: args.quiet,
+        restart: args.restart.as_deref(),
+        force: args.force,
+    };
+    let outcome = execute(&scene, &options)?;
+    if let (Some(t), false) = (&outcome.tensile, args.quiet) {
+        let c = &t.curve;
+        let pk = c.peak_sample();
         println!(
-            "done: {} steps of {} particles in {:.2} s ({:.3e} particle-steps/s, {} thread(s)); output in {}",
-            steps,
-            n,
-            secs,
-            n * steps as f64 / secs.max(1e-9),
-            args.threads.unwrap_or(scene.settings.threads),
-            out.display()
+            "strength {:.6e} Pa at displacement {:.4} R; k = {:.3}, mean bridge force {:.4e} N; curve: {}",
+            c.strength,
+            pk.displacement_ratio,
+            pk.coordination,
+            pk.mean_bridge_force,
+            out.join("tensile.csv").display()
         );
     }
     Ok(())
+}
+
+/// How [`execute`] runs a scene.
+pub struct Execute<'a> {
+    /// Worker threads (overriding the scene's).
+    pub threads: Option<usize>,
+    /// The run folder.
+    pub out: &'a Path,
+    /// No progress bars, reports or summary.
+    pub quiet: bool,
+    /// Resume from this checkpoint.
+    pub restart: Option<&'a Path>,
+    /// Replace another run's files in the folder.
+    pub force: bool,
+}
+
+/// Runs `scene` into its run folder through the library's experiment runner, with the
+/// CLI's observer (progress bars, files, manifest); SIGINT and SIGTERM stop it after a
+/// checkpoint.
+pub fn execute(scene: &Scene, o: &Execute) -> Result<RunOutcome, CliError> {
+    if o.threads == Some(0) {
+        return Err(crate::usage!("--threads must be at least 1"));
+    }
+    let series_path = o.out.join("series.csv");
+    let (mut experiment, folder, series) = match o.restart {
+        None => {
+            let experiment = Experiment::new(scene, o.threads).map_err(run_error)?;
+            let folder = RunFolder::start(o.out, &scene.path, scene.text(), o.force)?;
+            let walls = experiment.sim().walls().len();
+            let series = SeriesFile::create(&series_path, walls).map_err(|e| anyhow!(e))?;
+            (experiment, folder, series)
+        }
+        Some(r) => {
+            let text = std::fs::read_to_string(r)
+                .map_err(|e| crate::usage!("--restart {}: cannot read: {e}", r.display()))?;
+            let experiment = Experiment::resume(scene, o.threads, &text)
+                .map_err(|e| crate::usage!("--restart {}: {e}", r.display()))?;
+            let (folder, has_series) = RunFolder::resume(o.out, &scene.path, scene.text(), o.force)?;
+            let walls = experiment.sim().walls().len();
+            let series = if has_series {
+                SeriesFile::resume(&series_path, walls, experiment.state().series_rows)
+                    .map_err(|e| crate::usage!("--restart {}: {e}", r.display()))?
+            } else {
+                SeriesFile::create(&series_path, walls).map_err(|e| anyhow!(e))?
+            };
+            (experiment, folder, series)
+        }
+    };
+    if !o.quiet {
+        println!(
+            "schedule: {}",
+            schedule_line(scene, experiment.sim().as_dynamics())
+        );
+    }
+    warn_dt(experiment.sim().as_dynamics());
+    let mut files = Files::new(folder, series, o.quiet, crate::folder::stop_flag()?);
+    if let Some(v) = scene.phases.iter().find_map(|p| match p {
+        Phase::Tensile { options, .. } => Some(options.velocity),
+        _ => None,
+    }) {
+        files.title = format!(
+            "Tensile test: {} particles, {} m/s",
+            experiment.sim().particles().len(),
+            v
+        );
+    }
+    let start = Instant::now();
+    let first = experiment.sim().step();
+    let result = experiment.run(&mut files);
+    let step = experiment.sim().step();
+    match result {
+        Ok(outcome) => {
+            files.close(Status::Complete, step)?;
+            if !o.quiet {
+                let secs = start.elapsed().as_secs_f64();
+                let n = experiment.sim().particles().len() as f64;
+                println!(
+                    "done: {} steps of {} particles in {:.2} s ({:.3e} particle-steps/s, {} thread(s)); output in {}",
+                    step - first,
+                    n,
+                    secs,
+                    n * (step - first) as f64 / secs.max(1e-9),
+                    o.threads.unwrap_or(scene.settings.threads),
+                    o.out.display()
+                );
+            }
+            Ok(outcome)
+        }
+        Err(RunError::Stopped { step, phase, kind }) => {
+            files.close(Status::Interrupted, step)?;
+            let ck = o.out.join("checkpoint.txt");
+            Err(CliError::Interrupted(anyhow!(
+                "interrupted by a signal at step {step} (phase {phase}, {kind}): checkpoint written to {}; resume \
+                 with: caking run {} --out {} --restart {}",
+                ck.display(),
+                scene.path.display(),
+                o.out.display(),
+                ck.display()
+            )))
+        }
+        Err(e) => {
+            // The manifest says the files are not a result; the error is the run's.
+            files.close(Status::Failed, step)?;
+            Err(run_error(e))
+        }
+    }
+}
+
+fn run_error(e: RunError) -> CliError {
+    match e {
+        RunError::Scene(e) => scene_error(e),
+        RunError::Checkpoint(m) => crate::usage!("checkpoint: {m}"),
+        e => CliError::Failure(anyhow!("{e}")),
+    }
 }

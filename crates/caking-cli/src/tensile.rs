@@ -10,12 +10,8 @@ use std::time::Instant;
 
 use anyhow::anyhow;
 use caking_atomic::write as write_atomic;
-use toml::{Table, Value};
 
 use crate::CliError;
-
-/// The shipped scene, built in.
-const SCENE: &str = include_str!("../../../scenes/rev-tensile.toml");
 
 /// Arguments of `caking tensile`.
 #[derive(Debug, clap::Args)]
@@ -25,7 +21,7 @@ const SCENE: &str = include_str!("../../../scenes/rev-tensile.toml");
                   monosized spheres R = 2.285 um, rho = 1500 kg/m^3, a random packing at porosity 0.5, \
                   periodic in x and y, open in z; toroidal bridges within 0.3 R; K_n = 100 N/m, friction \
                   0.3, dt = 2.5e-9 s; layers 2 R thick held while it equilibrates. Writes scene.toml, \
-                  tensile.csv, tensile.svg, tensile.json, series.csv and start/peak/failure/end.vtu into --out."
+                  tensile.csv, tensile.svg, tensile.json, series.csv, manifest.json and start/peak/failure/end.vtu into --out."
 )]
 pub struct TensileArgs {
     /// Saturation degree nu = liquid volume / pore volume (the seed: 0.0064 to 0.1283).
@@ -56,57 +52,50 @@ pub struct TensileArgs {
     /// No progress bars and no phase reports (the strength line is still printed).
     #[arg(long)]
     quiet: bool,
+    /// Replace the files of another run in --out (refused otherwise).
+    #[arg(long)]
+    force: bool,
 }
 
-fn table<'a>(t: &'a mut Table, key: &str) -> Result<&'a mut Table, CliError> {
-    t.get_mut(key)
-        .and_then(Value::as_table_mut)
-        .ok_or_else(|| CliError::Failure(anyhow!("built-in scene: no [{key}] table")))
-}
-
-fn phase<'a>(t: &'a mut Table, kind: &str) -> Result<&'a mut Table, CliError> {
-    t.get_mut("phase")
-        .and_then(Value::as_array_mut)
-        .and_then(|a| {
-            a.iter_mut()
-                .filter_map(Value::as_table_mut)
-                .find(|p| p.get("kind").and_then(Value::as_str) == Some(kind))
-        })
-        .ok_or_else(|| CliError::Failure(anyhow!("built-in scene: no {kind} phase")))
-}
-
-/// The built-in scene with the options applied.
+/// The built-in scene ([`caking_scene::seed::rev_tensile`]) with the options applied, as
+/// the TOML text of `<out>/scene.toml`.
 fn scene_text(args: &TensileArgs) -> Result<String, CliError> {
-    let mut t: Table = SCENE
-        .parse()
-        .map_err(|e| CliError::Failure(anyhow!("built-in scene: {e}")))?;
-    table(&mut t, "simulation")?.insert("threads".into(), Value::Integer(args.threads as i64));
-    let packing = table(table(&mut t, "particles")?, "packing")?;
+    let built_in = |what: &str| CliError::Failure(anyhow!("built-in scene: {what}"));
+    let mut f = caking_scene::seed::rev_tensile();
+    f.simulation.threads = Some(args.threads);
+    let packing = f
+        .particles
+        .packing
+        .as_mut()
+        .ok_or_else(|| built_in("no [particles.packing]"))?;
     if let Some(n) = args.particles {
-        packing.insert("count".into(), Value::Integer(n as i64));
+        packing.count = n;
     }
     if let Some(s) = args.seed {
-        let s =
-            i64::try_from(s).map_err(|_| crate::usage!("--seed {s} is too large: at most {}", i64::MAX))?;
-        packing.insert("seed".into(), Value::Integer(s));
+        if i64::try_from(s).is_err() {
+            return Err(crate::usage!("--seed {s} is too large: at most {}", i64::MAX));
+        }
+        packing.seed = s;
     }
-    let liquid = phase(&mut t, "distribute_liquid")?;
+    let liquid = f
+        .distribute_liquid_mut()
+        .ok_or_else(|| built_in("no distribute_liquid phase"))?;
     if let Some(nu) = args.saturation {
-        liquid.remove("humidity");
-        liquid.insert("saturation".into(), Value::Float(nu));
+        liquid.humidity = None;
+        liquid.saturation = Some(nu);
     }
     if let Some(a) = args.humidity {
-        liquid.remove("saturation");
-        liquid.insert("humidity".into(), Value::Float(a));
+        liquid.saturation = None;
+        liquid.humidity = Some(a);
     }
-    let tensile = phase(&mut t, "tensile")?;
+    let tensile = f.tensile_mut().ok_or_else(|| built_in("no tensile phase"))?;
     if let Some(v) = args.velocity {
-        tensile.insert("velocity".into(), Value::Float(v));
+        tensile.velocity = v;
     }
     if let Some(d) = args.displacement {
-        tensile.insert("displacement_radii".into(), Value::Float(d));
+        tensile.displacement_radii = d;
     }
-    let body = toml::to_string(&t).map_err(|e| CliError::Failure(anyhow!("built-in scene: {e}")))?;
+    let body = f.to_toml().map_err(|e| built_in(&e.to_string()))?;
     Ok(format!(
         "# Written by `caking tensile` from scenes/rev-tensile.toml with its options applied;\n# `caking run` on \
          this file repeats the run.\n{body}"
@@ -142,15 +131,25 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
         return Err(crate::usage!("--threads 0 is invalid: at least 1"));
     }
     let t = Instant::now();
+    let text = scene_text(&args)?;
+    // Refused before scene.toml is written, so that another run's folder stays as it is.
+    crate::folder::refuse_taken(&args.out, args.force)?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Failure(anyhow!("creating {}: {e}", args.out.display())))?;
     let path = args.out.join("scene.toml");
-    write_atomic(&path, scene_text(&args)?.as_bytes()).map_err(|e| CliError::Failure(anyhow!(e)))?;
+    write_atomic(&path, text.as_bytes()).map_err(|e| CliError::Failure(anyhow!(e)))?;
     let scene = caking_scene::load(&path).map_err(|e| crate::usage!("{e}"))?;
-    let mut sim = scene.build_protocol(None).map_err(|e| crate::usage!("{e}"))?;
-    let outcome = crate::phases::run_phases(&scene, sim.as_mut(), &args.out, args.quiet)?;
+    let options = crate::run::Execute {
+        threads: None,
+        out: &args.out,
+        quiet: args.quiet,
+        restart: None,
+        force: args.force,
+    };
+    let outcome = crate::run::execute(&scene, &options)?;
     let curve = outcome
-        .curve
+        .tensile
+        .map(|t| t.curve)
         .ok_or_else(|| CliError::Failure(anyhow!("built-in scene: no tensile phase ran")))?;
     let pk = curve.peak_sample();
     let liquid = match (args.saturation, args.humidity) {
@@ -165,7 +164,7 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
          {:.4e} N; {} steps, {:.1} s; curve: {}",
         curve.strength,
         pk.displacement_ratio,
-        sim.particles().len(),
+        outcome.state.layers.as_ref().map_or(0, |l| l.role.len()),
         curve.velocity,
         pk.coordination,
         pk.mean_bridge_force,

@@ -123,7 +123,7 @@ fn run_writes_a_complete_series() {
     // Restitution 0.372 (damping ratio 0.3): kinetic energy ratio e^2 = 0.138.
     let ke = |r: &str| {
         r.split(',')
-            .nth(2)
+            .nth(3)
             .and_then(|x| x.parse::<f64>().ok())
             .expect("ke")
     };

@@ -19,6 +19,7 @@ mod lower;
 mod particles_csv;
 pub mod phases;
 pub mod seed;
+pub mod series;
 
 use std::path::{Path, PathBuf};
 

@@ -110,24 +110,3 @@ impl SeriesFile {
         self.out.flush().map_err(io)
     }
 }
-
-/// Writes `contents` to `path` atomically: a temporary file in the same folder, flushed,
-/// then renamed over the target (so a reader never sees a half-written file).
-pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), WriteError> {
-    let io = |e: std::io::Error| EngineError::Io {
-        path: path.display().to_string(),
-        message: e.to_string(),
-    };
-    let mut tmp = PathBuf::from(path);
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    tmp.set_file_name(format!(".{name}.tmp"));
-    {
-        let mut f = std::fs::File::create(&tmp).map_err(io)?;
-        f.write_all(contents).map_err(io)?;
-        f.sync_all().map_err(io)?;
-    }
-    std::fs::rename(&tmp, path).map_err(io)
-}

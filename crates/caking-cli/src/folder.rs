@@ -1,0 +1,219 @@
+//! The run folder: its manifest (`manifest.json`: the scene's hash, the program version,
+//! the status running/complete/failed/interrupted and the files), the refusal to write a
+//! new run over another run's files unless `--force`, and the SIGINT/SIGTERM flag.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+use anyhow::anyhow;
+use caking_atomic::write as write_atomic;
+use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
+
+use crate::CliError;
+
+/// The manifest's file name.
+pub const MANIFEST: &str = "manifest.json";
+
+/// Files a run writes whatever its scene (snapshots `snapshot_*.vtu` besides).
+const OUTPUTS: [&str; 10] = [
+    "series.csv",
+    "checkpoint.txt",
+    "tensile.csv",
+    "tensile.svg",
+    "tensile.json",
+    "start.vtu",
+    "peak.vtu",
+    "failure.vtu",
+    "end.vtu",
+    MANIFEST,
+];
+
+/// How far a run got.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// Started and not ended: still running, or killed (a checkpoint may resume it).
+    Running,
+    /// Every phase ran; the files are a result.
+    Complete,
+    /// Stopped by an error; the files are not a result.
+    Failed,
+    /// Stopped by SIGINT or SIGTERM after writing a checkpoint.
+    Interrupted,
+}
+
+/// `manifest.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Manifest {
+    /// `caking <version>`.
+    pub program: String,
+    /// The scene file, as given.
+    pub scene: String,
+    /// SHA-256 of the scene file's text (hex).
+    pub scene_sha256: String,
+    /// How far the run got.
+    pub status: Status,
+    /// Step of the simulation when the manifest was last written.
+    pub step: u64,
+    /// How many times the run was resumed from a checkpoint.
+    pub restarts: u32,
+    /// The files of this run in the folder, sorted.
+    pub files: BTreeSet<String>,
+}
+
+/// SHA-256 of `text`, hex.
+pub fn sha256_hex(text: &str) -> String {
+    Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The run folder of one run.
+#[derive(Debug)]
+pub struct RunFolder {
+    /// The folder.
+    pub dir: PathBuf,
+    /// Its manifest as last written.
+    pub manifest: Manifest,
+}
+
+fn is_output(name: &str) -> bool {
+    OUTPUTS.contains(&name) || (name.starts_with("snapshot_") && name.ends_with(".vtu"))
+}
+
+/// Output files of a run already in `dir`.
+fn outputs_in(dir: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(dir)
+        .map(|r| {
+            r.filter_map(|e| e.ok())
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| is_output(n))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}
+
+fn read_manifest(dir: &Path) -> Option<Manifest> {
+    let text = std::fs::read_to_string(dir.join(MANIFEST)).ok()?;
+    serde_json::from_str(&text).ok()
+}
+
+/// Refuses a folder holding another run's files, unless `force`.
+pub fn refuse_taken(dir: &Path, force: bool) -> Result<(), CliError> {
+    let old = outputs_in(dir);
+    if old.is_empty() || force {
+        return Ok(());
+    }
+    Err(crate::usage!(
+        "--out {}: holds the files of another run ({}): give --force to replace them, or another --out",
+        dir.display(),
+        old.join(", ")
+    ))
+}
+
+impl RunFolder {
+    /// Opens `dir` for a new run of the scene `scene` (whose text is `text`): refused where
+    /// the folder holds another run's files, unless `force`, which removes them first.
+    pub fn start(dir: &Path, scene: &Path, text: &str, force: bool) -> Result<Self, CliError> {
+        std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
+        refuse_taken(dir, force)?;
+        let old = outputs_in(dir);
+        {
+            for name in &old {
+                std::fs::remove_file(dir.join(name))
+                    .map_err(|e| anyhow!("--force: cannot remove {name}: {e}"))?;
+            }
+        }
+        let mut f = RunFolder {
+            dir: dir.to_path_buf(),
+            manifest: Manifest {
+                program: format!("caking {}", env!("CARGO_PKG_VERSION")),
+                scene: scene.display().to_string(),
+                scene_sha256: sha256_hex(text),
+                status: Status::Running,
+                step: 0,
+                restarts: 0,
+                files: BTreeSet::new(),
+            },
+        };
+        f.write(Status::Running, 0)?;
+        Ok(f)
+    }
+
+    /// Opens `dir` to resume a run of `scene` from a checkpoint: the folder's manifest, if
+    /// any, must be of the same scene text (else refused unless `force`); a folder with
+    /// no manifest starts a new one. Returns whether the folder holds the run's series to
+    /// append to.
+    pub fn resume(dir: &Path, scene: &Path, text: &str, force: bool) -> Result<(Self, bool), CliError> {
+        std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
+        let hash = sha256_hex(text);
+        match read_manifest(dir) {
+            Some(m) if m.scene_sha256 == hash => {
+                let series = dir.join("series.csv").exists();
+                let mut f = RunFolder {
+                    dir: dir.to_path_buf(),
+                    manifest: Manifest {
+                        restarts: m.restarts + 1,
+                        ..m
+                    },
+                };
+                let step = f.manifest.step;
+                f.write(Status::Running, step)?;
+                Ok((f, series))
+            }
+            Some(m) if !force => Err(crate::usage!(
+                "--out {}: holds a run of another scene ({}, sha256 {}), not of {}: give --force to replace it",
+                dir.display(),
+                m.scene,
+                &m.scene_sha256[..12.min(m.scene_sha256.len())],
+                scene.display()
+            )),
+            None if !force && !outputs_in(dir).is_empty() => Err(crate::usage!(
+                "--out {}: holds files of a run without a manifest ({}): give --force to replace them",
+                dir.display(),
+                outputs_in(dir).join(", ")
+            )),
+            _ => Ok((RunFolder::start(dir, scene, text, true)?, false)),
+        }
+    }
+
+    /// Records `name` as a file of this run (written in the folder).
+    pub fn add(&mut self, name: &str) {
+        self.manifest.files.insert(name.to_string());
+    }
+
+    /// Forgets `name` (removed from the folder).
+    pub fn remove(&mut self, name: &str) {
+        self.manifest.files.remove(name);
+    }
+
+    /// Writes the manifest with `status` at `step`.
+    pub fn write(&mut self, status: Status, step: u64) -> Result<(), CliError> {
+        self.manifest.status = status;
+        self.manifest.step = step;
+        self.manifest.files.insert(MANIFEST.to_string());
+        let json = serde_json::to_string_pretty(&self.manifest).map_err(|e| anyhow!("manifest: {e}"))?;
+        write_atomic(&self.dir.join(MANIFEST), json.as_bytes()).map_err(|e| CliError::Failure(anyhow!(e)))
+    }
+}
+
+/// A flag raised by SIGINT or SIGTERM (the run then writes a checkpoint and stops).
+pub fn stop_flag() -> Result<Arc<AtomicBool>, CliError> {
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, Arc::clone(&flag))
+            .map_err(|e| anyhow!("cannot handle signal {sig}: {e}"))?;
+    }
+    Ok(flag)
+}
+
+/// Whether the flag is raised.
+pub fn raised(flag: &AtomicBool) -> bool {
+    flag.load(Ordering::SeqCst)
+}
