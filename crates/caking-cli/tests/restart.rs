@@ -8,6 +8,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
+mod common;
+
 fn caking() -> Command {
     Command::new(env!("CARGO_BIN_EXE_caking"))
 }
@@ -22,20 +24,7 @@ fn temp_dir(name: &str) -> PathBuf {
 /// The shipped tensile scene on a tiny REV (60 particles) with a pull long enough to be
 /// stopped in, and a checkpoint every 200 steps.
 fn scene(dir: &Path) -> PathBuf {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/rev-tensile.toml"
-    ))
-    .unwrap();
-    let swap = |t: String, from: &str, to: &str| {
-        assert!(t.contains(from), "the shipped scene has `{from}`");
-        t.replacen(from, to, 1)
-    };
-    let text = swap(text, "\ncount = 1000\n", "\ncount = 60\n");
-    let text = swap(text, "seed = 1\n", "seed = 3\n");
-    let text = swap(text, "saturation = 0.0064", "saturation = 0.0128");
-    let text = swap(text, "velocity = 0.1 ", "velocity = 0.3 ");
-    let text = swap(text, "displacement_radii = 1.0", "displacement_radii = 0.6");
+    let text = common::tiny_scene_text("0.6");
     let text = text + "\n[output]\ncheckpoint_every = 200\n";
     let path = dir.join("tiny.toml");
     std::fs::write(&path, text).unwrap();
@@ -89,6 +78,17 @@ fn start_until_mid_pull(scene: &Path, out: &Path, extra: &[&str], after: u64) ->
     }
 }
 
+/// Sends SIGINT to a running `caking` and waits for it.
+fn interrupt(child: std::process::Child) -> Output {
+    let pid = child.id().to_string();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    child.wait_with_output().unwrap()
+}
+
 #[test]
 fn killed_and_interrupted_tensile_test_resumes_with_the_same_bits() {
     let dir = temp_dir("tensile");
@@ -109,13 +109,7 @@ fn killed_and_interrupted_tensile_test_resumes_with_the_same_bits() {
     let ck = cut.join("checkpoint.txt");
     let ck_arg = ck.to_str().unwrap();
     let (child, _) = start_until_mid_pull(&scene, &cut, &["--restart", ck_arg], killed_at);
-    let pid = child.id().to_string();
-    assert!(Command::new("kill")
-        .args(["-INT", &pid])
-        .status()
-        .unwrap()
-        .success());
-    let o = child.wait_with_output().unwrap();
+    let o = interrupt(child);
     assert_eq!(o.status.code(), Some(130));
     assert_eq!(manifest_status(&cut), "interrupted");
     // Resume to the end.
@@ -152,13 +146,7 @@ fn sigint_reports_the_checkpoint() {
         assert!(t.elapsed() < Duration::from_secs(120));
         std::thread::sleep(Duration::from_millis(2));
     }
-    let pid = child.id().to_string();
-    assert!(Command::new("kill")
-        .args(["-INT", &pid])
-        .status()
-        .unwrap()
-        .success());
-    let o = child.wait_with_output().unwrap();
+    let o = interrupt(child);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(130), "{stderr}");
     assert!(stderr.contains("checkpoint written to"), "{stderr}");

@@ -5,6 +5,8 @@
 use std::path::PathBuf;
 use std::process::{Command, Output};
 
+mod common;
+
 fn caking(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_caking"))
         .args(args)
@@ -111,20 +113,7 @@ fn small_rev_gives_a_strength_and_a_curve() {
 
 /// The shipped scene with a tiny REV: 60 particles, a short rest and a short pull.
 fn tiny_scene_text() -> String {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/rev-tensile.toml"
-    ))
-    .unwrap();
-    let swap = |t: String, from: &str, to: &str| {
-        assert!(t.contains(from), "the shipped scene has `{from}`");
-        t.replacen(from, to, 1)
-    };
-    let text = swap(text, "\ncount = 1000\n", "\ncount = 60\n");
-    let text = swap(text, "seed = 1\n", "seed = 3\n");
-    let text = swap(text, "saturation = 0.0064", "saturation = 0.0128");
-    let text = swap(text, "velocity = 0.1 ", "velocity = 0.3 ");
-    swap(text, "displacement_radii = 1.0", "displacement_radii = 0.1")
+    common::tiny_scene_text("0.1")
 }
 
 #[test]

@@ -13,7 +13,7 @@
 use std::time::Instant;
 
 use caking_engine::protocol::{
-    Equilibrium, HumidityReport, Layers, LiquidReport, Protocol, Pull, Rest, TensileCurve,
+    Equilibrium, HumidityReport, Layers, LiquidReport, Protocol, Pull, Rest, StressSample, TensileCurve,
 };
 use caking_engine::{Dynamics, EngineError};
 use serde::{Deserialize, Serialize};
@@ -99,6 +99,8 @@ pub trait Observer {
     fn warning(&mut self, _line: &str) {}
     /// Progress within the current phase, a fraction in [0, 1], with a short status.
     fn progress(&mut self, _fraction: f64, _status: &str) {}
+    /// A sample of the tensile curve (the first at zero displacement).
+    fn tensile_sample(&mut self, _sample: &StressSample) {}
     /// A row of the series: the state after a phase, or at an output step of a run phase;
     /// `phase` is the kind of the phase it belongs to.
     fn series(&mut self, _sim: &dyn Dynamics, _phase: &str) -> Result<(), String> {
@@ -566,6 +568,7 @@ impl<'a> Experiment<'a> {
                     .sim
                     .pull_start(&layers, options)
                     .map_err(engine("tensile", self.sim.as_ref()))?;
+                observer.tensile_sample(pull.last());
                 observer
                     .snapshot(Snapshot::Peak, self.sim.as_dynamics())
                     .map_err(RunError::Observer)?;
@@ -580,6 +583,7 @@ impl<'a> Experiment<'a> {
                 .pull_sample(&mut st.pull, &layers, options)
                 .map_err(engine("tensile", self.sim.as_ref()))?;
             let s = *st.pull.last();
+            observer.tensile_sample(&s);
             let index = st.pull.samples.len() - 1;
             if st.pull.peak == index {
                 st.failure = None;

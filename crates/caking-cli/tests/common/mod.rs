@@ -1,0 +1,24 @@
+//! Helpers shared by the CLI's test binaries.
+
+/// The shipped tensile scene with a tiny REV (60 particles) and a pull to
+/// `displacement_radii` R.
+pub fn tiny_scene_text(displacement_radii: &str) -> String {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/rev-tensile.toml"
+    ))
+    .unwrap();
+    let swap = |t: String, from: &str, to: &str| {
+        assert!(t.contains(from), "the shipped scene has `{from}`");
+        t.replacen(from, to, 1)
+    };
+    let text = swap(text, "\ncount = 1000\n", "\ncount = 60\n");
+    let text = swap(text, "seed = 1\n", "seed = 3\n");
+    let text = swap(text, "saturation = 0.0064", "saturation = 0.0128");
+    let text = swap(text, "velocity = 0.1 ", "velocity = 0.3 ");
+    swap(
+        text,
+        "displacement_radii = 1.0",
+        &format!("displacement_radii = {displacement_radii}"),
+    )
+}

@@ -1,0 +1,56 @@
+//! What the series costs: `scenes/pair-collision.toml` run for 10 000 steps through the
+//! experiment runner, with a `series.csv` row every step (10 000 rows, appended through
+//! [`SeriesFile`]) and with one row at the end; the ratio of the two is the cost of the rows.
+
+use std::path::Path;
+
+use caking_engine::Dynamics;
+use caking_scene::experiment::{Experiment, Observer};
+use caking_scene::series::SeriesFile;
+use criterion::{criterion_group, criterion_main, Criterion};
+
+/// An observer that writes only the series.
+struct SeriesOnly(SeriesFile);
+
+impl Observer for SeriesOnly {
+    fn series(&mut self, sim: &dyn Dynamics, phase: &str) -> Result<(), String> {
+        self.0.push(&sim.observe(), phase).map_err(|e| e.to_string())
+    }
+}
+
+fn scene(csv_every: u64) -> caking_scene::Scene {
+    let path = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/pair-collision.toml"
+    ));
+    let text = std::fs::read_to_string(path).expect("the shipped scene");
+    let mut f = caking_scene::parse(path, &text).expect("parses");
+    f.simulation.steps = Some(10_000);
+    f.output.as_mut().expect("an [output] table").csv_every = Some(csv_every);
+    caking_scene::seed::lower_value(path, path.parent().expect("a folder"), &f).expect("valid")
+}
+
+fn series(c: &mut Criterion) {
+    let dir = std::env::temp_dir().join(format!("caking-bench-series-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary folder");
+    let file = dir.join("series.csv");
+    let mut g = c.benchmark_group("pair_collision_10000_steps");
+    g.sample_size(20);
+    for (name, every) in [("rows_every_step", 1), ("one_row", 10_000)] {
+        let scene = scene(every);
+        g.bench_function(name, |b| {
+            b.iter(|| {
+                let mut obs = SeriesOnly(SeriesFile::create(&file, 0).expect("writable"));
+                let mut x = Experiment::new(&scene, None).expect("builds");
+                x.run(&mut obs).expect("runs");
+                obs.0.flush().expect("flushed");
+                obs.0.rows()
+            })
+        });
+    }
+    g.finish();
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+criterion_group!(benches, series);
+criterion_main!(benches);
