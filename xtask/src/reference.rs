@@ -313,8 +313,8 @@ fn run_case(root: &Path, data_root: &Path, out_root: &Path, case: &Case) -> Resu
                     let d = packing.domain();
                     let mut params = cases::yade_params(case);
                     params["file"] = serde_json::json!(data_name);
-                    params["box_min"] = serde_json::json!(d.min);
-                    params["box_max"] = serde_json::json!(d.max);
+                    params["box_min"] = serde_json::json!(d.min.to_array());
+                    params["box_max"] = serde_json::json!(d.max.to_array());
                     let text = cases::fill(&template, &[("PARAMS", serde_json::to_string(&params)?)])?;
                     (
                         data_name,

@@ -28,15 +28,31 @@ const ALLOW_LIST: &str = "xtask/tidy-allow.toml";
 /// The folders whose `.rs` files are checked, relative to the repository root.
 const SOURCE_ROOTS: [&str; 3] = ["crates", "validation", "xtask"];
 
-/// Crates below the engine: they never depend on it nor on anything built on it.
-const LOWER_CRATES: [&str; 2] = ["caking-capillary", "caking-packing"];
 /// The engine and the crates built on it.
-const UPPER_CRATES: [&str; 5] = [
+const ABOVE_ENGINE: &[&str] = &[
     "caking-engine",
     "caking-scene",
     "caking-cli",
     "caking-validation",
     "xtask",
+];
+/// The crates below the engine, each with the crates it must never reach: the physics
+/// and packing crates sit below the engine, the geometry crate below everything.
+const LOWER_CRATES: [(&str, &[&str]); 3] = [
+    ("caking-capillary", ABOVE_ENGINE),
+    ("caking-packing", ABOVE_ENGINE),
+    (
+        "caking-geometry",
+        &[
+            "caking-capillary",
+            "caking-packing",
+            "caking-engine",
+            "caking-scene",
+            "caking-cli",
+            "caking-validation",
+            "xtask",
+        ],
+    ),
 ];
 /// The crates that may know TOML.
 const TOML_CRATES: [&str; 2] = ["caking-scene", "xtask"];
@@ -428,15 +444,15 @@ pub fn workspace_crates(root: &Path) -> anyhow::Result<Vec<Crate>> {
     Ok(metadata.packages)
 }
 
-/// The dependency rules: [`LOWER_CRATES`] reach none of [`UPPER_CRATES`] (directly by any
-/// kind of dependency, or through another workspace crate's normal dependencies); only
+/// The dependency rules: each of [`LOWER_CRATES`] reaches none of its forbidden crates
+/// (directly by any kind of dependency, or through another workspace crate's normal dependencies); only
 /// [`TOML_CRATES`] and the allow-listed crates depend on `toml` (and an allow-listed crate
 /// that no longer does must leave the list); only [`ANYHOW_CRATES`] depend on `anyhow`
 /// outside their tests.
 pub fn check_dependencies(crates: &[Crate], toml_allowed: &BTreeMap<String, String>) -> Vec<Finding> {
     let mut findings = Vec::new();
     let by_name: BTreeMap<&str, &Crate> = crates.iter().map(|c| (c.name.as_str(), c)).collect();
-    for lower in LOWER_CRATES {
+    for (lower, forbidden) in LOWER_CRATES {
         let Some(start) = by_name.get(lower) else {
             continue;
         };
@@ -449,7 +465,7 @@ pub fn check_dependencies(crates: &[Crate], toml_allowed: &BTreeMap<String, Stri
             }
         }
         while let Some(name) = queue.pop_front() {
-            if UPPER_CRATES.contains(&name) {
+            if forbidden.contains(&name) {
                 let mut chain = vec![name];
                 let mut at = name;
                 while at != lower {
@@ -460,7 +476,7 @@ pub fn check_dependencies(crates: &[Crate], toml_allowed: &BTreeMap<String, Stri
                 findings.push(Finding::new(
                     lower,
                     format!(
-                        "depends on {name} ({}): the physics and packing crates sit below the engine",
+                        "depends on {name} ({}): {lower} sits below it",
                         chain.join(" -> ")
                     ),
                 ));
@@ -719,6 +735,14 @@ mod m {
         assert_eq!(
             check_dependencies(&direct, &BTreeMap::new())[0].place,
             "caking-capillary"
+        );
+
+        // The geometry crate depends on the packing crate.
+        let mut geometry = good.to_vec();
+        geometry.push(krate("caking-geometry", &[("caking-packing", None)]));
+        assert_eq!(
+            check_dependencies(&geometry, &BTreeMap::new())[0].place,
+            "caking-geometry"
         );
 
         // toml outside the scene crate, unless allow-listed; a stale entry fails too.

@@ -288,8 +288,8 @@ fn print_table(
         d.lengths()[0],
         d.lengths()[1],
         d.lengths()[2],
-        axes_text(d.periodic),
-        axes_text([!d.periodic[0], !d.periodic[1], !d.periodic[2]])
+        axes_text(d.periodic()),
+        axes_text(d.periodic().map(|p| !p))
     );
     println!(
         "porosity {:.6} (target {}), from the box and the radii",
@@ -394,9 +394,9 @@ fn to_json(
         "seed": args.seed,
         "target_porosity": args.porosity,
         "porosity": stats.porosity,
-        "box_min": d.min,
-        "box_max": d.max,
-        "periodic": d.periodic,
+        "box_min": d.min.to_array(),
+        "box_max": d.max.to_array(),
+        "periodic": d.periodic(),
         "mean_radius": stats.mean_radius,
         "radius_range": stats.radius_range,
         "max_overlap": stats.max_overlap,

@@ -2,6 +2,25 @@
 
 use caking_capillary::CapillaryError;
 
+/// A bad box, named as the engine always named it (`domain.min`, `domain.max[axis]`).
+impl From<caking_geometry::GeometryError> for EngineError {
+    fn from(e: caking_geometry::GeometryError) -> Self {
+        use caking_geometry::GeometryError::{Empty, NotFinite};
+        match e {
+            NotFinite { corner, value, .. } => EngineError::InvalidParameter {
+                name: format!("domain.{corner}"),
+                value,
+                requirement: "finite",
+            },
+            Empty { axis, max, .. } => EngineError::InvalidParameter {
+                name: format!("domain.max[{axis}]"),
+                value: max,
+                requirement: "greater than domain.min on the same axis",
+            },
+        }
+    }
+}
+
 /// Everything that can go wrong when building or running a simulation.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EngineError {

@@ -6,7 +6,8 @@
 //! scene crate picks the concrete types once. Stages report their interaction range to
 //! the neighbour search, so no search margin is set by hand.
 //!
-//! Modules: [`vec3`] (the vector type), [`domain`] (box, periodicity), [`particles`]
+//! Modules: [`vec3`] and [`domain`] (the vector and the box, from `caking-geometry`,
+//! shared with the packing crate), [`particles`]
 //! (state), [`neighbours`] (cell list, Verlet list), [`contact`] (seed eq. 5, Hertz, van der
 //! Waals), [`capillary`] (seed eq. 6), [`sim`] (the step, walls, servo walls, damping,
 //! energy account), [`observe`] (measurements, CSV rows, VTK),
@@ -21,10 +22,11 @@
 //! tests assert the sizes, and `benches/rev.rs` compares the composed dry law with a
 //! hand-written loop.
 
+pub use caking_geometry::{domain, vec3};
+
 pub mod capillary;
 pub mod checkpoint;
 pub mod contact;
-pub mod domain;
 pub mod dynamics;
 pub mod error;
 pub mod exec;
@@ -35,11 +37,10 @@ pub mod protocol;
 pub mod sim;
 pub mod suction;
 pub mod tensile;
-pub mod vec3;
 
 pub use capillary::{CapillaryParams, CapillaryStage, Formation, NoCapillary, VolumeRule, Wetting};
 pub use contact::{Composed, ContactLaw, Coulomb, Hertz, LinearSpringDashpot, Off, VanDerWaals, WithVdw};
-pub use domain::Domain;
+pub use domain::{Boundary, Domain, GeometryError};
 pub use dynamics::Dynamics;
 pub use error::EngineError;
 pub use particles::{Motion, Particles, Sphere};

@@ -186,7 +186,7 @@ impl NeighbourList {
                                     let v = c[a] as i64 + d[a];
                                     let m = dims[a] as i64;
                                     if v < 0 || v >= m {
-                                        if domain.periodic[a] {
+                                        if domain.boundary[a].is_periodic() {
                                             cc[a] = v.rem_euclid(m) as usize;
                                         } else {
                                             ok = false;

@@ -279,7 +279,13 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         let reach = 2.0 * r_max + range + skin;
         let len = domain.lengths();
         for a in 0..3 {
-            if domain.periodic[a] && len[a] < 2.0 * reach {
+            if domain.boundary[a] == crate::domain::Boundary::Walled {
+                return Err(EngineError::InvalidSetup(format!(
+                    "domain axis {a} is walled: the engine's box has no walls of its own (make the axis \
+                     open and add planar walls, `[[wall]]` in a scene, or layers of particles)"
+                )));
+            }
+            if domain.boundary[a].is_periodic() && len[a] < 2.0 * reach {
                 return Err(EngineError::InvalidParameter {
                     name: format!("domain length along axis {a}"),
                     value: len[a],

@@ -78,7 +78,7 @@ impl Layers {
         thickness: f64,
     ) -> Result<Self, EngineError> {
         require_positive("tensile.layer_thickness", thickness)?;
-        if sim.domain.periodic[2] {
+        if sim.domain.boundary[2].is_periodic() {
             return Err(EngineError::InvalidSetup(
                 "tensile: the box must not be periodic along z (the layers are its bottom and top)".into(),
             ));

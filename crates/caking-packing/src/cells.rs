@@ -37,7 +37,7 @@ impl CellGrid {
             size[k] = l[k] / n[k] as f64;
         }
         let offsets = std::array::from_fn(|k| {
-            if domain.periodic[k] {
+            if domain.boundary[k].is_periodic() {
                 match n[k] {
                     1 => vec![0],
                     2 => vec![0, 1],
@@ -82,7 +82,7 @@ impl CellGrid {
             start,
             items,
             offsets,
-            periodic: domain.periodic,
+            periodic: domain.periodic(),
         }
     }
 

@@ -76,6 +76,20 @@ pub enum PackingError {
     },
 }
 
+impl From<caking_geometry::GeometryError> for PackingError {
+    fn from(e: caking_geometry::GeometryError) -> Self {
+        use caking_geometry::GeometryError::{Empty, NotFinite};
+        let (axis, min, max) = match e {
+            NotFinite { axis, min, max, .. } | Empty { axis, min, max } => (axis, min, max),
+        };
+        PackingError::invalid(
+            "box",
+            format!("{min} .. {max} along {}", crate::packing::AXES[axis]),
+            "the box corners must be finite with max > min",
+        )
+    }
+}
+
 impl PackingError {
     /// Shorthand for [`PackingError::InvalidParameter`].
     pub(crate) fn invalid(name: &'static str, value: impl ToString, reason: impl Into<String>) -> Self {

@@ -28,9 +28,9 @@ use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha20Rng;
 
 use crate::cells::CellGrid;
-use crate::domain::AXES;
+use crate::packing::{check_range, AXES};
 use crate::psd::unit;
-use crate::{Domain, Packing, PackingError, SizeDistribution};
+use crate::{Boundary, Domain, Packing, PackingError, SizeDistribution, Vec3};
 
 /// Smallest porosity `caking pack` accepts [-] (random close packing of equal spheres is
 /// near 0.36).
@@ -178,11 +178,11 @@ pub fn pack_with(
         .collect();
     let solid: f64 = radii.iter().map(|r| crate::packing::sphere_volume(*r)).sum();
     let side = (solid / (1.0 - request.porosity)).cbrt();
-    let domain = Domain::cube(side, request.periodic)?;
+    let domain = Domain::cube(side, Boundary::periodic_or(request.periodic, Boundary::Walled))?;
     let r_max = radii.iter().fold(0.0f64, |a, &b| a.max(b));
     let r_mean = radii.iter().sum::<f64>() / radii.len() as f64;
     let skin = 0.3 * r_mean;
-    domain.check_range(2.0 * r_max + skin)?;
+    check_range(&domain, 2.0 * r_max + skin)?;
     for k in 0..3 {
         if !request.periodic[k] && side <= 2.0 * r_max {
             return Err(PackingError::BoxTooSmall {
@@ -309,9 +309,9 @@ pub fn pack_with(
         ..
     } = relax;
     for (c, &r) in centres.iter_mut().zip(&radii) {
-        *c = domain.wrap(*c);
+        *c = domain.wrap(Vec3::from_array(*c)).to_array();
         for k in 0..3 {
-            if !domain.periodic[k] {
+            if !domain.boundary[k].is_periodic() {
                 let margin = r * (1.0 + 1e-12);
                 c[k] = c[k].clamp(domain.min[k] + margin, domain.max[k] - margin);
             }
@@ -406,24 +406,6 @@ struct Relaxer {
     /// Largest overlap at the last force evaluation (fraction of the smaller radius).
     max_overlap: f64,
     need_rebuild: bool,
-    /// Half the box side along periodic axes, infinity along wall axes [m].
-    half_lengths: [f64; 3],
-}
-
-/// Minimum-image separation `b - a` for centres that are at most one box side apart plus a
-/// skin (true between rebuilds, which wrap the centres): one comparison per axis instead
-/// of a rounding. `half[k]` is half the side along a periodic axis and infinity otherwise.
-#[inline(always)]
-fn near_separation(half: &[f64; 3], a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    let mut d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
-    for k in 0..3 {
-        if d[k] > half[k] {
-            d[k] -= 2.0 * half[k];
-        } else if d[k] < -half[k] {
-            d[k] += 2.0 * half[k];
-        }
-    }
-    d
 }
 
 impl Relaxer {
@@ -443,18 +425,11 @@ impl Relaxer {
             skin,
             r_max,
             max_step: 0.1 * r_min,
-            walls: (0..3).filter(|&k| !domain.periodic[k]).collect(),
+            walls: (0..3).filter(|&k| !domain.boundary[k].is_periodic()).collect(),
             iterations: 0,
             rebuilds: 0,
             max_overlap: f64::INFINITY,
             need_rebuild: true,
-            half_lengths: std::array::from_fn(|k| {
-                if domain.periodic[k] {
-                    0.5 * domain.lengths()[k]
-                } else {
-                    f64::INFINITY
-                }
-            }),
         }
     }
 
@@ -468,7 +443,7 @@ impl Relaxer {
 
     fn rebuild(&mut self) {
         for (x, x_ref) in self.x.iter_mut().zip(self.x_ref.iter_mut()) {
-            *x = self.domain.wrap(*x);
+            *x = self.domain.wrap(Vec3::from_array(*x)).to_array();
             *x_ref = *x;
         }
         let r_max = self.r.iter().fold(0.0f64, |a, &b| a.max(b));
@@ -497,10 +472,9 @@ impl Relaxer {
         }
         let mut worst = 0.0f64;
         let (x, r, f, domain) = (&self.x, &self.r, &mut self.f, &self.domain);
-        let half = self.half_lengths;
         for &[i, j] in &self.pairs {
             let (i, j) = (i as usize, j as usize);
-            let d = near_separation(&half, x[i], x[j]);
+            let d = domain.separation(x[i], x[j]);
             let contact = r[i] + r[j];
             let d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
             if d2 >= contact * contact {

@@ -22,7 +22,7 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
-use crate::{Domain, Packing, PackingError};
+use crate::{Boundary, Domain, Packing, PackingError, Vec3};
 
 /// Largest difference allowed between a file's stated porosity and the one its box and
 /// radii give (writers that round to four decimals still pass).
@@ -35,14 +35,11 @@ impl Packing {
     /// The CSV text of the packing (see the module documentation for the format).
     pub fn to_csv_string(&self) -> String {
         let d = self.domain();
+        let p = d.periodic();
         let mut s = String::with_capacity(64 * (self.len() + 8));
         let _ = writeln!(s, "# box_min = {:e} {:e} {:e}", d.min[0], d.min[1], d.min[2]);
         let _ = writeln!(s, "# box_max = {:e} {:e} {:e}", d.max[0], d.max[1], d.max[2]);
-        let _ = writeln!(
-            s,
-            "# periodic = {} {} {}",
-            d.periodic[0], d.periodic[1], d.periodic[2]
-        );
+        let _ = writeln!(s, "# periodic = {} {} {}", p[0], p[1], p[2]);
         match self.seed() {
             Some(seed) => {
                 let _ = writeln!(s, "# seed = {seed}");
@@ -93,6 +90,7 @@ impl Packing {
         const CM: f64 = 100.0;
         let rho = density / 1000.0;
         let d = self.domain();
+        let p = d.periodic();
         let mut s = String::with_capacity(80 * (self.len() + 12));
         let _ = writeln!(
             s,
@@ -100,9 +98,9 @@ impl Packing {
              periodic {} {} {}",
             self.len(),
             self.porosity(),
-            d.periodic[0],
-            d.periodic[1],
-            d.periodic[2]
+            p[0],
+            p[1],
+            p[2]
         );
         s.push('\n');
         let _ = writeln!(s, "{} atoms", self.len());
@@ -138,12 +136,13 @@ impl Packing {
     /// the first token of every line).
     pub fn to_yade_string(&self) -> String {
         let d = self.domain();
+        let p = d.periodic();
         let mut s = String::with_capacity(64 * (self.len() + 2));
         s.push_str("#format x_y_z_r\n");
         let _ = writeln!(
             s,
             "# caking-packing, SI units: box_min = {:e} {:e} {:e}, box_max = {:e} {:e} {:e}, periodic = {} {} {}",
-            d.min[0], d.min[1], d.min[2], d.max[0], d.max[1], d.max[2], d.periodic[0], d.periodic[1], d.periodic[2]
+            d.min[0], d.min[1], d.min[2], d.max[0], d.max[1], d.max[2], p[0], p[1], p[2]
         );
         for (c, r) in self.centres().iter().zip(self.radii()) {
             let _ = writeln!(s, "{:e} {:e} {:e} {:e}", c[0], c[1], c[2], r);
@@ -276,7 +275,9 @@ fn parse_csv(text: &str, path: &Path) -> Result<Packing, PackingError> {
     if radii.is_empty() {
         return Err(err(last, "no spheres after the header".into()));
     }
-    let domain = Domain::new(min, max, periodic).map_err(|e| err(max_line, e.to_string()))?;
+    let boundary = Boundary::periodic_or(periodic, Boundary::Walled);
+    let domain = Domain::with_boundary(Vec3::from_array(min), Vec3::from_array(max), boundary)
+        .map_err(|e| err(max_line, PackingError::from(e).to_string()))?;
     if let Some(i) = crate::packing::first_outside(&domain, &centres, &radii) {
         let c = centres[i];
         return Err(err(

@@ -77,7 +77,6 @@
 #![allow(clippy::needless_range_loop)]
 
 mod cells;
-mod domain;
 mod error;
 mod generate;
 pub mod io;
@@ -86,7 +85,7 @@ mod packing;
 mod psd;
 pub mod stats;
 
-pub use domain::Domain;
+pub use caking_geometry::{Boundary, Domain, GeometryError, Vec3};
 pub use error::PackingError;
 pub use generate::{
     pack, pack_with, validate, PackOptions, PackReport, PackRequest, Progress, StageTiming, MAX_COUNT,

@@ -1,7 +1,22 @@
 //! The packing itself: a box and the centres and radii of its spheres, with its invariants.
 
-use crate::domain::AXES;
-use crate::{Domain, PackingError};
+use crate::{Boundary, Domain, PackingError};
+
+/// Axis names, for messages.
+pub(crate) const AXES: [char; 3] = ['x', 'y', 'z'];
+
+/// Checks that a range (largest centre distance of interest) fits the minimum-image rule
+/// on every periodic axis of `domain`.
+pub(crate) fn check_range(domain: &Domain, range: f64) -> Result<(), PackingError> {
+    match domain.axis_too_short(range) {
+        Some(k) => Err(PackingError::BoxTooSmall {
+            axis: AXES[k],
+            side: domain.lengths()[k],
+            range,
+        }),
+        None => Ok(()),
+    }
+}
 
 /// Relative tolerance on "inside a wall" when a packing is built from outside data
 /// (a file written by another tool may round a touching sphere by a few ulps).
@@ -38,6 +53,12 @@ impl Packing {
         }
         if centres.is_empty() {
             return Err(PackingError::InvalidPacking("no spheres".into()));
+        }
+        if let Some(k) = domain.boundary.iter().position(|&b| b == Boundary::Open) {
+            return Err(PackingError::InvalidPacking(format!(
+                "the box is open along {}: a packing's box is periodic or walled on every axis",
+                AXES[k]
+            )));
         }
         for (i, (c, &r)) in centres.iter().zip(&radii).enumerate() {
             if !(r.is_finite() && r > 0.0) {
@@ -128,7 +149,7 @@ pub(crate) fn first_outside(domain: &Domain, centres: &[[f64; 3]], radii: &[f64]
     centres.iter().zip(radii).position(|(c, &r)| {
         (0..3).any(|k| {
             let (lo, hi, x) = (domain.min[k], domain.max[k], c[k]);
-            if domain.periodic[k] {
+            if domain.boundary[k].is_periodic() {
                 x < lo || x > hi
             } else {
                 let slack = WALL_TOLERANCE * r;

@@ -134,7 +134,7 @@ fn bonds(packing: &Packing, c_max: f64) -> Result<(Vec<Bond>, f64), PackingError
     let (x, r) = (packing.centres(), packing.radii());
     let r_max = r.iter().fold(0.0f64, |a, &b| a.max(b));
     let range = (2.0 + c_max.max(0.0)) * r_max;
-    domain.check_range(range)?;
+    crate::packing::check_range(domain, range)?;
     let grid = CellGrid::build(domain, x, range);
     let mut out = Vec::new();
     let mut worst = 0.0f64;

@@ -5,8 +5,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use caking_packing::{
-    pack, pack_with, statistics, Domain, PackOptions, PackRequest, Packing, PackingError, SizeDistribution,
-    StatsOptions,
+    pack, pack_with, statistics, Boundary, Domain, PackOptions, PackRequest, Packing, PackingError,
+    SizeDistribution, StatsOptions,
 };
 use rstest::rstest;
 
@@ -19,7 +19,7 @@ const R: f64 = 2.285e-6;
 fn min_image(d: &Domain, a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     let mut s = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
     for k in 0..3 {
-        if d.periodic[k] {
+        if d.periodic()[k] {
             let l = d.max[k] - d.min[k];
             s[k] -= l * (s[k] / l).round();
         }
@@ -82,7 +82,11 @@ fn simple_cubic(n: usize, periodic: [bool; 3]) -> Packing {
             }
         }
     }
-    let domain = Domain::cube(2.0 * n as f64 * R, periodic).unwrap();
+    let domain = Domain::cube(
+        2.0 * n as f64 * R,
+        Boundary::periodic_or(periodic, Boundary::Walled),
+    )
+    .unwrap();
     let radii = vec![R; centres.len()];
     Packing::new(domain, centres, radii, None).unwrap()
 }
@@ -106,7 +110,7 @@ fn fcc(n: usize) -> Packing {
             }
         }
     }
-    let domain = Domain::cube(n as f64 * a, [true; 3]).unwrap();
+    let domain = Domain::cube(n as f64 * a, [Boundary::Periodic; 3]).unwrap();
     let radii = vec![R; centres.len()];
     Packing::new(domain, centres, radii, None).unwrap()
 }
@@ -181,7 +185,13 @@ fn overlap_across_a_periodic_face_is_found_and_not_across_a_wall() {
     let side = 10.0 * R;
     // Centres 0.5 R and L - 1.0 R apart along x: 1.5 R through the face, overlap 0.5 R.
     let centres = vec![[0.5 * R, 5.0 * R, 5.0 * R], [side - 1.0 * R, 5.0 * R, 5.0 * R]];
-    let p = Packing::new(Domain::cube(side, [true; 3]).unwrap(), centres, vec![R, R], None).unwrap();
+    let p = Packing::new(
+        Domain::cube(side, [Boundary::Periodic; 3]).unwrap(),
+        centres,
+        vec![R, R],
+        None,
+    )
+    .unwrap();
     let s = statistics(&p, &options(&[0.3])).unwrap();
     assert!((s.max_overlap - 0.5).abs() < 1e-9, "overlap {}", s.max_overlap);
     assert_eq!(s.contacts.pairs, 1);
@@ -189,7 +199,7 @@ fn overlap_across_a_periodic_face_is_found_and_not_across_a_wall() {
     // The same pair with walls along x (spheres moved inside): no pair at all.
     let centres = vec![[1.0 * R, 5.0 * R, 5.0 * R], [side - 1.0 * R, 5.0 * R, 5.0 * R]];
     let p = Packing::new(
-        Domain::cube(side, [false, true, true]).unwrap(),
+        Domain::cube(side, [Boundary::Walled, Boundary::Periodic, Boundary::Periodic]).unwrap(),
         centres,
         vec![R, R],
         None,
@@ -219,7 +229,7 @@ fn cell_list_finds_the_same_pairs_as_all_pairs_in_boxes_one_to_three_cells_wide(
             .map(|_| [next() * side, next() * side, next() * side])
             .collect();
         let p = Packing::new(
-            Domain::cube(side, [true; 3]).unwrap(),
+            Domain::cube(side, [Boundary::Periodic; 3]).unwrap(),
             centres,
             vec![R; count],
             None,
@@ -262,7 +272,7 @@ fn generated_packing_meets_porosity_overlap_and_box_bounds(
     let d = p.domain();
     for (c, &r) in p.centres().iter().zip(p.radii()) {
         for k in 0..3 {
-            if d.periodic[k] {
+            if d.periodic()[k] {
                 assert!(c[k] >= d.min[k] && c[k] < d.max[k]);
             } else {
                 assert!(
@@ -487,7 +497,7 @@ fn good_csv_parses() {
     let p = Packing::from_csv_str(GOOD, "good.csv").unwrap();
     assert_eq!(p.len(), 1);
     assert_eq!(p.radii()[0], 1e-6);
-    assert_eq!(p.domain().max, [1e-5; 3]);
+    assert_eq!(p.domain().max.to_array(), [1e-5; 3]);
 }
 
 #[test]
@@ -520,4 +530,13 @@ fn yade_export_is_x_y_z_r_in_si_without_blank_lines() {
     assert!(lines[1].starts_with('#'));
     assert_eq!(lines[2], "5e-6 5e-6 5e-6 1e-6");
     assert!(lines.iter().all(|l| !l.trim().is_empty()));
+}
+
+/// A packing's box is periodic or walled on every axis: an open axis (the engine's meaning
+/// of a non-periodic axis) would leave its spheres unconfined.
+#[test]
+fn a_box_open_on_an_axis_is_refused() {
+    let open = Domain::cube(10.0 * R, [Boundary::Periodic, Boundary::Periodic, Boundary::Open]).unwrap();
+    let err = Packing::new(open, vec![[5.0 * R; 3]], vec![R], None).unwrap_err();
+    assert!(err.to_string().contains("open along z"), "{err}");
 }

@@ -154,7 +154,7 @@ impl Scene {
             let packing =
                 generate_packing(pk, periodic).map_err(|(key, m)| bad("particles.packing", key, m))?;
             let d = packing.domain();
-            file_box = (Some(d.min), Some(d.max), Some(periodic));
+            file_box = (Some(d.min.to_array()), Some(d.max.to_array()), Some(periodic));
             packing
                 .centres()
                 .iter()
@@ -766,8 +766,10 @@ fn invalid_in(path: &Path, text: &str, table: &str, key: &str, message: impl Int
     }
 }
 
-/// Maps an engine error to a scene error at the key it names, where it names one.
-fn engine_error(path: &Path, text: &str, e: EngineError) -> SceneError {
+/// Maps an engine error (or a box error, named as the engine names it) to a scene error at
+/// the key it names, where it names one.
+fn engine_error(path: &Path, text: &str, e: impl Into<EngineError>) -> SceneError {
+    let e = e.into();
     let key = match &e {
         EngineError::InvalidParameter { name, .. } => {
             name.split_once('.').map(|(t, k)| (t.to_string(), k.to_string()))

@@ -207,7 +207,7 @@ pub(crate) fn lower_phases(
     let mut layers_at: Option<usize> = None;
     // Layer thickness over R: positive, two layers fit in the box, the box open along z.
     let layer_thickness = |n: usize, given: Option<f64>| -> Result<f64, crate::SceneError> {
-        if domain.periodic[2] {
+        if domain.boundary[2].is_periodic() {
             return Err(bad(
                 n,
                 "kind",

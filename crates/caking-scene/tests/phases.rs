@@ -71,7 +71,7 @@ fn line_in(text: &str, needle: &str) -> usize {
 fn three_phases_lower_in_order_with_their_values() {
     let scene = load(&write("rev.toml", REV)).unwrap();
     assert_eq!(scene.spheres.len(), 60);
-    assert_eq!(scene.domain.periodic, [true, true, false]);
+    assert_eq!(scene.domain.periodic(), [true, true, false]);
     let kinds: Vec<&str> = scene.phases.iter().map(Phase::kind).collect();
     assert_eq!(kinds, ["distribute_liquid", "equilibrate", "tensile"]);
     assert_eq!(

@@ -96,7 +96,7 @@ fn particles_from_a_packing_csv_take_the_box_from_its_metadata() {
         );
     let scene = load(&csv_path.with_file_name("from-csv.toml").tap_write(&text)).expect("valid");
     assert_eq!(scene.spheres.len(), 2);
-    assert_eq!(scene.domain.periodic, [true, true, false]);
+    assert_eq!(scene.domain.periodic(), [true, true, false]);
     assert_eq!(scene.domain.max.x, 2e-5);
     assert_eq!(scene.spheres[1].radius, 2e-6);
 }
@@ -119,7 +119,7 @@ fn lattice_has_the_requested_porosity() {
     let porosity = 1.0 - solid / scene.domain.volume();
     // Exact by construction up to rounding.
     assert!((porosity - 0.5).abs() < 1e-12, "porosity {porosity}");
-    assert_eq!(scene.domain.periodic, [true; 3]);
+    assert_eq!(scene.domain.periodic(), [true; 3]);
     // No two spheres overlap (the jitter stays within the lattice gap).
     let sim = scene.build(None).expect("builds");
     assert_eq!(sim.observe().contacts, 0);

@@ -200,7 +200,7 @@ pub fn caking_tensile<L: BridgeLaw>(packing: &Packing, law: L, formation: Format
     let domain = Domain::new(
         Vec3::new(d.min[0], d.min[1], d.min[2]),
         Vec3::new(d.max[0], d.max[1], d.max[2]),
-        d.periodic,
+        d.periodic(),
     )?;
     let bottom_group = particles.add_group(Vec3::ZERO);
     let top_group = particles.add_group(Vec3::ZERO);

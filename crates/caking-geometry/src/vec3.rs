@@ -1,4 +1,4 @@
-//! A small 3-vector of f64 with the operations the engine needs (no allocation, `Copy`).
+//! A small 3-vector of f64 (no allocation, `Copy`): the one vector type of the packing and the engine.
 
 use std::ops::{Add, AddAssign, Div, Index, Mul, MulAssign, Neg, Sub, SubAssign};
 
