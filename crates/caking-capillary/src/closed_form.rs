@@ -94,24 +94,7 @@ pub fn willett_numeric_force(
     surface_tension: f64,
 ) -> f64 {
     let r = radius;
-    let vb_s = volume / (r * r * r);
-    let th1 = contact_angle;
-    let th2 = contact_angle * contact_angle;
-    let l = vb_s.ln();
-    let f1 = (-0.44507 + 0.050832 * th1 - 1.1466 * th2)
-        + (-0.1119 - 0.000411 * th1 - 0.1490 * th2) * l
-        + (-0.012101 - 0.0036456 * th1 - 0.01255 * th2) * l * l
-        + (-0.0005 - 0.0003505 * th1 - 0.00029076 * th2) * l * l * l;
-    let f2 = (1.9222 - 0.57473 * th1 - 1.2918 * th2)
-        + (-0.0668 - 0.1201 * th1 - 0.22574 * th2) * l
-        + (-0.0013375 - 0.0068988 * th1 - 0.01137 * th2) * l * l;
-    let f3 = (1.268 - 0.01396 * th1 - 0.23566 * th2)
-        + (0.198 + 0.092 * th1 - 0.06418 * th2) * l
-        + (0.02232 + 0.02238 * th1 - 0.009853 * th2) * l * l
-        + (0.0008585 + 0.001318 * th1 - 0.00053 * th2) * l * l * l;
-    let f4 = (-0.010703 + 0.073776 * th1 - 0.34742 * th2)
-        + (0.03345 + 0.04543 * th1 - 0.09056 * th2) * l
-        + (0.0018574 + 0.004456 * th1 - 0.006257 * th2) * l * l;
+    let [f1, f2, f3, f4] = willett_numeric_coefficients(volume / (r * r * r), contact_angle);
     let s_pl = (gap / 2.0) / (volume / r).sqrt();
     let growth = if s_pl > 0.0 {
         let ls = s_pl.ln();
@@ -128,6 +111,41 @@ pub fn willett_numeric_force(
     };
     let ln_fs = f1 - f2 * growth;
     ln_fs.exp() * 2.0 * PI * r * surface_tension
+}
+
+/// The coefficients f1..f4 of [`willett_numeric_force`] for `volume_ratio` V/R^3 [-] and
+/// `contact_angle` theta [rad] (Willett 2000, appendix; YADE's `Willett_numeric_f`).
+pub fn willett_numeric_coefficients(volume_ratio: f64, contact_angle: f64) -> [f64; 4] {
+    let th1 = contact_angle;
+    let th2 = contact_angle * contact_angle;
+    let l = volume_ratio.ln();
+    let f1 = (-0.44507 + 0.050832 * th1 - 1.1466 * th2)
+        + (-0.1119 - 0.000411 * th1 - 0.1490 * th2) * l
+        + (-0.012101 - 0.0036456 * th1 - 0.01255 * th2) * l * l
+        + (-0.0005 - 0.0003505 * th1 - 0.00029076 * th2) * l * l * l;
+    let f2 = (1.9222 - 0.57473 * th1 - 1.2918 * th2)
+        + (-0.0668 - 0.1201 * th1 - 0.22574 * th2) * l
+        + (-0.0013375 - 0.0068988 * th1 - 0.01137 * th2) * l * l;
+    let f3 = (1.268 - 0.01396 * th1 - 0.23566 * th2)
+        + (0.198 + 0.092 * th1 - 0.06418 * th2) * l
+        + (0.02232 + 0.02238 * th1 - 0.009853 * th2) * l * l
+        + (0.0008585 + 0.001318 * th1 - 0.00053 * th2) * l * l * l;
+    let f4 = (-0.010703 + 0.073776 * th1 - 0.34742 * th2)
+        + (0.03345 + 0.04543 * th1 - 0.09056 * th2) * l
+        + (0.0018574 + 0.004456 * th1 - 0.006257 * th2) * l * l;
+    [f1, f2, f3, f4]
+}
+
+/// Whether V/R^3 = `volume_ratio`, the scaled gap S = (s/2)/sqrt(V/R) = `scaled_gap` [-] and
+/// `contact_angle` [rad] lie where Willett's numeric fit describes a bridge: f4 < 0 and
+/// f2 > 0, so that the force falls from its contact value exp(f1) 2 pi R gamma as the gap
+/// opens, and S below the fit's turning point ln S = -f3 / (2 f4), past which the polynomial
+/// in ln S turns and the force would rise again. Outside (at theta = 0: V/R^3 below 1.1e-8 or
+/// above 1.37) the polynomials are extrapolated far from Willett's data: the force is 0 at
+/// contact and grows with the gap (V* = 1e-12 gave 23.8 x 2 pi R gamma just inside rupture).
+pub fn willett_numeric_in_range(volume_ratio: f64, scaled_gap: f64, contact_angle: f64) -> bool {
+    let [_, f2, f3, f4] = willett_numeric_coefficients(volume_ratio, contact_angle);
+    f4 < 0.0 && f2 > 0.0 && (scaled_gap <= 0.0 || scaled_gap.ln() <= -f3 / (2.0 * f4))
 }
 
 /// Willett et al. (2000) analytic approximation (their eqs. 12-13), as YADE's
@@ -406,7 +424,10 @@ fn closed_form_checked(
         return Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture));
     }
     let (f, filling_angle, suction) = force();
-    if !f.is_finite() || f < 0.0 {
+    // A bridge's force is positive and bounded: zero, negative, non-finite or past the
+    // bound is the formula outside its domain, never a bridge.
+    let bound = MAX_FORCE_OVER_2PI_R_GAMMA * 2.0 * PI * input.effective_radius() * input.surface_tension;
+    if !(f > 0.0 && f <= bound) {
         return Ok(BridgeOutcome::NoBridge(NoBridgeReason::OutsideLawDomain));
     }
     Ok(BridgeOutcome::Bridge(BridgeForce {
@@ -415,6 +436,14 @@ fn closed_form_checked(
         suction,
     }))
 }
+
+/// Largest force of a closed-form bridge over 2 pi R gamma (R the effective radius): twice
+/// the exact bridge's largest force, 2 pi R gamma (its s = 0, V -> 0 limit at theta = 0;
+/// physics.md section 3). The fits stay below it wherever they describe a bridge:
+/// Rabinovich's and washino's contact-line term sin alpha sin(alpha + theta) adds at most
+/// 1 to cos theta, Soulie reaches 1.4 at V* = 1e-30, Willett numeric exp(f1) <= 1.8 in its
+/// range. A value past it is a formula extrapolated out of its domain.
+pub const MAX_FORCE_OVER_2PI_R_GAMMA: f64 = 2.0;
 
 /// YADE's rupture rule for an input (Willett 2000 with the effective radius).
 fn yade_rupture(input: &BridgeInput) -> Result<f64, CapillaryError> {
@@ -485,10 +514,16 @@ macro_rules! yade_law {
 yade_law!(
     /// Willett et al. (2000) numeric fit as YADE computes it ([`willett_numeric_force`]);
     /// YADE's rupture rule ([`crate::rupture::willett`]). The best closed form (+-3 % of exact).
+    /// Outside the fit's range ([`willett_numeric_in_range`]) the answer is
+    /// [`NoBridgeReason::OutsideLawDomain`].
     WillettNumeric,
     "willett-numeric",
     |i| {
         let r = i.effective_radius();
+        let scaled_gap = (i.gap / 2.0) / (i.volume / r).sqrt();
+        if !willett_numeric_in_range(i.volume / (r * r * r), scaled_gap, i.contact_angle) {
+            return (f64::NAN, None, None);
+        }
         (willett_numeric_force(r, i.gap, i.volume, i.contact_angle, i.surface_tension), None, None)
     }
 );

@@ -674,19 +674,19 @@ fn closed_form_rupture_is_sharp(
         let probe = BridgeInput::from_star(R, 0.0, volume_star, deg(theta_deg), GAMMA);
         if volume_star == 1e-12 && (name == "easo" || name == "washino") {
             // 5e-29 m^3 is below LIGGGHTS's bond-volume threshold: no liquid.
-            assert_eq!(
-                law.evaluate(&probe).unwrap(),
-                BridgeOutcome::NoBridge(NoBridgeReason::NoLiquid)
-            );
+            let no_liquid = BridgeOutcome::NoBridge(NoBridgeReason::NoLiquid);
+            assert_eq!(law.evaluate(&probe).unwrap(), no_liquid);
             continue;
         }
         let s_c = law.rupture_gap(&probe).unwrap().unwrap();
         let at = |s: f64| law.evaluate(&BridgeInput { gap: s, ..probe }).unwrap();
         let before = at(s_c * (1.0 - 1e-10));
-        // Just before rupture: a finite force or (Weigert) an explicit domain answer.
+        // Just before rupture: a positive force, or a domain answer (Weigert; Willett numeric below its range).
         match before {
-            BridgeOutcome::Bridge(f) => assert!(f.force.is_finite() && f.force >= 0.0),
-            BridgeOutcome::NoBridge(NoBridgeReason::OutsideLawDomain) => assert_eq!(name, "weigert"),
+            BridgeOutcome::Bridge(f) => assert!(f.force.is_finite() && f.force > 0.0, "{name}"),
+            BridgeOutcome::NoBridge(NoBridgeReason::OutsideLawDomain) => {
+                assert!(name == "weigert" || volume_star == 1e-12)
+            }
             other => panic!("{name}: {other:?} before rupture"),
         }
         // At and after: beyond rupture (YADE and LIGGGHTS both test s < s_c).

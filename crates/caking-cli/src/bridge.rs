@@ -10,6 +10,7 @@ use caking_capillary::law::AnyLaw;
 use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome, LawKind, NoBridgeReason};
 use serde::Serialize;
 
+use crate::args::shown;
 use crate::{usage, CliError};
 
 /// Surface tension of water at 25 C [N/m] (physics.md section 5).
@@ -34,40 +35,40 @@ pub struct BridgeArgs {
     #[arg(long, default_value = "toroidal")]
     model: String,
     /// Particle radius R [m] (equal spheres).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     radius: f64,
     /// Surface-to-surface gap s [m].
-    #[arg(long, allow_negative_numbers = true, conflicts_with = "gap_star")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "gap_star")]
     gap: Option<f64>,
     /// Gap relative to the radius, s/R (the seed's 2h*).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     gap_star: Option<f64>,
     /// Bridge liquid volume V [m^3].
-    #[arg(long, allow_negative_numbers = true, conflicts_with = "volume_star")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "volume_star")]
     volume: Option<f64>,
     /// Bridge volume relative to one particle, V / (4/3 pi R^3).
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     volume_star: Option<f64>,
     /// Contact angle theta [deg].
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
     theta: f64,
     /// Surface tension gamma [N/m] (default: water at 25 C).
-    #[arg(long, allow_negative_numbers = true, default_value_t = WATER_SURFACE_TENSION)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = WATER_SURFACE_TENSION)]
     gamma: f64,
     /// Sweep: first gap [m].
-    #[arg(long, allow_negative_numbers = true, requires = "gap_to", conflicts_with_all = ["gap", "gap_star", "gap_star_from"])]
+    #[arg(long, allow_hyphen_values = true, requires = "gap_to", conflicts_with_all = ["gap", "gap_star", "gap_star_from"])]
     gap_from: Option<f64>,
     /// Sweep: last gap [m].
-    #[arg(long, allow_negative_numbers = true, requires = "gap_from")]
+    #[arg(long, allow_hyphen_values = true, requires = "gap_from")]
     gap_to: Option<f64>,
     /// Sweep: first gap relative to the radius, s/R.
-    #[arg(long, allow_negative_numbers = true, requires = "gap_star_to", conflicts_with_all = ["gap", "gap_star"])]
+    #[arg(long, allow_hyphen_values = true, requires = "gap_star_to", conflicts_with_all = ["gap", "gap_star"])]
     gap_star_from: Option<f64>,
     /// Sweep: last gap relative to the radius, s/R.
-    #[arg(long, allow_negative_numbers = true, requires = "gap_star_from")]
+    #[arg(long, allow_hyphen_values = true, requires = "gap_star_from")]
     gap_star_to: Option<f64>,
     /// Sweep: number of gaps, evenly spaced, ends included.
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = 50, allow_hyphen_values = true, value_parser = crate::args::points)]
     points: usize,
     /// Output format (default: table for one bridge, CSV for a sweep).
     #[arg(long, value_enum)]
@@ -124,9 +125,33 @@ fn particle_volume(radius: f64) -> f64 {
     4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)
 }
 
-fn finite_positive(name: &str, value: f64) -> Result<f64, CliError> {
-    if !value.is_finite() || value <= 0.0 {
-        return Err(usage!("--{name} must be a finite positive number, got {value}"));
+/// Radii `caking bridge` accepts [m]: far wider than any powder, and narrow enough that
+/// every derived volume (R^3), gap and force stays a normal floating-point number.
+const RADIUS_RANGE: (f64, f64) = (1e-12, 1e3);
+
+/// Surface tensions `caking bridge` accepts [N/m]: liquids lie between about 0.01 (liquid
+/// gases) and 0.6 (mercury); the bound keeps forces of tiny particles representable.
+const GAMMA_RANGE: (f64, f64) = (1e-6, 10.0);
+
+fn within(name: &str, value: f64, (lo, hi): (f64, f64), unit: &str) -> Result<f64, CliError> {
+    if !(value.is_finite() && (lo..=hi).contains(&value)) {
+        return Err(usage!(
+            "--{name} must be from {lo:e} to {hi:e} {unit}, got {}",
+            shown(value)
+        ));
+    }
+    Ok(value)
+}
+
+/// A value derived from the one the user typed (`--volume-star` times the particle volume,
+/// `--gap-star` times the radius): an overflow or underflow is reported against the flag
+/// and the value typed, not against the derived one.
+fn derived(name: &str, typed: f64, value: f64, what: &str) -> Result<f64, CliError> {
+    if !value.is_finite() || (value == 0.0 && typed != 0.0) {
+        return Err(usage!(
+            "--{name} {} gives a {what} of {value:e} with this --radius: out of the range of floating-point numbers",
+            shown(typed)
+        ));
     }
     Ok(value)
 }
@@ -134,7 +159,8 @@ fn finite_positive(name: &str, value: f64) -> Result<f64, CliError> {
 fn finite_non_negative(name: &str, value: f64) -> Result<f64, CliError> {
     if !value.is_finite() || value < 0.0 {
         return Err(usage!(
-            "--{name} must be a finite non-negative number, got {value}"
+            "--{name} must be a finite non-negative number, got {}",
+            shown(value)
         ));
     }
     Ok(value)
@@ -181,24 +207,22 @@ fn evaluate(law: &AnyLaw, input: &BridgeInput) -> Result<BridgeReport, CliError>
 /// The gaps to evaluate [m]: one, or an even sweep.
 fn gaps(args: &BridgeArgs, radius: f64) -> Result<Vec<f64>, CliError> {
     let sweep = match (args.gap_from, args.gap_to, args.gap_star_from, args.gap_star_to) {
-        (Some(a), Some(b), _, _) => Some((a, b, "gap-from", "gap-to")),
-        (_, _, Some(a), Some(b)) => Some((a * radius, b * radius, "gap-star-from", "gap-star-to")),
+        (Some(a), Some(b), _, _) => Some((a, b, 1.0, "gap-from", "gap-to")),
+        (_, _, Some(a), Some(b)) => Some((a, b, radius, "gap-star-from", "gap-star-to")),
         _ => None,
     };
-    if let Some((from, to, from_name, to_name)) = sweep {
-        finite_non_negative(from_name, from)?;
-        finite_non_negative(to_name, to)?;
-        if to < from {
+    if let Some((a, b, scale, from_name, to_name)) = sweep {
+        finite_non_negative(from_name, a)?;
+        finite_non_negative(to_name, b)?;
+        if b < a {
             return Err(usage!(
-                "--{to_name} ({to}) must not be smaller than --{from_name} ({from})"
+                "--{to_name} ({}) must not be smaller than --{from_name} ({})",
+                shown(b),
+                shown(a)
             ));
         }
-        if args.points < 2 {
-            return Err(usage!(
-                "--points must be at least 2 for a sweep, got {}",
-                args.points
-            ));
-        }
+        let from = derived(from_name, a, a * scale, "gap")?;
+        let to = derived(to_name, b, b * scale, "gap")?;
         let n = args.points;
         return Ok((0..n)
             .map(|i| from + (to - from) * i as f64 / (n - 1) as f64)
@@ -206,7 +230,7 @@ fn gaps(args: &BridgeArgs, radius: f64) -> Result<Vec<f64>, CliError> {
     }
     let gap = match (args.gap, args.gap_star) {
         (Some(g), _) => finite_non_negative("gap", g)?,
-        (None, Some(g)) => finite_non_negative("gap-star", g)? * radius,
+        (None, Some(g)) => derived("gap-star", g, finite_non_negative("gap-star", g)? * radius, "gap")?,
         (None, None) => {
             return Err(usage!(
                 "give the gap: --gap <m>, --gap-star <s/R>, or a sweep --gap-from/--gap-to"
@@ -219,14 +243,22 @@ fn gaps(args: &BridgeArgs, radius: f64) -> Result<Vec<f64>, CliError> {
 /// Runs `caking bridge`.
 pub fn main(args: BridgeArgs) -> Result<(), CliError> {
     let kind: LawKind = args.model.parse().map_err(|e| usage!("--model: {e}"))?;
-    let radius = finite_positive("radius", args.radius)?;
-    let gamma = finite_positive("gamma", args.gamma)?;
+    let radius = within("radius", args.radius, RADIUS_RANGE, "m")?;
+    let gamma = within("gamma", args.gamma, GAMMA_RANGE, "N/m")?;
     if !args.theta.is_finite() || !(0.0..90.0).contains(&args.theta) {
-        return Err(usage!("--theta must be in [0, 90) degrees, got {}", args.theta));
+        return Err(usage!(
+            "--theta must be in [0, 90) degrees, got {}",
+            shown(args.theta)
+        ));
     }
     let volume = match (args.volume, args.volume_star) {
         (Some(v), _) => finite_non_negative("volume", v)?,
-        (None, Some(v)) => finite_non_negative("volume-star", v)? * particle_volume(radius),
+        (None, Some(v)) => derived(
+            "volume-star",
+            v,
+            finite_non_negative("volume-star", v)? * particle_volume(radius),
+            "volume",
+        )?,
         (None, None) => {
             return Err(usage!(
                 "give the bridge volume: --volume <m^3> or --volume-star <V/V_particle>"
@@ -241,7 +273,7 @@ pub fn main(args: BridgeArgs) -> Result<(), CliError> {
         .map(|&gap| evaluate(&law, &BridgeInput::equal(radius, gap, volume, theta, gamma)))
         .collect::<Result<Vec<_>, _>>()?;
     let sweep = gaps.len() > 1;
-    let mut out = std::io::stdout().lock();
+    let mut out = Vec::new();
     let format = args
         .format
         .unwrap_or(if sweep { Format::Csv } else { Format::Table });
@@ -254,7 +286,7 @@ pub fn main(args: BridgeArgs) -> Result<(), CliError> {
         Format::Table => write_table(&mut out, &reports),
     };
     written.and_then(|()| writeln!(out).map_err(anyhow::Error::from))?;
-    Ok(())
+    crate::args::print(&String::from_utf8_lossy(&out))
 }
 
 fn write_csv(out: &mut impl Write, reports: &[BridgeReport]) -> anyhow::Result<()> {

@@ -1,5 +1,6 @@
 //! `caking`: the command line of the caking DEM simulator (thin: parsing and printing only).
 
+mod args;
 mod bridge;
 mod curve;
 mod folder;
@@ -8,6 +9,7 @@ mod phases;
 mod run;
 mod tensile;
 
+use std::io::Write as _;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -69,12 +71,13 @@ fn main() -> ExitCode {
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
+        // A closed standard error must not turn an error report into a panic.
         Err(CliError::Usage(e)) => {
-            eprintln!("error: {e:#}");
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
             ExitCode::from(2)
         }
         Err(CliError::Failure(e)) => {
-            eprintln!("error: {e:#}");
+            let _ = writeln!(std::io::stderr(), "error: {e:#}");
             ExitCode::from(1)
         }
         Err(CliError::Interrupted(e)) => {

@@ -29,7 +29,7 @@ pub enum Format {
 )]
 pub struct PackArgs {
     /// Number of spheres (at least 1).
-    #[arg(long, allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::args::spheres)]
     n: usize,
     /// Target porosity, 0.36 to 0.70 (the box is sized so that it holds exactly).
     #[arg(long, allow_hyphen_values = true)]
@@ -46,7 +46,7 @@ pub struct PackArgs {
     #[arg(long)]
     psd: Option<String>,
     /// Seed of the random stream: the same seed gives the same file, byte for byte.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = crate::args::seed)]
     seed: u64,
     /// Packing file to write (CSV: x,y,z,radius in m, with # metadata lines).
     #[arg(long)]
@@ -61,7 +61,7 @@ pub struct PackArgs {
     #[arg(long)]
     liggghts: Option<PathBuf>,
     /// Particle density for the LIGGGHTS file [kg/m^3].
-    #[arg(long, default_value_t = 1500.0)]
+    #[arg(long, default_value_t = 1500.0, allow_hyphen_values = true)]
     density: f64,
     /// Also write a YADE text file (x y z r per line, SI) for ymport.text.
     #[arg(long)]
@@ -70,16 +70,16 @@ pub struct PackArgs {
     #[arg(long, value_enum, default_value_t = Format::Table)]
     format: Format,
     /// Gap cut-offs c (fraction of R): coordination, fabric and Q6 of the pairs with gap <= c R.
-    #[arg(long = "gap-cutoff", value_delimiter = ',', default_values_t = [0.3])]
+    #[arg(long = "gap-cutoff", value_delimiter = ',', default_values_t = [0.3], allow_hyphen_values = true)]
     gap_cutoffs: Vec<f64>,
     /// A pair is a contact when its gap is at most this fraction of R.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = 1e-3, allow_hyphen_values = true)]
     contact_tolerance: f64,
     /// Upper end of the gap histogram (fraction of R).
-    #[arg(long, default_value_t = 0.5)]
+    #[arg(long, default_value_t = 0.5, allow_hyphen_values = true)]
     histogram_max: f64,
     /// Number of gap histogram bins.
-    #[arg(long, default_value_t = 50)]
+    #[arg(long, default_value_t = 50, allow_hyphen_values = true, value_parser = crate::args::bins)]
     histogram_bins: usize,
 }
 
@@ -87,7 +87,9 @@ pub struct PackArgs {
 pub fn main(args: PackArgs) -> Result<(), CliError> {
     let started = Instant::now();
     let sizes = match (&args.psd, args.radius) {
-        (Some(text), _) => text.parse::<SizeDistribution>().map_err(classify)?,
+        (Some(text), _) => text
+            .parse::<SizeDistribution>()
+            .map_err(|e| crate::usage!("--psd: {e}"))?,
         (None, Some(radius)) => SizeDistribution::Mono { radius },
         (None, None) => return Err(crate::usage!("give --radius R or --psd DISTRIBUTION")),
     };
@@ -160,16 +162,15 @@ pub fn main(args: PackArgs) -> Result<(), CliError> {
     timings.push(("write", write_seconds));
     timings.push(("total", started.elapsed().as_secs_f64()));
     match args.format {
-        Format::Table => print_table(&args, &packing, &stats, &report, &written, &timings),
+        Format::Table => {
+            crate::args::print(&table_text(&args, &packing, &stats, &report, &written, &timings))
+        }
         Format::Json => {
             let value = to_json(&args, &packing, &stats, &report, &written, &timings);
-            println!(
-                "{}",
-                serde_json::to_string_pretty(&value).map_err(|e| CliError::Failure(anyhow!(e)))?
-            );
+            let text = serde_json::to_string_pretty(&value).map_err(|e| CliError::Failure(anyhow!(e)))?;
+            crate::args::print(&format!("{text}\n"))
         }
     }
-    Ok(())
 }
 
 /// Bad input is a usage error (exit 2); a jammed packing or an I/O error is a failure (exit 1).
@@ -266,16 +267,19 @@ fn shell_label(shell: &Shell, contact: bool) -> String {
     }
 }
 
-fn print_table(
+fn table_text(
     args: &PackArgs,
     packing: &Packing,
     stats: &Statistics,
     report: &caking_packing::PackReport,
     written: &[(PathBuf, &str)],
     timings: &[(&str, f64)],
-) {
+) -> String {
+    use std::fmt::Write as _;
+    let mut out = String::new();
     let d = packing.domain();
-    println!(
+    let _ = writeln!(
+        out,
         "caking pack: {} spheres, radius {} m, seed {}",
         stats.count,
         args.psd
@@ -283,7 +287,8 @@ fn print_table(
             .unwrap_or_else(|| format!("{:e}", args.radius.unwrap_or(0.0))),
         args.seed
     );
-    println!(
+    let _ = writeln!(
+        out,
         "box {:.6e} x {:.6e} x {:.6e} m, periodic {}, walls {}",
         d.lengths()[0],
         d.lengths()[1],
@@ -291,24 +296,29 @@ fn print_table(
         axes_text(d.periodic()),
         axes_text(d.periodic().map(|p| !p))
     );
-    println!(
+    let _ = writeln!(
+        out,
         "porosity {:.6} (target {}), from the box and the radii",
         stats.porosity, args.porosity
     );
-    println!(
+    let _ = writeln!(
+        out,
         "radius: mean {:.4e} m, min {:.4e} m, max {:.4e} m",
         stats.mean_radius, stats.radius_range[0], stats.radius_range[1]
     );
-    println!(
+    let _ = writeln!(
+        out,
         "largest overlap {:.3e} of the smaller radius (bound 1e-3)",
         stats.max_overlap
     );
-    println!(
+    let _ = writeln!(
+        out,
         "generation: {} growth steps, {} FIRE iterations, {} neighbour-list builds",
         report.growth_steps, report.iterations, report.neighbour_rebuilds
     );
-    println!();
-    println!(
+    let _ = writeln!(out);
+    let _ = writeln!(
+        out,
         "{:<24} {:>8} {:>12} {:>9} {:>10} {:>8} {:>8} {:>11}",
         "pairs", "count", "coordination", "isolated", "anisotropy", "Q6", "mean q6", "crystalline"
     );
@@ -318,7 +328,8 @@ fn print_table(
             v.map(|v| format!("{v:>w$.4}"))
                 .unwrap_or_else(|| format!("{:>w$}", "-"))
         };
-        println!(
+        let _ = writeln!(
+            out,
             "{:<24} {:>8} {:>12.4} {:>9.4} {} {} {} {}",
             shell_label(shell, contact),
             shell.pairs,
@@ -330,9 +341,10 @@ fn print_table(
             f(shell.order.as_ref().map(|o| o.crystalline_fraction), 11),
         );
     }
-    println!();
+    let _ = writeln!(out);
     let h = &stats.gap_histogram;
-    println!(
+    let _ = writeln!(
+        out,
         "gap histogram (s/R, pairs; {} overlapping pairs not shown):",
         h.overlapping
     );
@@ -349,14 +361,15 @@ fn print_table(
                 )
             })
             .collect();
-        println!("  {}", cells.join("  "));
+        let _ = writeln!(out, "  {}", cells.join("  "));
     }
-    println!();
+    let _ = writeln!(out);
     for (path, what) in written {
-        println!("wrote {} ({what})", path.display());
+        let _ = writeln!(out, "wrote {} ({what})", path.display());
     }
     let t: Vec<String> = timings.iter().map(|(n, s)| format!("{n} {s:.3} s")).collect();
-    println!("time: {}", t.join(", "));
+    let _ = writeln!(out, "time: {}", t.join(", "));
+    out
 }
 
 fn shell_json(shell: &Shell) -> serde_json::Value {

@@ -20,8 +20,8 @@ use crate::CliError;
 pub struct RunArgs {
     /// The scene file (TOML).
     pub scene: PathBuf,
-    /// Worker threads (overrides the scene's `simulation.threads`).
-    #[arg(long)]
+    /// Worker threads (overrides the scene's `simulation.threads`), 1 to 1024.
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::args::threads)]
     pub threads: Option<usize>,
     /// Output folder (default: `out/<scene name>`).
     #[arg(long)]
@@ -51,9 +51,6 @@ fn scene_error(e: SceneError) -> CliError {
 
 fn load(path: &std::path::Path, threads: Option<usize>) -> Result<(Scene, Box<dyn Dynamics>), CliError> {
     let scene = caking_scene::load(path).map_err(scene_error)?;
-    if threads == Some(0) {
-        return Err(crate::usage!("--threads must be at least 1"));
-    }
     let sim = scene.build(threads).map_err(scene_error)?;
     Ok((scene, sim))
 }
@@ -91,59 +88,74 @@ pub fn check_main(args: CheckArgs) -> Result<(), CliError> {
         .filter(|m| matches!(m, Motion::Kinematic { .. }))
         .count();
     let r_max = p.max_radius();
-    println!("scene: {}", args.scene.display());
-    println!("schedule: {}", schedule_line(&scene, sim.as_ref()));
-    println!("dt: {:.4e} s", c.dt);
-    println!(
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    let _ = writeln!(out, "scene: {}", args.scene.display());
+    let _ = writeln!(out, "schedule: {}", schedule_line(&scene, sim.as_ref()));
+    let _ = writeln!(out, "dt: {:.4e} s", c.dt);
+    let _ = writeln!(
+        out,
         "critical dt: {:.4e} s (dt = {:.3} of it)",
         c.critical,
         c.dt / c.critical
     );
-    println!(
+    let _ = writeln!(
+        out,
         "neighbour range: {:.4e} m ({:.3} R_max) + skin {:.4e} m ({:.3} R_max)",
         range,
         range / r_max,
         skin,
         skin / r_max
     );
-    println!(
+    let _ = writeln!(
+        out,
         "particles: {} ({} free, {} kinematic)",
         p.len(),
         p.len() - kinematic,
         kinematic
     );
-    println!("candidate pairs: {}", sim.candidate_pairs());
+    let _ = writeln!(out, "candidate pairs: {}", sim.candidate_pairs());
     let o = sim.observe();
-    println!("contacts: {}", o.contacts);
-    println!("bridges: {} (liquid {:.4e} m^3)", o.bridges, o.liquid_in_bridges);
+    let _ = writeln!(out, "contacts: {}", o.contacts);
+    let _ = writeln!(
+        out,
+        "bridges: {} (liquid {:.4e} m^3)",
+        o.bridges, o.liquid_in_bridges
+    );
     let rupture = sim.bridges().iter().map(|b| b.rupture_gap).fold(0.0, f64::max);
     if o.bridges > 0 && !rupture.is_finite() {
-        println!("bridge rupture gap: none fixed (a bridge breaks where its law has none: at constant suction, where no bridge of that suction exists)");
+        let _ = writeln!(
+        out,"bridge rupture gap: none fixed (a bridge breaks where its law has none: at constant suction, where no bridge of that suction exists)");
     } else if o.bridges > 0 {
-        println!(
+        let _ = writeln!(
+        out,
             "bridge rupture gap: up to {:.4e} m ({:.3} R_max; bridges live in their own list: no search range)",
             rupture,
             rupture / r_max
         );
     }
-    println!("walls: {}", sim.walls().len());
+    let _ = writeln!(out, "walls: {}", sim.walls().len());
     if scene.phases.is_empty() {
-        println!(
+        let _ = writeln!(
+            out,
             "steps: {} ({:.4e} s simulated)",
             scene.steps,
             scene.steps as f64 * c.dt
         );
     } else {
         if scene.liquid_from_phase() {
-            println!("liquid: given by the distribute_liquid phase (no bridges before it)");
+            let _ = writeln!(
+                out,
+                "liquid: given by the distribute_liquid phase (no bridges before it)"
+            );
         }
-        println!("phases:");
+        let _ = writeln!(out, "phases:");
         for (k, phase) in scene.phases.iter().enumerate() {
-            println!("  {}. {phase}", k + 1);
+            let _ = writeln!(out, "  {}. {phase}", k + 1);
         }
     }
     warn_dt(sim.as_ref());
-    Ok(())
+    crate::args::print(&out)
 }
 
 /// Runs `caking run`.
@@ -158,6 +170,7 @@ pub fn run_main(args: RunArgs) -> Result<(), CliError> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("out").join(&stem));
+    crate::args::check_output_folder("--out", &out)?;
     let options = Execute {
         threads: args.threads,
         out: &out,
@@ -169,14 +182,14 @@ pub fn run_main(args: RunArgs) -> Result<(), CliError> {
     if let (Some(t), false) = (&outcome.tensile, args.quiet) {
         let c = &t.curve;
         let pk = c.peak_sample();
-        println!(
-            "strength {:.6e} Pa at displacement {:.4} R; k = {:.3}, mean bridge force {:.4e} N; curve: {}",
+        crate::args::print(&format!(
+            "strength {:.6e} Pa at displacement {:.4} R; k = {:.3}, mean bridge force {:.4e} N; curve: {}\n",
             c.strength,
             pk.displacement_ratio,
             pk.coordination,
             pk.mean_bridge_force,
             out.join("tensile.csv").display()
-        );
+        ))?;
     }
     Ok(())
 }

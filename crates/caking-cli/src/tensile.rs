@@ -4,7 +4,6 @@
 //! `<out>/scene.toml` (so `caking run <out>/scene.toml` repeats the run) and run through the
 //! same phases as `caking run`: the same settings give the same bits.
 
-use std::io::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -32,7 +31,7 @@ pub struct TensileArgs {
     #[arg(long, allow_hyphen_values = true)]
     humidity: Option<f64>,
     /// Number of particles of the REV (default: the scene's, 1000; the seed: 10000).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::args::spheres)]
     particles: Option<usize>,
     /// Speed of the top layer [m/s] (default: the scene's, 0.1; the seed: 1e-4).
     #[arg(long, allow_hyphen_values = true)]
@@ -41,10 +40,10 @@ pub struct TensileArgs {
     #[arg(long, allow_hyphen_values = true)]
     displacement: Option<f64>,
     /// Seed of the packing (default: the scene's, 1).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = crate::args::seed)]
     seed: Option<u64>,
-    /// Worker threads of the simulation.
-    #[arg(long, default_value_t = 1)]
+    /// Worker threads of the simulation, 1 to 1024.
+    #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = crate::args::threads)]
     threads: usize,
     /// Output folder.
     #[arg(long, default_value = "tensile-out")]
@@ -127,18 +126,19 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
             "--particles {n} is too few: at least 50 (the box must hold two layers and be twice the pair reach wide)"
         ));
     }
-    if args.threads == 0 {
-        return Err(crate::usage!("--threads 0 is invalid: at least 1"));
-    }
     let t = Instant::now();
+    crate::args::check_output_folder("--out", &args.out)?;
     let text = scene_text(&args)?;
     // Refused before scene.toml is written, so that another run's folder stays as it is.
     crate::folder::refuse_taken(&args.out, args.force)?;
+    // The scene is validated before the folder is made: bad input leaves nothing behind.
+    let path = args.out.join("scene.toml");
+    let parsed = caking_scene::parse(&path, &text).map_err(|e| crate::usage!("{e}"))?;
+    let scene =
+        caking_scene::Scene::lower(&path, &text, &args.out, parsed).map_err(|e| crate::usage!("{e}"))?;
     std::fs::create_dir_all(&args.out)
         .map_err(|e| CliError::Failure(anyhow!("creating {}: {e}", args.out.display())))?;
-    let path = args.out.join("scene.toml");
     write_atomic(&path, text.as_bytes()).map_err(|e| CliError::Failure(anyhow!(e)))?;
-    let scene = caking_scene::load(&path).map_err(|e| crate::usage!("{e}"))?;
     let options = crate::run::Execute {
         threads: None,
         out: &args.out,
@@ -157,11 +157,9 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
         (_, Some(a)) => format!("humidity {a}"),
         _ => unreachable!("checked above"),
     };
-    let mut out = std::io::stdout().lock();
-    let _ = writeln!(
-        out,
+    crate::args::print(&format!(
         "strength {:.6e} Pa at displacement {:.4} R ({liquid}, {} particles, {} m/s); k = {:.3}, mean bridge force \
-         {:.4e} N; {} steps, {:.1} s; curve: {}",
+         {:.4e} N; {} steps, {:.1} s; curve: {}\n",
         curve.strength,
         pk.displacement_ratio,
         outcome.state.layers.as_ref().map_or(0, |l| l.role.len()),
@@ -171,6 +169,5 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
         curve.steps,
         t.elapsed().as_secs_f64(),
         args.out.join("tensile.csv").display()
-    );
-    Ok(())
+    ))
 }

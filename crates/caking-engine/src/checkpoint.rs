@@ -160,7 +160,8 @@ where
                 return Err(bad(l, "expected 15 numbers"));
             }
             let f: Vec<f64> = v.iter().map(|w| num(l, w)).collect::<Result<_, _>>()?;
-            self.particles.position[i] = Vec3::new(f[0], f[1], f[2]);
+            // A hand-edited position outside a periodic box is wrapped, as at construction.
+            self.particles.position[i] = self.domain.wrap(Vec3::new(f[0], f[1], f[2]));
             self.particles.velocity[i] = Vec3::new(f[3], f[4], f[5]);
             self.particles.angular_velocity[i] = Vec3::new(f[6], f[7], f[8]);
             self.particles.force[i] = Vec3::new(f[9], f[10], f[11]);

@@ -18,14 +18,18 @@ pub struct Exec {
     threads: usize,
 }
 
+/// Most worker threads a simulation may ask for: more than any machine caking runs on has
+/// cores, and a bound on what a mistyped count makes the pool start.
+pub const MAX_THREADS: usize = 1024;
+
 impl Exec {
-    /// A pool of `threads` threads (1 = serial, no pool).
+    /// A pool of `threads` threads (1 = serial, no pool), 1 ..= [`MAX_THREADS`].
     pub fn new(threads: usize) -> Result<Self, EngineError> {
-        if threads == 0 {
+        if threads == 0 || threads > MAX_THREADS {
             return Err(EngineError::InvalidParameter {
-                name: "threads".into(),
-                value: 0.0,
-                requirement: "at least 1",
+                name: "simulation.threads".into(),
+                value: threads as f64,
+                requirement: "a whole number from 1 to 1024 (exec::MAX_THREADS)",
             });
         }
         let pool = if threads > 1 {

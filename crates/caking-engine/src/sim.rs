@@ -249,13 +249,18 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
     /// Builds and initialises a simulation: checks dt, builds the neighbour list with the
     /// range the stages report, forms the initial bridges and computes the first forces.
     pub fn new(
-        particles: Particles,
+        mut particles: Particles,
         domain: Domain,
         contact: C,
         wetting: W,
         settings: Settings,
     ) -> Result<Self, EngineError> {
         let dt = require_positive("simulation.dt", settings.dt)?;
+        // Positions outside a periodic box (a packing shifted by a period) are wrapped before
+        // the first neighbour search: minimum image assumes positions within the box.
+        for x in particles.position.iter_mut() {
+            *x = domain.wrap(*x);
+        }
         if let Some(d) = settings.damping {
             if !(0.0..1.0).contains(&d.coefficient) {
                 return Err(EngineError::InvalidParameter {

@@ -162,7 +162,43 @@ fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), PackingError> {
     caking_atomic::write(path, bytes).map_err(PackingError::from)
 }
 
-fn parse_csv(text: &str, path: &Path) -> Result<Packing, PackingError> {
+/// A packing CSV as written, every line checked (numbers finite, radii positive, the
+/// header exactly `x,y,z,radius`, metadata known and given once) but not yet against a box:
+/// the scene reader takes the box from the scene where the file gives none.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CsvTable {
+    /// `# box_min` [m] and its line, if given.
+    pub box_min: Option<([f64; 3], usize)>,
+    /// `# box_max` [m] and its line, if given.
+    pub box_max: Option<([f64; 3], usize)>,
+    /// `# periodic`, if given.
+    pub periodic: Option<[bool; 3]>,
+    /// `# seed` (absent or `none`: no seed).
+    pub seed: Option<u64>,
+    /// `# porosity` and its line, if given.
+    pub porosity: Option<(f64, usize)>,
+    /// Sphere centres [m].
+    pub centres: Vec<[f64; 3]>,
+    /// Sphere radii [m].
+    pub radii: Vec<f64>,
+    /// The line of each sphere.
+    pub lines: Vec<usize>,
+    /// The number of lines of the file.
+    pub last_line: usize,
+}
+
+/// Reads a packing CSV strictly (see [`CsvTable`]); errors name the file and the line. A row
+/// that starts with `NaN`, `inf` or text is an error, never a second header.
+pub fn read_csv_table(path: &Path) -> Result<CsvTable, PackingError> {
+    let text = std::fs::read_to_string(path).map_err(|source| PackingError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_csv_table(&text, path)
+}
+
+/// Parses packing CSV text strictly; `path` only names the source in error messages.
+pub fn parse_csv_table(text: &str, path: &Path) -> Result<CsvTable, PackingError> {
     let err = |line: usize, message: String| PackingError::Parse {
         path: path.to_path_buf(),
         line,
@@ -177,7 +213,7 @@ fn parse_csv(text: &str, path: &Path) -> Result<Packing, PackingError> {
     let mut header_line: Option<usize> = None;
     let mut centres = Vec::new();
     let mut radii = Vec::new();
-    let mut lines_of = Vec::new();
+    let mut lines = Vec::new();
 
     for (index, raw) in text.lines().enumerate() {
         let line_no = index + 1;
@@ -263,18 +299,49 @@ fn parse_csv(text: &str, path: &Path) -> Result<Packing, PackingError> {
         }
         centres.push([v[0], v[1], v[2]]);
         radii.push(v[3]);
-        lines_of.push(line_no);
+        lines.push(line_no);
     }
-    let last = text.lines().count().max(1);
+    let last_line = text.lines().count().max(1);
+    let err_last = |m: &str| err(last_line, m.into());
+    if header_line.is_none() {
+        return Err(err_last("missing the header line `x,y,z,radius`"));
+    }
+    if radii.is_empty() {
+        return Err(err_last("no spheres after the header"));
+    }
+    Ok(CsvTable {
+        box_min,
+        box_max,
+        periodic,
+        seed,
+        porosity,
+        centres,
+        radii,
+        lines,
+        last_line,
+    })
+}
+
+fn parse_csv(text: &str, path: &Path) -> Result<Packing, PackingError> {
+    let err = |line: usize, message: String| PackingError::Parse {
+        path: path.to_path_buf(),
+        line,
+        message,
+    };
+    let CsvTable {
+        box_min,
+        box_max,
+        periodic,
+        seed,
+        porosity,
+        centres,
+        radii,
+        lines: lines_of,
+        last_line: last,
+    } = parse_csv_table(text, path)?;
     let (min, _) = box_min.ok_or_else(|| err(1, "missing metadata `# box_min = x y z`".into()))?;
     let (max, max_line) = box_max.ok_or_else(|| err(1, "missing metadata `# box_max = x y z`".into()))?;
     let periodic = periodic.ok_or_else(|| err(1, "missing metadata `# periodic = bool bool bool`".into()))?;
-    if header_line.is_none() {
-        return Err(err(last, "missing the header line `x,y,z,radius`".into()));
-    }
-    if radii.is_empty() {
-        return Err(err(last, "no spheres after the header".into()));
-    }
     let boundary = Boundary::periodic_or(periodic, Boundary::Walled);
     let domain = Domain::with_boundary(Vec3::from_array(min), Vec3::from_array(max), boundary)
         .map_err(|e| err(max_line, PackingError::from(e).to_string()))?;

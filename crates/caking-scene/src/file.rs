@@ -6,7 +6,35 @@
 //! Absent optional tables mean absent stages: no `[friction]`, no tangential force; no
 //! `[capillary]`, no capillary stage; no `[gravity]`, no gravity.
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize};
+
+/// Fixed-size lists (`[x, y, z]`) read strictly: serde's own array impl reads the first three
+/// values and silently ignores a fourth, so `min = [0, 0, 0, 1]` would load as `[0, 0, 0]`.
+mod exactly {
+    use serde::de::Error as _;
+
+    use super::{Deserialize, Deserializer};
+
+    fn three_of<'de, D: Deserializer<'de>, T>(v: Vec<T>) -> Result<[T; 3], D::Error> {
+        let n = v.len();
+        v.try_into()
+            .map_err(|_| D::Error::invalid_length(n, &"an array of exactly 3 values"))
+    }
+
+    /// `[T; 3]`, exactly three values.
+    pub fn three<'de, D: Deserializer<'de>, T: Deserialize<'de>>(d: D) -> Result<[T; 3], D::Error> {
+        three_of::<D, T>(Vec::deserialize(d)?)
+    }
+
+    /// `Option<[T; 3]>`, exactly three values when given.
+    pub fn three_opt<'de, D: Deserializer<'de>, T: Deserialize<'de>>(
+        d: D,
+    ) -> Result<Option<[T; 3]>, D::Error> {
+        Option::<Vec<T>>::deserialize(d)?
+            .map(three_of::<D, T>)
+            .transpose()
+    }
+}
 
 /// A whole scene file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -64,10 +92,13 @@ pub struct SimulationTable {
 #[serde(deny_unknown_fields)]
 pub struct DomainTable {
     /// Lower corner [m] (default: from the particle file's `# box_min`).
+    #[serde(default, deserialize_with = "exactly::three_opt")]
     pub min: Option<[f64; 3]>,
     /// Upper corner [m].
+    #[serde(default, deserialize_with = "exactly::three_opt")]
     pub max: Option<[f64; 3]>,
     /// Periodic axes (default: from the file, else none).
+    #[serde(default, deserialize_with = "exactly::three_opt")]
     pub periodic: Option<[bool; 3]>,
 }
 
@@ -118,10 +149,12 @@ pub struct PackingTable {
 #[serde(deny_unknown_fields)]
 pub struct SphereTable {
     /// Centre [m].
+    #[serde(deserialize_with = "exactly::three")]
     pub position: [f64; 3],
     /// Radius [m].
     pub radius: f64,
     /// Velocity [m/s] (default 0).
+    #[serde(default, deserialize_with = "exactly::three_opt")]
     pub velocity: Option<[f64; 3]>,
 }
 
@@ -131,6 +164,7 @@ pub struct SphereTable {
 #[serde(deny_unknown_fields)]
 pub struct LatticeTable {
     /// Spheres per axis.
+    #[serde(deserialize_with = "exactly::three")]
     pub count: [usize; 3],
     /// Radius [m].
     pub radius: f64,
@@ -206,6 +240,7 @@ pub struct CapillaryTable {
 #[serde(deny_unknown_fields)]
 pub struct GravityTable {
     /// Acceleration [m/s^2].
+    #[serde(deserialize_with = "exactly::three")]
     pub acceleration: [f64; 3],
 }
 
@@ -234,10 +269,13 @@ pub struct NumericalDampingTable {
 #[serde(deny_unknown_fields)]
 pub struct WallTable {
     /// A point on the plane [m].
+    #[serde(deserialize_with = "exactly::three")]
     pub point: [f64; 3],
     /// Normal pointing into the domain.
+    #[serde(deserialize_with = "exactly::three")]
     pub normal: [f64; 3],
     /// Prescribed velocity [m/s] (default 0: fixed; not with `target_force`).
+    #[serde(default, deserialize_with = "exactly::three_opt")]
     pub velocity: Option<[f64; 3]>,
     /// Servo: target compressive force on the wall [N].
     pub target_force: Option<f64>,
@@ -254,6 +292,7 @@ pub struct GroupTable {
     /// Name (for output).
     pub name: String,
     /// Velocity [m/s].
+    #[serde(deserialize_with = "exactly::three")]
     pub velocity: [f64; 3],
     /// Axis of the slab: `x`, `y` or `z`.
     pub axis: Option<String>,

@@ -15,8 +15,8 @@
 
 pub mod experiment;
 pub mod file;
+mod groups;
 mod lower;
-mod particles_csv;
 pub mod phases;
 pub mod seed;
 pub mod series;
@@ -24,7 +24,6 @@ pub mod series;
 use std::path::{Path, PathBuf};
 
 pub use lower::{ContactChoice, Scene, WetChoice, WetRule};
-pub use particles_csv::{read_particles_csv, ParticleFile};
 
 /// Why a scene cannot be used.
 #[derive(Debug, thiserror::Error)]
@@ -136,9 +135,23 @@ pub fn locate_nth_table(text: &str, table: &str, index: usize) -> Option<usize> 
         .map(|(k, _)| k + 1)
 }
 
+/// The value a serde type or value error found, as TOML writes it: `string "x"` gives
+/// `"x"`, ``integer `-1` `` gives `-1`.
+fn found_literal(message: &str) -> Option<String> {
+    let rest = message
+        .strip_prefix("invalid type: ")
+        .or_else(|| message.strip_prefix("invalid value: "))?;
+    if let Some(s) = rest.strip_prefix("string \"") {
+        return Some(format!("\"{}\"", &s[..s.find('"')?]));
+    }
+    let start = rest.find('`')? + 1;
+    let end = start + rest[start..].find('`')?;
+    Some(rest[start..end].to_string())
+}
+
 /// Inside an array of tables (`[[phase]]`, whose entries are parsed through a tagged enum)
-/// the parser's span covers the whole array; for an unknown field or variant the offending
-/// key or value is found inside that span.
+/// the parser's span covers the whole array; for an unknown field or variant, or a value of
+/// the wrong type, the offending key or value is found inside that span.
 fn refine_span(text: &str, span: std::ops::Range<usize>, message: &str) -> Option<usize> {
     let quoted = |prefix: &str| {
         let rest = message.strip_prefix(prefix)?;
@@ -161,6 +174,11 @@ fn refine_span(text: &str, span: std::ops::Range<usize>, message: &str) -> Optio
             {
                 return Some(offset + line.len() - t.len());
             }
+        } else if let Some(found) = found_literal(message) {
+            // A type or value error: the line whose value is the one the parser found.
+            if code.split_once('=').is_some_and(|(_, rhs)| rhs.trim() == found) {
+                return Some(offset + line.len() - t.len());
+            }
         } else {
             return None;
         }
@@ -176,11 +194,22 @@ pub fn parse(path: &Path, text: &str) -> Result<file::SceneFile, SceneError> {
             let start = refine_span(text, s.clone(), e.message()).unwrap_or(s.start);
             line_col(text, start)
         });
+        // The line itself names the key a type error is about.
+        let at = text
+            .lines()
+            .nth(line.saturating_sub(1))
+            .map(str::trim)
+            .unwrap_or("");
+        let message = if at.is_empty() {
+            e.message().to_string()
+        } else {
+            format!("{} (at `{at}`)", e.message())
+        };
         SceneError::Parse {
             path: path.display().to_string(),
             line,
             column,
-            message: e.message().to_string(),
+            message,
         }
     })
 }

@@ -15,7 +15,7 @@ use rand::{Rng, SeedableRng};
 
 use crate::file::{PackingTable, SceneFile};
 use crate::phases::Phase;
-use crate::{locate_key, read_particles_csv, SceneError};
+use crate::{locate_key, SceneError};
 
 /// The normal contact model chosen by `[contact] model`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -134,6 +134,7 @@ impl Scene {
         }
         let mut file_box: FileBox = (None, None, None);
         let spheres: Vec<Sphere> = if let Some(list) = &f.particles.spheres {
+            crate::groups::check_inline_spheres(path, text, list)?;
             list.iter()
                 .map(|s| Sphere {
                     velocity: v3(s.velocity.unwrap_or([0.0; 3])),
@@ -142,9 +143,10 @@ impl Scene {
                 .collect()
         } else if let Some(name) = &f.particles.file {
             let p = dir.join(name);
-            let pf = read_particles_csv(&p).map_err(|m| bad("particles", "file", m))?;
-            file_box = (pf.box_min, pf.box_max, pf.periodic);
-            pf.positions
+            let pf = caking_packing::io::read_csv_table(&p)
+                .map_err(|e| bad("particles", "file", e.to_string()))?;
+            file_box = (pf.box_min.map(|b| b.0), pf.box_max.map(|b| b.0), pf.periodic);
+            pf.centres
                 .iter()
                 .zip(&pf.radii)
                 .map(|(&x, &r)| Sphere::at_rest(v3(x), r, density))
@@ -175,11 +177,16 @@ impl Scene {
                     ),
                 ));
             }
-            if l.count.contains(&0) {
+            let total = l.count.iter().try_fold(1usize, |n, &c| n.checked_mul(c));
+            if l.count.contains(&0) || total.is_none_or(|n| n > caking_packing::MAX_COUNT) {
                 return Err(bad(
                     "particles.lattice",
                     "count",
-                    "every count must be >= 1".into(),
+                    format!(
+                        "every count must be >= 1 and their product at most {} spheres, got {:?}",
+                        caking_packing::MAX_COUNT,
+                        l.count
+                    ),
                 ));
             }
             let a = r * (4.0 * std::f64::consts::PI / (3.0 * solid)).cbrt();
@@ -213,6 +220,7 @@ impl Scene {
             file_box = (Some([0.0; 3]), Some(n), Some([true; 3]));
             out
         };
+        crate::groups::check_centres(path, text, &spheres, f.particles.file.is_some())?;
         let min = f
             .domain
             .min
@@ -408,7 +416,10 @@ impl Scene {
                             VolumeRule::PerBridge(PLACEHOLDER_VOLUME_STAR * r_max.powi(3))
                         }
                         (Some(v), None) => VolumeRule::PerBridge(v),
-                        (None, Some(s)) => VolumeRule::Saturation(s),
+                        (None, Some(s)) => VolumeRule::Saturation(
+                            crate::phases::saturation_rule(s)
+                                .map_err(|m| bad("capillary", "saturation", m))?,
+                        ),
                         _ => {
                             return Err(bad(
                                 "capillary",
@@ -457,41 +468,7 @@ impl Scene {
             };
             walls.push(wall.map_err(|e| engine_error(path, text, e))?);
         }
-        let mut groups = Vec::new();
-        for g in &f.groups {
-            let members: Vec<usize> = if let Some(ids) = &g.ids {
-                if let Some(&bad_id) = ids.iter().find(|&&i| i >= spheres.len()) {
-                    return Err(bad(
-                        "group",
-                        "ids",
-                        format!("group '{}': no particle {bad_id}", g.name),
-                    ));
-                }
-                ids.clone()
-            } else {
-                let axis = match g.axis.as_deref() {
-                    Some("x") => 0,
-                    Some("y") => 1,
-                    Some("z") => 2,
-                    other => {
-                        return Err(bad(
-                            "group",
-                            "axis",
-                            format!("group '{}': axis must be x, y or z, got {other:?}", g.name),
-                        ))
-                    }
-                };
-                let (lo, hi) = (g.min.unwrap_or(f64::NEG_INFINITY), g.max.unwrap_or(f64::INFINITY));
-                (0..spheres.len())
-                    .filter(|&i| (lo..=hi).contains(&spheres[i].position[axis]))
-                    .collect()
-            };
-            groups.push(Group {
-                name: g.name.clone(),
-                velocity: v3(g.velocity),
-                members,
-            });
-        }
+        let groups = crate::groups::lower_groups(path, text, &f.groups, &spheres)?;
         let vdw = match &f.van_der_waals {
             None => None,
             Some(v) => Some(
@@ -747,6 +724,10 @@ fn generate_packing(
                 PackingError::InvalidParameter { name, .. } => match *name {
                     "porosity" => "porosity",
                     "count" => "count",
+                    "psd min radius" => "radius_min",
+                    "psd max radius" | "psd max/min" => "radius_max",
+                    "psd median radius" => "median",
+                    "psd sigma" => "sigma",
                     "radius" | "min" | "max" | "median" | "sigma" => "radius",
                     _ => "count",
                 },
@@ -757,7 +738,13 @@ fn generate_packing(
         })
 }
 
-fn invalid_in(path: &Path, text: &str, table: &str, key: &str, message: impl Into<String>) -> SceneError {
+pub(crate) fn invalid_in(
+    path: &Path,
+    text: &str,
+    table: &str,
+    key: &str,
+    message: impl Into<String>,
+) -> SceneError {
     SceneError::Invalid {
         path: path.display().to_string(),
         line: locate_key(text, table, key),

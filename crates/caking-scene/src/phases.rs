@@ -194,6 +194,40 @@ fn positive(bad: PhaseError, n: usize, key: &str, v: f64) -> Result<f64, crate::
 }
 
 /// Validates the `[[phase]]` tables of `f` (box `domain`, particles of `mean_radius`).
+/// The rule of a saturation degree nu = liquid volume / pore volume, wherever a scene gives
+/// one: in (0, 1) (the pores cannot hold more liquid than their volume).
+pub(crate) fn saturation_rule(nu: f64) -> Result<f64, String> {
+    if nu.is_finite() && nu > 0.0 && nu < 1.0 {
+        Ok(nu)
+    } else {
+        Err(format!(
+            "must be in (0, 1) (liquid volume over pore volume), got {nu}"
+        ))
+    }
+}
+
+/// An equilibrate phase (the `n`-th) needs bridges before it: its rest threshold is
+/// kinetic_energy_ratio x N_b F R, 0 J without them, so it could never converge.
+fn liquid_before(f: &crate::file::SceneFile, n: usize, bad: PhaseError) -> Result<(), crate::SceneError> {
+    let at_start = f
+        .capillary
+        .as_ref()
+        .is_some_and(|c| c.volume.is_some() || c.saturation.is_some() || c.humidity.is_some());
+    let distributed = f.phases[..n]
+        .iter()
+        .any(|p| matches!(p, crate::file::PhaseTable::DistributeLiquid(_)));
+    if at_start || distributed {
+        return Ok(());
+    }
+    Err(bad(
+        n,
+        "kind",
+        "equilibrate needs bridges before it: its rest threshold is kinetic_energy_ratio x N_b F R, 0 J without \
+         bridges, so it could never converge (give [capillary] liquid, or a distribute_liquid phase before it)"
+            .into(),
+    ))
+}
+
 pub(crate) fn lower_phases(
     f: &crate::file::SceneFile,
     domain: &caking_engine::Domain,
@@ -252,9 +286,7 @@ pub(crate) fn lower_phases(
                 let cutoff_ratio = cap.cutoff_ratio.unwrap_or(0.3);
                 let source = match (d.saturation, d.humidity) {
                     (Some(nu), None) => {
-                        if !(nu.is_finite() && nu > 0.0 && nu < 1.0) {
-                            return Err(bad(n, "saturation", format!("must be in (0, 1), got {nu}")));
-                        }
+                        saturation_rule(nu).map_err(|m| bad(n, "saturation", m))?;
                         for (key, v) in [("temperature", d.temperature), ("molar_volume", d.molar_volume)] {
                             if v.is_some() {
                                 return Err(bad(n, key, "only with `humidity` (the Kelvin equation)".into()));
@@ -295,6 +327,7 @@ pub(crate) fn lower_phases(
                 Phase::DistributeLiquid { source, cutoff_ratio }
             }
             PhaseTable::Equilibrate(e) => {
+                liquid_before(f, n, bad)?;
                 let d = EquilibrateOptions::default();
                 let relative_threshold = positive(
                     bad,

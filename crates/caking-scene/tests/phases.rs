@@ -279,6 +279,13 @@ fn dry_scene_refuses_liquid_through_the_protocol_object() {
         "[[phase]]\nkind = \"distribute_liquid\"\nsaturation = 0.0256\n",
         "",
     );
+    // A dry scene's equilibrate phase could never converge (its threshold is 0 J): refused.
+    let err = load(&write("dry-rest.toml", &text)).unwrap_err();
+    assert!(
+        err.to_string().contains("phase[1].kind") && err.to_string().contains("never converge"),
+        "{err}"
+    );
+    let text = text.replace("[[phase]]\nkind = \"equilibrate\"\nmax_time = 2e-5\n", "");
     let scene = load(&write("dry-run.toml", &text)).unwrap();
     let mut sim = scene.build_protocol(None).unwrap();
     let err = sim.distribute_saturation(0.01, 0.3).unwrap_err();

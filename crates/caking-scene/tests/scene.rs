@@ -160,3 +160,48 @@ fn van_der_waals_table_adds_the_attraction_to_the_contact_stage() {
     // The default 10 nm cut-off is the search range.
     assert_eq!(sim.neighbour_range().0, 10e-9);
 }
+
+/// A packing whose spheres are shifted by one period (or several, either way) along its
+/// periodic axes is the same packing: the same candidate pairs and the same bridges.
+#[test]
+fn a_packing_shifted_by_whole_periods_gives_the_same_pairs_and_bridges() {
+    let side = 1.4e-5;
+    let csv = |shift: [f64; 3]| {
+        let mut s = format!(
+            "# box_min = 0e0 0e0 0e0\n# box_max = {side:e} {side:e} {side:e}\n# periodic = true true true\nx,y,z,radius\n"
+        );
+        for k in 0..27 {
+            let c = |n: usize| (n as f64 + 0.5) * side / 3.0;
+            let (i, j, l) = (k % 3, (k / 3) % 3, k / 9);
+            s.push_str(&format!(
+                "{:e},{:e},{:e},2.285e-6\n",
+                c(i) + shift[0] * side,
+                c(j) + shift[1] * side,
+                c(l) + shift[2] * side
+            ));
+        }
+        s
+    };
+    let scene = |name: &str, shift: [f64; 3]| {
+        write(&format!("{name}.csv"), &csv(shift));
+        let text = format!(
+            "[simulation]\ndt = 1e-9\nsteps = 1\n\n[domain]\nperiodic = [true, true, true]\n\n[particles]\n\
+             density = 1500.0\nfile = \"{name}.csv\"\n\n[contact]\nmodel = \"linear\"\nstiffness = 100.0\n\n\
+             [capillary]\nlaw = \"toroidal\"\nvolume = 1e-19\n"
+        );
+        let sim = load(&write(&format!("{name}.toml"), &text))
+            .unwrap()
+            .build(None)
+            .unwrap();
+        (sim.candidate_pairs(), sim.observe().bridges)
+    };
+    let unshifted = scene("unshifted", [0.0; 3]);
+    assert!(unshifted.1 > 0, "{unshifted:?}");
+    for (name, shift) in [
+        ("plus-x", [1.0, 0.0, 0.0]),
+        ("minus-yz", [0.0, -1.0, -2.0]),
+        ("plus-xyz", [3.0, 1.0, 2.0]),
+    ] {
+        assert_eq!(scene(name, shift), unshifted, "{name}");
+    }
+}
