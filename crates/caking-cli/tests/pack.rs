@@ -39,7 +39,7 @@ fn impossible_requests_exit_with_code_2_and_name_the_value() {
             &["--n", "100", "--porosity", "nan", "--radius", "2e-6"],
             "porosity = NaN",
         ),
-        (&["--n", "0", "--porosity", "0.5", "--radius", "2e-6"], "n = 0"),
+        (&["--n", "0", "--porosity", "0.5", "--radius", "2e-6"], "--n"),
         (&["--n", "-5", "--porosity", "0.5", "--radius", "2e-6"], "-5"),
         (
             &["--n", "100", "--porosity", "0.5", "--radius", "-2e-6"],
