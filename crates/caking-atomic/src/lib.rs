@@ -45,12 +45,13 @@ pub enum WriteError {
         second_path: PathBuf,
     },
     /// The file system refused (missing folder, no permission, disk full, ...).
-    #[error("{}: {source}", path.display())]
+    #[error("{}: {error}", path.display())]
     Io {
         /// The file concerned.
         path: PathBuf,
-        /// The underlying error.
-        source: std::io::Error,
+        /// The underlying error (in the message, not a second link of the error chain, so
+        /// that `{:#}` does not print it twice).
+        error: std::io::Error,
     },
 }
 
@@ -62,9 +63,9 @@ fn refused_kind(path: &Path) -> Result<Option<&'static str>, WriteError> {
         Ok(m) if m.file_type().is_symlink() => Ok(Some("symbolic link")),
         Ok(_) => Ok(Some("special file (device, FIFO or socket)")),
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(source) => Err(WriteError::Io {
+        Err(error) => Err(WriteError::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         }),
     }
 }
@@ -91,9 +92,9 @@ pub fn check_target(path: &Path) -> Result<(), WriteError> {
 /// was. Refuses (see [`check_target`]) to replace anything but a regular file.
 pub fn write(path: &Path, bytes: &[u8]) -> Result<(), WriteError> {
     check_target(path)?;
-    let io = |source| WriteError::Io {
+    let io = |error| WriteError::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     };
     let name = path.file_name().unwrap_or_default();
     let dir = match path.parent() {

@@ -131,8 +131,18 @@ fn check_law(
 
 /// The closed forms: every law but the toroidal model, the exact bridge and its table.
 fn closed_form_kinds() -> impl Strategy<Value = LawKind> {
-    let solved = [LawKind::Toroidal, LawKind::ToroidalGorge, LawKind::YoungLaplace, LawKind::Tabulated];
-    prop::sample::select(LawKind::ALL.into_iter().filter(|k| !solved.contains(k)).collect::<Vec<_>>())
+    let solved = [
+        LawKind::Toroidal,
+        LawKind::ToroidalGorge,
+        LawKind::YoungLaplace,
+        LawKind::Tabulated,
+    ];
+    prop::sample::select(
+        LawKind::ALL
+            .into_iter()
+            .filter(|k| !solved.contains(k))
+            .collect::<Vec<_>>(),
+    )
 }
 
 proptest! {

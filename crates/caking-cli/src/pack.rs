@@ -123,7 +123,9 @@ pub fn main(args: PackArgs) -> Result<(), CliError> {
         ("--yade", args.yade.as_ref()),
     ] {
         if let Some(path) = path {
-            outputs.add(flag, path).map_err(|e| CliError::Usage(anyhow!(e)))?;
+            outputs
+                .add(flag, path)
+                .map_err(|e| crate::usage!("{flag}: {e}"))?;
         }
     }
 
