@@ -4,10 +4,10 @@
 //! seed's radius (2.285 um), water, theta = 0, V* = 1e-3, gaps 0, 0.02 R, ..., 0.2 R (11
 //! gaps; the largest are past rupture for most laws, as in a packing where some pairs sit
 //! beyond their bridges' reach). So `target/criterion/law/<name>/new/estimates.json` gives
-//! nanoseconds per evaluation directly. `law/toroidal-warm` is the toroidal law
-//! warm-started as the engine does per bridge per step: each bridge's gap moves by 1e-6 R
-//! between calls and its last filling angle is the hint; `law/toroidal-cold-bridged` is
-//! the cold solve on the same bridges (gaps 0..0.12 R, all below the toroidal rupture).
+//! nanoseconds per evaluation directly. `law/toroidal-cold-bridged` is the cold toroidal
+//! solve on the bridges that exist (gaps 0..0.12 R, all below the toroidal rupture);
+//! `law/prepared-<name>` is the prepared form of the same bridge (`BridgeLaw::prepare`,
+//! the engine's per-bridge entry point) on those gaps.
 //!
 //! Run: `cargo bench -p caking-capillary --bench laws` (about a minute).
 
@@ -18,7 +18,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use caking_capillary::law::AnyLaw;
-use caking_capillary::{BridgeInput, BridgeLaw, LawKind};
+use caking_capillary::{BridgeInput, BridgeLaw, BridgeSpec, LawKind};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 const RADIUS: f64 = 2.285e-6;
@@ -70,34 +70,23 @@ fn bench_laws(c: &mut Criterion) {
             )
         })
     });
-    let moved: Vec<[BridgeInput; 2]> = bridged
-        .iter()
-        .map(|inp| {
-            [
-                *inp,
-                BridgeInput {
-                    gap: inp.gap + 1e-6 * RADIUS,
-                    ..*inp
-                },
-            ]
-        })
-        .collect();
-    let mut hints = vec![f64::NAN; moved.len()];
-    for (k, pair) in moved.iter().enumerate() {
-        let _ = law.evaluate_warm(&pair[0], &mut hints[k]);
+    // Prepared forms (the engine's per-bridge entry point): one bridge of V* = 1e-3 at
+    // theta = 0, its force over the gaps 0..0.12 R of the inputs above.
+    let spec = BridgeSpec::of(&bridged[0]);
+    for kind in LawKind::ALL {
+        let law = AnyLaw::new(kind);
+        let Ok(prepared) = law.prepare(&spec) else {
+            continue;
+        };
+        let gaps: Vec<f64> = bridged.iter().map(|inp| inp.gap).collect();
+        let mut i = 0usize;
+        group.bench_function(format!("prepared-{}", kind.name()), |b| {
+            b.iter(|| {
+                i = if i + 1 == gaps.len() { 0 } else { i + 1 };
+                black_box(prepared.force(black_box(gaps[i])).unwrap_or(f64::NAN))
+            })
+        });
     }
-    let (mut i, mut step) = (0usize, 0usize);
-    group.bench_function("toroidal-warm", |b| {
-        b.iter(|| {
-            i += 1;
-            if i == moved.len() {
-                i = 0;
-                step ^= 1;
-            }
-            let out = law.evaluate_warm(black_box(&moved[i][step]), &mut hints[i]);
-            black_box(out.map(|o| o.force()).unwrap_or(f64::NAN))
-        })
-    });
     group.finish();
 }
 

@@ -72,6 +72,7 @@ use std::f64::consts::PI;
 
 use crate::error::CapillaryError;
 use crate::law::{BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, NoBridgeReason};
+use crate::prepared::{BridgeSpec, ClosedKind, Form, Prepared};
 use crate::rupture::RuptureRule;
 
 /// Bond volume [m^3] below which LIGGGHTS's easo and washino models exert no force, for a
@@ -456,7 +457,9 @@ fn liggghts_rupture(input: &BridgeInput) -> Result<f64, CapillaryError> {
 }
 
 /// One closed-form law: a unit struct whose `BridgeLaw` impl combines a force formula,
-/// a rupture rule and a minimum bond volume through [`closed_form_outcome`].
+/// a rupture rule and a minimum bond volume through [`closed_form_outcome`]; its prepared
+/// form ([`ClosedKind`]) holds the checked inputs and the rupture gap, and evaluates the same
+/// formula through [`prepared_force`].
 macro_rules! closed_form_law {
     ($(#[$doc:meta])* $name:ident, $law_name:literal, $rupture:expr, $min_volume:expr, $force:expr) => {
         $(#[$doc])*
@@ -466,6 +469,7 @@ macro_rules! closed_form_law {
         impl $name {
             const FORCE: fn(&BridgeInput) -> (f64, Option<f64>, Option<f64>) = $force;
             const RUPTURE: fn(&BridgeInput) -> Result<f64, CapillaryError> = $rupture;
+            const MIN_VOLUME: f64 = $min_volume;
         }
 
         impl BridgeLaw for $name {
@@ -482,26 +486,49 @@ macro_rules! closed_form_law {
                 closed_form_outcome(input, Self::RUPTURE(input), $min_volume, || Self::FORCE(input))
             }
 
-            fn evaluate_below_rupture(
-                &self,
-                input: &BridgeInput,
-                rupture_gap: f64,
-                _hint: &mut f64,
-            ) -> Result<BridgeOutcome, CapillaryError> {
-                closed_form_outcome(input, Ok(rupture_gap), $min_volume, || Self::FORCE(input))
-            }
-
-            #[inline]
-            fn evaluate_prevalidated(
-                &self,
-                input: &BridgeInput,
-                rupture_gap: f64,
-                _hint: &mut f64,
-            ) -> Result<BridgeOutcome, CapillaryError> {
-                closed_form_checked(input, Ok(rupture_gap), $min_volume, || Self::FORCE(input))
+            fn prepare(&self, spec: &BridgeSpec) -> Result<Prepared, CapillaryError> {
+                let input = spec.at(0.0);
+                input.validate()?;
+                let rupture = Self::RUPTURE(&input)?;
+                Ok(Prepared::new(
+                    rupture,
+                    Form::Closed {
+                        kind: ClosedKind::$name,
+                        input,
+                    },
+                ))
             }
         }
     };
+}
+
+/// The force of a prepared closed form [N] at `gap` [m]: the law's formula on `input` (its
+/// fixed inputs, checked when prepared) at that gap, with [`closed_form_checked`]'s rules
+/// (`None`: beyond the rupture gap `rupture_gap` [m]; zero for no liquid or outside the law's
+/// domain). The same bits as the law's `evaluate`.
+#[inline(always)]
+pub(crate) fn prepared_force(
+    kind: ClosedKind,
+    input: &BridgeInput,
+    gap: f64,
+    rupture_gap: f64,
+) -> Option<f64> {
+    let input = BridgeInput { gap, ..*input };
+    let (min_volume, force): (f64, fn(&BridgeInput) -> (f64, Option<f64>, Option<f64>)) = match kind {
+        ClosedKind::WillettNumeric => (WillettNumeric::MIN_VOLUME, WillettNumeric::FORCE),
+        ClosedKind::WillettAnalytic => (WillettAnalytic::MIN_VOLUME, WillettAnalytic::FORCE),
+        ClosedKind::Rabinovich => (Rabinovich::MIN_VOLUME, Rabinovich::FORCE),
+        ClosedKind::Lambert => (Lambert::MIN_VOLUME, Lambert::FORCE),
+        ClosedKind::Soulie => (Soulie::MIN_VOLUME, Soulie::FORCE),
+        ClosedKind::Weigert => (Weigert::MIN_VOLUME, Weigert::FORCE),
+        ClosedKind::Easo => (Easo::MIN_VOLUME, Easo::FORCE),
+        ClosedKind::Washino => (Washino::MIN_VOLUME, Washino::FORCE),
+    };
+    match closed_form_checked(&input, Ok(rupture_gap), min_volume, || force(&input)) {
+        Ok(BridgeOutcome::Bridge(f)) => Some(f.force),
+        Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture)) => None,
+        _ => Some(0.0),
+    }
 }
 
 /// A YADE ViscElCap law: YADE's rupture rule, no minimum volume.

@@ -63,6 +63,7 @@ use crate::error::{require_finite, require_non_negative, require_positive, Capil
 use crate::law::{
     BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, NoBridgeReason, SuctionBridge, SuctionLaw,
 };
+use crate::prepared::{willett_decay, BridgeSpec, Form, Interpolant, Prepared, BUILD_TOLERANCE};
 
 /// Exact (Young-Laplace) pendular bridge law: the reference of every other law.
 ///
@@ -1278,6 +1279,29 @@ impl BridgeLaw for YoungLaplace {
             }),
             None => BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture),
         })
+    }
+
+    /// The interpolated force curve, built from one continuation along the gaps
+    /// ([`ExactSolver::force_curve`]: the physical branch, as `evaluate` follows it from
+    /// contact for each gap).
+    fn prepare(&self, spec: &BridgeSpec) -> Result<Prepared, CapillaryError> {
+        let contact = spec.at(0.0);
+        contact.validate()?;
+        let rupture = self.rupture_gap(&contact)?.unwrap_or(0.0);
+        if spec.volume == 0.0 || rupture == 0.0 {
+            return Ok(Prepared::new(rupture, Form::Zero));
+        }
+        let r = contact.effective_radius();
+        let solver = ExactSolver::default();
+        let (c1, c2) = willett_decay(spec);
+        let interpolant = Interpolant::build(0.0, rupture, c1, c2, BUILD_TOLERANCE, |gaps| {
+            Ok(solver
+                .force_curve(r, spec.volume, spec.contact_angle, spec.surface_tension, gaps)?
+                .iter()
+                .map(|b| b.map(|b| b.force))
+                .collect())
+        })?;
+        Ok(Prepared::new(rupture, Form::Interpolated(interpolant)))
     }
 }
 

@@ -4,13 +4,14 @@
 //! joined by a liquid bridge of a given volume, what is the attractive force, and does the
 //! bridge exist at all? [`BridgeLaw`] is the trait; [`LawKind`] names the laws (the CLI's
 //! `--model` names and the scene file's `law` key); [`AnyLaw`] is a concrete law chosen at
-//! run time, dispatched by one `match` per call (the engine may instead be generic over a
-//! concrete law to dispatch once per stage).
+//! run time, dispatched by one `match` per call. The engine does not call a law per step:
+//! it prepares each bridge once ([`BridgeLaw::prepare`], [`crate::prepared`]).
 
 use std::fmt;
 use std::str::FromStr;
 
 use crate::error::{require_finite, require_non_negative, require_positive, CapillaryError};
+use crate::prepared::{willett_decay, BridgeSpec, Form, Interpolant, Prepared, BUILD_TOLERANCE};
 
 /// Geometry and liquid of one bridge, in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -150,62 +151,79 @@ pub trait BridgeLaw: Send + Sync {
     /// Force of the bridge described by `input`.
     fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError>;
 
-    /// As [`BridgeLaw::evaluate`], with a per-bridge warm-start hint that the law may read
-    /// and update (laws with an inner solve store the last filling angle [rad] there; NaN
-    /// means no hint). Closed forms ignore it.
-    fn evaluate_warm(&self, input: &BridgeInput, hint: &mut f64) -> Result<BridgeOutcome, CapillaryError> {
-        let _ = hint;
-        self.evaluate(input)
-    }
-
-    /// As [`BridgeLaw::evaluate_warm`] for a caller that already holds this bridge's
-    /// rupture gap `rupture_gap` [m] (the value [`BridgeLaw::rupture_gap`] returned for the
-    /// same radii, volume and contact angle, computed once since the volume is fixed). The
-    /// answer is the same; laws whose `evaluate` re-derives the rupture distance on every
-    /// call (the closed forms: a cube root per call) use the given one instead. This is the
-    /// engine's per-bridge, per-step entry point.
-    fn evaluate_below_rupture(
-        &self,
-        input: &BridgeInput,
-        rupture_gap: f64,
-        hint: &mut f64,
-    ) -> Result<BridgeOutcome, CapillaryError> {
-        let _ = rupture_gap;
-        self.evaluate_warm(input, hint)
-    }
-
-    /// As [`BridgeLaw::evaluate_below_rupture`] for a caller that has already checked the
-    /// bridge's fixed inputs: `input` with its gap set to 0 passed [`BridgeInput::validate`]
-    /// (e.g. through [`BridgeLaw::rupture_gap`] when the bridge formed), and `input.gap` is
-    /// finite and non-negative. The answer is the same; closed forms skip the per-call
-    /// checks. The engine calls this once per bridge per step.
-    fn evaluate_prevalidated(
-        &self,
-        input: &BridgeInput,
-        rupture_gap: f64,
-        hint: &mut f64,
-    ) -> Result<BridgeOutcome, CapillaryError> {
-        self.evaluate_below_rupture(input, rupture_gap, hint)
-    }
-
-    /// Runs `visitor` with the concrete law: `visitor.visit(self)` for a concrete law;
-    /// [`AnyLaw`] matches once on its variant and visits the law inside, so a loop written
-    /// as a [`LawVisitor`] is compiled once per concrete law and dispatches once per call of
-    /// `visit`, not once per bridge.
-    fn visit<V: LawVisitor>(&self, visitor: V) -> V::Output
-    where
-        Self: Sized,
-    {
-        visitor.visit(self)
+    /// Prepares the bridge of fixed inputs `spec` (every input but the gap) for repeated
+    /// evaluation: [`Prepared::force`] at any gap, with the rupture gap identical to
+    /// [`BridgeLaw::rupture_gap`]'s (see [`crate::prepared`]). This is the engine's one
+    /// per-bridge entry point. The default interpolates [`BridgeLaw::evaluate`]
+    /// ([`prepare_by_interpolation`]); closed forms and the tabulated law prepare their own
+    /// formula.
+    fn prepare(&self, spec: &BridgeSpec) -> Result<Prepared, CapillaryError> {
+        prepare_by_interpolation(self, spec, |input| self.evaluate(input))
     }
 }
 
-/// A computation generic over a concrete bridge law (see [`BridgeLaw::visit`]).
-pub trait LawVisitor {
-    /// What the computation returns.
-    type Output;
-    /// Runs the computation with `law`.
-    fn visit<L: BridgeLaw>(self, law: &L) -> Self::Output;
+/// Prepares `spec` for `law` as an [`crate::prepared::Interpolant`] of the force on
+/// [s_lo, s_c], s_c the law's rupture gap and s_lo the smallest gap with a bridge (0 unless
+/// the law has none at contact, as the toroidal model for volumes beyond its window at
+/// contact), built to [`crate::prepared::BUILD_TOLERANCE`] from `evaluate` (the law's own, or
+/// a faster path giving the same answers, called at ascending gaps). Zero volume, or no gap
+/// with a bridge, give a zero force up to the rupture gap.
+pub fn prepare_by_interpolation<L, E>(
+    law: &L,
+    spec: &BridgeSpec,
+    mut evaluate: E,
+) -> Result<Prepared, CapillaryError>
+where
+    L: BridgeLaw + ?Sized,
+    E: FnMut(&BridgeInput) -> Result<BridgeOutcome, CapillaryError>,
+{
+    let contact = spec.at(0.0);
+    contact.validate()?;
+    let rupture = law.rupture_gap(&contact)?.unwrap_or(f64::INFINITY);
+    if spec.volume == 0.0 || rupture == 0.0 {
+        return Ok(Prepared::new(rupture, Form::Zero));
+    }
+    if !rupture.is_finite() {
+        return Err(CapillaryError::OutOfRange {
+            name: "rupture gap",
+            value: rupture,
+            requirement: "finite for a prepared (interpolated) bridge",
+        });
+    }
+    let mut exists = |gap: f64| -> Result<bool, CapillaryError> { Ok(evaluate(&spec.at(gap))?.exists()) };
+    let lower = if exists(0.0)? {
+        0.0
+    } else {
+        // The smallest gap with a bridge, by bisection (the law has one just below rupture).
+        let (mut no, mut yes) = (0.0, rupture * (1.0 - 1e-9));
+        if !exists(yes)? {
+            return Ok(Prepared::new(rupture, Form::Zero));
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (no + yes);
+            if mid <= no || mid >= yes {
+                break;
+            }
+            if exists(mid)? {
+                yes = mid;
+            } else {
+                no = mid;
+            }
+        }
+        yes
+    };
+    let (c1, c2) = willett_decay(spec);
+    let interpolant = Interpolant::build(lower, rupture, c1, c2, BUILD_TOLERANCE, |gaps| {
+        gaps.iter()
+            .map(|&g| {
+                Ok(match evaluate(&spec.at(g))? {
+                    BridgeOutcome::Bridge(f) => Some(f.force),
+                    BridgeOutcome::NoBridge(_) => None,
+                })
+            })
+            .collect()
+    })?;
+    Ok(Prepared::new(rupture, Form::Interpolated(interpolant)))
 }
 
 /// A bridge at a prescribed suction (humidity via Kelvin): the liquid volume follows.
@@ -488,42 +506,7 @@ impl BridgeLaw for AnyLaw {
         dispatch!(self, law => law.evaluate(input))
     }
 
-    fn evaluate_warm(&self, input: &BridgeInput, hint: &mut f64) -> Result<BridgeOutcome, CapillaryError> {
-        dispatch!(self, law => law.evaluate_warm(input, hint))
-    }
-
-    fn evaluate_below_rupture(
-        &self,
-        input: &BridgeInput,
-        rupture_gap: f64,
-        hint: &mut f64,
-    ) -> Result<BridgeOutcome, CapillaryError> {
-        dispatch!(self, law => law.evaluate_below_rupture(input, rupture_gap, hint))
-    }
-
-    fn evaluate_prevalidated(
-        &self,
-        input: &BridgeInput,
-        rupture_gap: f64,
-        hint: &mut f64,
-    ) -> Result<BridgeOutcome, CapillaryError> {
-        dispatch!(self, law => law.evaluate_prevalidated(input, rupture_gap, hint))
-    }
-
-    fn visit<V: LawVisitor>(&self, visitor: V) -> V::Output {
-        match self {
-            AnyLaw::Toroidal(law) => visitor.visit(law),
-            AnyLaw::ToroidalGorge(law) => visitor.visit(law),
-            AnyLaw::YoungLaplace(law) => visitor.visit(law),
-            AnyLaw::Tabulated(law) => visitor.visit(*law),
-            AnyLaw::WillettNumeric(law) => visitor.visit(law),
-            AnyLaw::WillettAnalytic(law) => visitor.visit(law),
-            AnyLaw::Rabinovich(law) => visitor.visit(law),
-            AnyLaw::Lambert(law) => visitor.visit(law),
-            AnyLaw::Soulie(law) => visitor.visit(law),
-            AnyLaw::Weigert(law) => visitor.visit(law),
-            AnyLaw::Easo(law) => visitor.visit(law),
-            AnyLaw::Washino(law) => visitor.visit(law),
-        }
+    fn prepare(&self, spec: &BridgeSpec) -> Result<Prepared, CapillaryError> {
+        dispatch!(self, law => law.prepare(spec))
     }
 }

@@ -6,6 +6,8 @@
 //!
 //! Modules:
 //! - [`law`]: the common interface ([`BridgeLaw`], [`LawKind`], [`BridgeInput`]).
+//! - [`prepared`]: a bridge prepared once from its fixed inputs, then its force at any gap
+//!   ([`BridgeLaw::prepare`], [`Prepared::force`]): the engine's per-bridge entry point.
 //! - [`toroidal`]: the seed's toroidal model (seed eqs. 1-4).
 //! - [`exact`]: the exact Young-Laplace bridge, the reference of every other law.
 //! - [`tabulated`]: the exact solution tabulated and interpolated at closed-form cost.
@@ -33,6 +35,7 @@ pub mod error;
 pub mod exact;
 pub mod kelvin;
 pub mod law;
+pub mod prepared;
 pub mod rupture;
 pub mod tabulated;
 pub mod toroidal;
@@ -40,5 +43,6 @@ pub mod toroidal;
 pub use error::CapillaryError;
 pub use law::{
     force_star, particle_volume, AnyLaw, BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, LawKind,
-    LawVisitor, NoBridgeReason, SuctionBridge, SuctionLaw,
+    NoBridgeReason, SuctionBridge, SuctionLaw,
 };
+pub use prepared::{BridgeSpec, Prepared, PreparedCache, PreparedSuction, SuctionState};

@@ -38,8 +38,10 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use crate::error::{require_finite, require_non_negative, require_positive, CapillaryError};
 use crate::law::{
-    BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, NoBridgeReason, SuctionBridge, SuctionLaw,
+    prepare_by_interpolation, BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, NoBridgeReason,
+    SuctionBridge, SuctionLaw,
 };
+use crate::prepared::{BridgeSpec, Prepared};
 
 /// `1 - cos x` without the cancellation of the direct form at small x.
 #[inline]
@@ -631,7 +633,22 @@ impl BridgeLaw for Toroidal {
         Ok(self.outcome(input, radius, psi))
     }
 
-    fn evaluate_warm(&self, input: &BridgeInput, hint: &mut f64) -> Result<BridgeOutcome, CapillaryError> {
+    /// The interpolated force curve, built from warm-started solves along the gaps
+    /// ([`Toroidal::evaluate_warm`], the same answers as `evaluate` to rounding).
+    fn prepare(&self, spec: &BridgeSpec) -> Result<Prepared, CapillaryError> {
+        let mut hint = f64::NAN;
+        prepare_by_interpolation(self, spec, |input| self.evaluate_warm(input, &mut hint))
+    }
+}
+
+impl Toroidal {
+    /// As [`BridgeLaw::evaluate`], warm-started from `hint`, the filling angle [rad] of the
+    /// last solve of the same bridge (NaN: none), which it updates ([`filling_angle_warm`]).
+    pub fn evaluate_warm(
+        &self,
+        input: &BridgeInput,
+        hint: &mut f64,
+    ) -> Result<BridgeOutcome, CapillaryError> {
         input.validate()?;
         if input.volume == 0.0 {
             *hint = f64::NAN;

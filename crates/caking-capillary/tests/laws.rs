@@ -14,7 +14,7 @@ use caking_capillary::law::{force_star, force_willett, particle_volume, AnyLaw};
 use caking_capillary::rupture;
 use caking_capillary::toroidal::{self, Toroidal};
 use caking_capillary::{
-    BridgeInput, BridgeLaw, BridgeOutcome, CapillaryError, LawKind, NoBridgeReason, SuctionLaw,
+    BridgeInput, BridgeLaw, BridgeOutcome, BridgeSpec, CapillaryError, LawKind, NoBridgeReason, SuctionLaw,
 };
 use rstest::rstest;
 
@@ -734,9 +734,12 @@ fn hard_cases_give_finite_answers_or_errors(
             &out,
             &format!("s* {gap_star} V* {volume_star} theta {theta_deg}"),
         );
-        let mut hint = 0.3;
-        let warm = law.evaluate_warm(&input, &mut hint).unwrap();
-        assert_eq!(warm.exists(), out.exists(), "{name}");
+        // A prepared form is an error or answers a finite, non-negative force.
+        if let Ok(prepared) = law.prepare(&BridgeSpec::of(&input)) {
+            if let Some(f) = prepared.force(input.gap) {
+                assert!(f.is_finite() && f >= 0.0, "{name}: prepared force {f}");
+            }
+        }
         let s_c = law.rupture_gap(&input).unwrap();
         assert!(s_c.is_some_and(|s| s.is_finite() && s >= 0.0), "{name}: {s_c:?}");
     }
@@ -1175,39 +1178,4 @@ fn toroidal_suction_hard_cases(
         Toroidal::gorge().at_suction(R, gap_star * R, f64::NAN, theta, GAMMA),
         Err(CapillaryError::NonFinite { name: "suction", .. })
     ));
-}
-
-/// `evaluate_below_rupture` (the engine's entry point, given the rupture gap computed once)
-/// answers exactly what `evaluate_warm` answers, for every law, over gaps up to and past
-/// rupture: it may only skip recomputing the rupture distance, never change the result.
-#[rstest]
-fn evaluate_below_rupture_matches_evaluate_for_every_law(
-    #[values(1e-4, 1e-3, 1e-2)] volume_star: f64,
-    #[values(0.0, 20.0)] theta_deg: f64,
-) {
-    let radius = 2.285e-6;
-    for kind in LawKind::ALL {
-        if kind == LawKind::YoungLaplace {
-            continue; // its default method is evaluate_warm itself; and it is slow
-        }
-        let law = AnyLaw::new(kind);
-        let base = BridgeInput::from_star(radius, 0.0, volume_star, theta_deg.to_radians(), 0.07197);
-        let Some(rupture) = law.rupture_gap(&base).unwrap() else {
-            continue;
-        };
-        for step in 0..=24 {
-            let input = BridgeInput {
-                gap: rupture * step as f64 / 20.0,
-                ..base
-            };
-            let (mut hint_a, mut hint_b) = (f64::NAN, f64::NAN);
-            let a = law.evaluate_warm(&input, &mut hint_a);
-            let b = law.evaluate_below_rupture(&input, rupture, &mut hint_b);
-            assert_eq!(
-                a, b,
-                "{kind} V*={volume_star} theta={theta_deg} gap={}",
-                input.gap
-            );
-        }
-    }
 }

@@ -6,10 +6,14 @@
 //! pairs never enter the capillary loop. A bridge:
 //! - forms by `condensation` (at the start, every pair with gap <= cut-off; the seed) or
 //!   `on-contact` (when two particles touch; YADE, LIGGGHTS easo, MercuryDPM);
-//! - survives separation, and ruptures when its gap exceeds the law's rupture gap
-//!   ([`BridgeLaw::rupture_gap`], computed once at formation since the volume is fixed) or
-//!   when the law answers [`NoBridgeReason::BeyondRupture`]. Its liquid is then counted as
-//!   released ([`CapillaryStage::released_liquid`]); the total in bridges plus released is
+//! - is prepared once when it forms ([`BridgeLaw::prepare`]: its radii, volume, contact
+//!   angle and surface tension are fixed, so its force is a function of the gap alone;
+//!   bridges with equal fixed inputs share one prepared form, [`PreparedCache`]), and each
+//!   step evaluates that form at the current gap ([`caking_capillary::Prepared::force`]);
+//! - survives separation, and ruptures when its gap exceeds the law's rupture gap (the
+//!   prepared form's, identical to [`BridgeLaw::rupture_gap`]) or where the law answers
+//!   [`caking_capillary::NoBridgeReason::BeyondRupture`]. Its liquid is then counted as
+//!   released ([`Wetting::released_liquid`]); the total in bridges plus released is
 //!   conserved. Other "no bridge" answers (e.g. outside the toroidal condensation window)
 //!   give zero force for that step and keep the bridge;
 //! - while the spheres overlap, the law is evaluated at gap 0 (the force stays at its
@@ -20,12 +24,14 @@
 //! reported range is the condensation cut-off (the search must find those pairs at the
 //! start) or 0 for on-contact formation.
 
-use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome, CapillaryError, LawVisitor, NoBridgeReason};
+use caking_capillary::{BridgeLaw, BridgeSpec, PreparedCache};
+
+use crate::bridges::{BridgeStore, UNPREPARED};
 
 use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
-use crate::neighbours::{Adjacency, NeighbourList};
+use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
 use crate::vec3::Vec3;
 
@@ -97,7 +103,8 @@ pub struct Bridge {
     pub volume: f64,
     /// Rupture gap [m] (infinity where the law gives none).
     pub rupture_gap: f64,
-    /// Warm-start hint for laws with an inner solve (NaN: none).
+    /// Filling angle of the last evaluation [rad], where the stage knows it (NaN: not
+    /// known; prepared forms do not compute it). Carried by checkpoints.
     pub hint: f64,
 }
 
@@ -112,8 +119,6 @@ pub struct BridgeEval {
     pub gap: f64,
     /// Whether the bridge ruptured this step.
     pub ruptured: bool,
-    /// Whether the law failed (the error is recomputed, serially, for the report).
-    pub failed: bool,
 }
 
 /// The interface the engine's step uses; [`NoCapillary`] (zero-sized) or
@@ -204,14 +209,11 @@ pub struct CapillaryStage<L> {
     pub law: L,
     /// Parameters.
     pub params: CapillaryParams,
-    bridges: Vec<Bridge>,
-    eval: Vec<BridgeEval>,
-    eval_pairs: Vec<(u32, u32)>,
-    adjacency: Adjacency,
+    store: BridgeStore,
+    cache: PreparedCache,
     volume_per_new_bridge: f64,
-    released: f64,
-    /// Whether `eval_pairs` must be refreshed from `bridges` at the next evaluation.
-    pairs_stale: bool,
+    /// Whether some bridge waits for its prepared form (after a restore).
+    unprepared: bool,
     /// Number of bridges that ruptured so far.
     pub ruptures: u64,
 }
@@ -223,54 +225,67 @@ impl<L: BridgeLaw> CapillaryStage<L> {
         Ok(CapillaryStage {
             law,
             params,
-            bridges: Vec::new(),
-            eval: Vec::new(),
-            eval_pairs: Vec::new(),
-            adjacency: Adjacency::default(),
+            store: BridgeStore::default(),
+            cache: PreparedCache::new(),
             volume_per_new_bridge: match params.volume {
                 VolumeRule::PerBridge(v) => v,
                 VolumeRule::Saturation(_) => f64::NAN,
             },
-            released: 0.0,
-            pairs_stale: true,
+            unprepared: false,
             ruptures: 0,
         })
     }
 
-    fn input(&self, r1: f64, r2: f64, gap: f64, volume: f64) -> BridgeInput {
-        BridgeInput {
+    /// The index of the prepared form of a bridge of `volume` [m^3] between spheres of
+    /// radii `r1`, `r2` [m] (bridge `i`-`j`, for the error), preparing it if no bridge with
+    /// the same fixed inputs has one yet.
+    fn form_of(&mut self, r1: f64, r2: f64, volume: f64, i: u32, j: u32) -> Result<u32, EngineError> {
+        let spec = BridgeSpec {
             radius1: r1,
             radius2: r2,
-            gap,
             volume,
             contact_angle: self.params.contact_angle,
             surface_tension: self.params.surface_tension,
-        }
-    }
-
-    fn make_bridge(&self, particles: &Particles, i: u32, j: u32, volume: f64) -> Result<Bridge, EngineError> {
-        let (ri, rj) = (particles.radius[i as usize], particles.radius[j as usize]);
-        let rupture = self
-            .law
-            .rupture_gap(&self.input(ri, rj, 0.0, volume))
+        };
+        let law = &self.law;
+        self.cache
+            .get_or_prepare(&spec, |s| law.prepare(s))
             .map_err(|source| EngineError::BridgeLaw {
                 i: i as usize,
                 j: j as usize,
                 source,
-            })?
-            .unwrap_or(f64::INFINITY);
-        Ok(Bridge {
-            i,
-            j,
-            volume,
-            rupture_gap: rupture,
-            hint: f64::NAN,
-        })
+            })
+    }
+
+    fn make_bridge(
+        &mut self,
+        particles: &Particles,
+        i: u32,
+        j: u32,
+        volume: f64,
+    ) -> Result<(Bridge, u32), EngineError> {
+        let (ri, rj) = (particles.radius[i as usize], particles.radius[j as usize]);
+        let form = self.form_of(ri, rj, volume, i, j)?;
+        Ok((
+            Bridge {
+                i,
+                j,
+                volume,
+                rupture_gap: self.cache.forms()[form as usize].rupture_gap(),
+                hint: f64::NAN,
+            },
+            form,
+        ))
     }
 
     /// Volume given to each bridge formed after the start [m^3].
     pub fn volume_per_bridge(&self) -> f64 {
         self.volume_per_new_bridge
+    }
+
+    /// Number of distinct prepared forms the bridges share.
+    pub fn prepared_forms(&self) -> usize {
+        self.cache.len()
     }
 }
 
@@ -332,12 +347,14 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             self.volume_per_new_bridge = nu * pores / pairs.len() as f64;
         }
         let v = self.volume_per_new_bridge;
-        self.bridges = pairs
-            .iter()
-            .map(|&(i, j)| self.make_bridge(particles, i, j, v))
-            .collect::<Result<_, _>>()?;
-        self.adjacency = Adjacency::build(particles.len(), &self.bridge_pairs());
-        self.pairs_stale = true;
+        let mut records = Vec::with_capacity(pairs.len());
+        let mut forms = Vec::with_capacity(pairs.len());
+        for &(i, j) in &pairs {
+            let (b, f) = self.make_bridge(particles, i, j, v)?;
+            records.push(b);
+            forms.push(f);
+        }
+        self.store.replace(records, forms, particles.len());
         Ok(())
     }
 
@@ -352,240 +369,97 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             let mut new = Vec::new();
             for &(i, j) in &neighbours.pairs {
                 let (_, gap) = gap_of(domain, particles, i as usize, j as usize);
-                if gap <= 0.0
-                    && self
-                        .bridges
-                        .binary_search_by(|b| (b.i, b.j).cmp(&(i, j)))
-                        .is_err()
-                {
+                if gap <= 0.0 && !self.store.contains(i, j) {
                     new.push(self.make_bridge(particles, i, j, self.volume_per_new_bridge)?);
                 }
             }
-            if !new.is_empty() {
-                self.bridges.extend(new);
-                self.bridges.sort_by_key(|b| (b.i, b.j));
-                self.adjacency = Adjacency::build(particles.len(), &self.bridge_pairs());
-                self.pairs_stale = true;
-            }
+            self.store.insert(new, particles.len());
         }
-        self.eval.resize(self.bridges.len(), BridgeEval::default());
-        let (failed, ruptured) = self.law.visit(EvalLoop {
+        if self.unprepared {
+            let mut store = std::mem::take(&mut self.store);
+            let result = store.prepare_missing(|b| {
+                let (ri, rj) = (particles.radius[b.i as usize], particles.radius[b.j as usize]);
+                let k = self.form_of(ri, rj, b.volume, b.i, b.j)?;
+                b.rupture_gap = self.cache.forms()[k as usize].rupture_gap();
+                Ok(k)
+            });
+            self.store = store;
+            result?;
+            self.unprepared = false;
+        }
+        let forms = self.cache.forms();
+        let ruptured = self.store.evaluate(
             exec,
             domain,
             particles,
-            params: self.params,
-            bridges: &mut self.bridges,
-            eval: &mut self.eval,
-        });
-        if !failed {
-            if self.pairs_stale {
-                self.eval_pairs.clear();
-                self.eval_pairs.extend(self.bridges.iter().map(|b| (b.i, b.j)));
-                self.pairs_stale = false;
-            }
-            if !ruptured {
-                return Ok(());
-            }
-        }
-        if let Some(k) = self.eval.iter().position(|e| e.failed) {
-            let b = self.bridges[k];
-            let input = self.input(
-                particles.radius[b.i as usize],
-                particles.radius[b.j as usize],
-                self.eval[k].gap.max(0.0),
-                b.volume,
-            );
-            let mut hint = b.hint;
-            let source = match self.law.evaluate_below_rupture(&input, b.rupture_gap, &mut hint) {
-                Err(e) => e,
-                Ok(_) => CapillaryError::NoConvergence {
-                    solver: "bridge law",
-                    detail: "failed in the parallel loop but not when repeated".into(),
-                },
-            };
-            return Err(EngineError::BridgeLaw {
-                i: b.i as usize,
-                j: b.j as usize,
-                source,
-            });
-        }
-        {
-            let (released, count) = drop_ruptured(&mut self.bridges, &mut self.eval);
-            self.released += released;
-            self.ruptures += count;
-            self.eval_pairs.clear();
-            self.eval_pairs.extend(self.bridges.iter().map(|b| (b.i, b.j)));
-            self.adjacency.rebuild(particles.len(), &self.eval_pairs);
+            self.params.viscous_damping,
+            #[inline(always)]
+            |form, gap, _| forms[form as usize].force(gap),
+        );
+        if ruptured {
+            let before = self.store.ruptures;
+            self.store.drop_ruptured(particles.len());
+            self.ruptures += self.store.ruptures - before;
         }
         Ok(())
     }
 
     #[inline]
     fn add_forces(&self, p: usize, force: &mut Vec3) {
-        add_bridge_forces(&self.adjacency, &self.eval, p, force);
+        self.store.add_forces(p, force);
     }
 
     fn bridges(&self) -> &[Bridge] {
-        &self.bridges
+        self.store.records()
     }
     fn evaluations(&self) -> &[BridgeEval] {
-        &self.eval
+        self.store.evaluations()
     }
     fn last_pairs(&self) -> &[(u32, u32)] {
-        &self.eval_pairs
+        self.store.pairs()
     }
     fn released_liquid(&self) -> f64 {
-        self.released
+        self.store.released
     }
     fn restore(&mut self, bridges: Vec<Bridge>, released: f64, n: usize) -> Result<(), EngineError> {
-        if !bridges.windows(2).all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j)) {
-            return Err(EngineError::InvalidSetup(
-                "checkpoint bridges must be sorted by (i, j)".into(),
-            ));
-        }
-        if let Some(b) = bridges
-            .iter()
-            .find(|b| !(b.volume.is_finite() && b.volume >= 0.0))
-        {
-            return Err(EngineError::InvalidParameter {
-                name: format!("checkpoint bridge ({}, {}) volume", b.i, b.j),
-                value: b.volume,
-                requirement: "finite and non-negative",
-            });
-        }
-        self.bridges = bridges;
-        self.released = released;
-        self.eval_pairs = self.bridge_pairs();
-        self.pairs_stale = false;
-        self.adjacency = Adjacency::build(n, &self.eval_pairs);
-        self.eval.clear();
-        self.eval.resize(self.bridges.len(), BridgeEval::default());
-        if let Some(b) = self.bridges.first() {
+        check_restored(&bridges, n)?;
+        if let Some(b) = bridges.first() {
             if self.volume_per_new_bridge.is_nan() {
                 self.volume_per_new_bridge = b.volume;
             }
         }
+        // The forms are prepared at the next evaluation, where the radii are known.
+        let forms = vec![UNPREPARED; bridges.len()];
+        self.unprepared = !bridges.is_empty();
+        self.store.replace(bridges, forms, n);
+        self.store.released = released;
         Ok(())
     }
 }
 
-/// Removes the bridges whose evaluation says ruptured, and their evaluations, keeping the
-/// order of the rest (forces of this step come from `eval`, ruptured ones are zero; the
-/// gather walks the live list, so the evaluations must match it). Returns the liquid of the
-/// removed bridges [m^3] and their count. Shared by the fixed-volume and constant-suction
-/// stages.
-pub(crate) fn drop_ruptured(bridges: &mut Vec<Bridge>, eval: &mut Vec<BridgeEval>) -> (f64, u64) {
-    let mut k = 0;
-    let (mut released, mut count) = (0.0, 0);
-    bridges.retain(|b| {
-        let keep = !eval[k].ruptured;
-        if !keep {
-            released += b.volume;
-            count += 1;
-        }
-        k += 1;
-        keep
-    });
-    eval.retain(|e| !e.ruptured);
-    (released, count)
-}
-
-/// Adds to `force` the bridge forces on particle `p`: `adjacency` lists its bridges as
-/// `2 k + (0 if p is the bridge's i, 1 if its j)`, `eval[k].force` acts on i, minus it on j.
-#[inline(always)]
-pub(crate) fn add_bridge_forces(adjacency: &Adjacency, eval: &[BridgeEval], p: usize, force: &mut Vec3) {
-    for &e in adjacency.of(p) {
-        let f = eval[(e >> 1) as usize].force;
-        if e & 1 == 0 {
-            *force += f;
-        } else {
-            *force -= f;
-        }
+/// Checks restored bridges: sorted by (i, j), each joining two of the `n` particles with
+/// i < j, with a finite, non-negative volume. Shared by both capillary stages.
+pub(crate) fn check_restored(bridges: &[Bridge], n: usize) -> Result<(), EngineError> {
+    if !bridges.windows(2).all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j)) {
+        return Err(EngineError::InvalidSetup(
+            "checkpoint bridges must be sorted by (i, j)".into(),
+        ));
     }
-}
-
-impl<L> CapillaryStage<L> {
-    fn bridge_pairs(&self) -> Vec<(u32, u32)> {
-        self.bridges.iter().map(|b| (b.i, b.j)).collect()
+    if let Some(b) = bridges.iter().find(|b| b.i >= b.j || b.j as usize >= n) {
+        return Err(EngineError::InvalidSetup(format!(
+            "checkpoint bridge ({}, {}) does not join two of the {n} particles with i < j",
+            b.i, b.j
+        )));
     }
-}
-
-/// The per-bridge evaluation loop, compiled once per concrete law (through
-/// [`BridgeLaw::visit`], so a run-time [`caking_capillary::AnyLaw`] dispatches once per step, not
-/// once per bridge). Returns whether some law call failed and whether some bridge ruptured.
-struct EvalLoop<'a> {
-    exec: &'a Exec,
-    domain: &'a Domain,
-    particles: &'a Particles,
-    params: CapillaryParams,
-    bridges: &'a mut [Bridge],
-    eval: &'a mut [BridgeEval],
-}
-
-impl LawVisitor for EvalLoop<'_> {
-    type Output = (bool, bool);
-
-    fn visit<L: BridgeLaw>(self, law: &L) -> (bool, bool) {
-        let EvalLoop {
-            exec,
-            domain,
-            particles,
-            params,
-            bridges,
-            eval,
-        } = self;
-        let failed = std::sync::atomic::AtomicBool::new(false);
-        let ruptured = std::sync::atomic::AtomicBool::new(false);
-        let flag = |f: &std::sync::atomic::AtomicBool| f.store(true, std::sync::atomic::Ordering::Relaxed);
-        exec.for_each_mut2(
-            bridges,
-            eval,
-            #[inline(always)]
-            |_, b, out| {
-                let (i, j) = (b.i as usize, b.j as usize);
-                let (normal, gap) = gap_of(domain, particles, i, j);
-                *out = BridgeEval {
-                    gap,
-                    ..BridgeEval::default()
-                };
-                if gap > b.rupture_gap {
-                    out.ruptured = true;
-                    flag(&ruptured);
-                    return;
-                }
-                let input = BridgeInput {
-                    radius1: particles.radius[i],
-                    radius2: particles.radius[j],
-                    // Never NaN: a NaN gap gives 0 here, and the non-finite check of the
-                    // positions stops the step.
-                    gap: gap.max(0.0),
-                    volume: b.volume,
-                    contact_angle: params.contact_angle,
-                    surface_tension: params.surface_tension,
-                };
-                // The fixed inputs were validated when the bridge formed (`rupture_gap`) or was
-                // restored (volume checked); the gap is finite and non-negative.
-                match law.evaluate_prevalidated(&input, b.rupture_gap, &mut b.hint) {
-                    Ok(BridgeOutcome::Bridge(f)) => {
-                        out.magnitude = f.force;
-                        out.force = normal * f.force;
-                        if params.viscous_damping > 0.0 {
-                            let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
-                            out.force -= normal * (params.viscous_damping * approach);
-                        }
-                    }
-                    Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture)) => {
-                        out.ruptured = true;
-                        flag(&ruptured);
-                    }
-                    Ok(BridgeOutcome::NoBridge(_)) => {}
-                    Err(_) => {
-                        out.failed = true;
-                        flag(&failed);
-                    }
-                }
-            },
-        );
-        (failed.into_inner(), ruptured.into_inner())
+    if let Some(b) = bridges
+        .iter()
+        .find(|b| !(b.volume.is_finite() && b.volume >= 0.0))
+    {
+        return Err(EngineError::InvalidParameter {
+            name: format!("checkpoint bridge ({}, {}) volume", b.i, b.j),
+            value: b.volume,
+            requirement: "finite and non-negative",
+        });
     }
+    Ok(())
 }

@@ -24,6 +24,7 @@
 
 pub use caking_geometry::{domain, vec3};
 
+mod bridges;
 pub mod capillary;
 pub mod checkpoint;
 pub mod contact;

@@ -7,7 +7,11 @@
 //! section 5; [`caking_capillary::kelvin::Liquid::suction_from_activity`]). The bridge is
 //! then the one of that suction at the current gap: [`SuctionLaw::at_suction`] gives its
 //! filling angle, force and volume (toroidal: seed eqs. 1-4 solved for psi at given Dp;
-//! exact: the Young-Laplace profile). Unlike [`crate::CapillaryStage`] (volume-controlled,
+//! exact: the Young-Laplace profile). Every bridge shares the suction, so a bridge's force
+//! and volume are functions of its gap alone for a given pair of radii: the stage prepares
+//! them once per radius pair ([`PreparedSuction`], interpolants built to a stated error
+//! bound) and evaluates the prepared form each step, in the same bridge store as the
+//! fixed-volume stage. Unlike [`crate::CapillaryStage`] (volume-controlled,
 //! the seed's rule), the volume is not conserved: liquid condenses into a bridge or
 //! evaporates from it as the gap changes, as in the constant-humidity ("open system",
 //! drained) regime of Lian et al. 1993 and Pitois et al. 2000.
@@ -30,13 +34,14 @@
 //! approximation.
 
 use caking_capillary::kelvin::Liquid;
-use caking_capillary::{BridgeLaw, CapillaryError, SuctionLaw};
+use caking_capillary::{BridgeLaw, PreparedCache, PreparedSuction, SuctionLaw};
 
-use crate::capillary::{add_bridge_forces, drop_ruptured, gap_of, Bridge, BridgeEval, Formation, Wetting};
+use crate::bridges::{BridgeStore, UNPREPARED};
+use crate::capillary::{check_restored, gap_of, Bridge, BridgeEval, Formation, Wetting};
 use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
-use crate::neighbours::{Adjacency, NeighbourList};
+use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
 use crate::vec3::Vec3;
 
@@ -111,11 +116,10 @@ pub struct ConstantSuctionStage<L> {
     pub law: L,
     /// Parameters.
     pub params: SuctionParams,
-    bridges: Vec<Bridge>,
-    eval: Vec<BridgeEval>,
-    eval_pairs: Vec<(u32, u32)>,
-    adjacency: Adjacency,
-    evaporated: f64,
+    store: BridgeStore,
+    cache: PreparedCache<PreparedSuction>,
+    /// Whether some bridge waits for its prepared form (after a restore).
+    unprepared: bool,
     /// Number of bridges that ruptured so far.
     pub ruptures: u64,
 }
@@ -140,57 +144,66 @@ impl<L: SuctionLaw + BridgeLaw> ConstantSuctionStage<L> {
         Ok(ConstantSuctionStage {
             law,
             params,
-            bridges: Vec::new(),
-            eval: Vec::new(),
-            eval_pairs: Vec::new(),
-            adjacency: Adjacency::default(),
-            evaporated: 0.0,
+            store: BridgeStore::default(),
+            cache: PreparedCache::new(),
+            unprepared: false,
             ruptures: 0,
         })
     }
 
     /// Liquid held in the bridges now [m^3] (the sum of their last volumes).
     pub fn liquid_in_bridges(&self) -> f64 {
-        self.bridges.iter().map(|b| b.volume).sum()
+        self.store.records().iter().map(|b| b.volume).sum()
     }
 
-    /// The bridge of this stage's suction between particles `i` and `j` at `gap` [m]
-    /// (negative: evaluated at 0), or `None` where none exists.
-    fn bridge_at(
-        &self,
-        particles: &Particles,
-        i: usize,
-        j: usize,
-        gap: f64,
-    ) -> Result<Option<caking_capillary::SuctionBridge>, EngineError> {
+    /// Number of distinct prepared forms (one per effective radius).
+    pub fn prepared_forms(&self) -> usize {
+        self.cache.len()
+    }
+
+    /// The index of the prepared form of a bridge between particles `i` and `j`, preparing
+    /// it the first time a pair of its effective radius asks.
+    fn form_of(&mut self, particles: &Particles, i: usize, j: usize) -> Result<u32, EngineError> {
         let r = effective_radius(particles.radius[i], particles.radius[j]);
-        self.law
-            .at_suction(
-                r,
-                gap.max(0.0),
-                self.params.suction,
-                self.params.contact_angle,
-                self.params.surface_tension,
-            )
+        let p = self.params;
+        let key = [
+            r.to_bits(),
+            p.suction.to_bits(),
+            p.contact_angle.to_bits(),
+            p.surface_tension.to_bits(),
+            0,
+        ];
+        let law = &self.law;
+        self.cache
+            .get_or_insert_with(key, || {
+                PreparedSuction::build(law, r, p.suction, p.contact_angle, p.surface_tension)
+            })
             .map_err(|source| EngineError::BridgeLaw { i, j, source })
     }
 
-    fn form(&self, particles: &Particles, i: u32, j: u32, gap: f64) -> Result<Option<Bridge>, EngineError> {
-        Ok(self
-            .bridge_at(particles, i as usize, j as usize, gap)?
-            .map(|b| Bridge {
-                i,
-                j,
-                volume: b.volume,
-                rupture_gap: f64::INFINITY,
-                hint: b.filling_angle,
-            }))
-    }
-
-    fn refresh_pairs(&mut self, n: usize) {
-        self.eval_pairs.clear();
-        self.eval_pairs.extend(self.bridges.iter().map(|b| (b.i, b.j)));
-        self.adjacency.rebuild(n, &self.eval_pairs);
+    /// The bridge between `i` and `j` at `gap` [m] (negative: evaluated at 0) with its form,
+    /// or `None` where no bridge of this suction exists there.
+    fn form(
+        &mut self,
+        particles: &Particles,
+        i: u32,
+        j: u32,
+        gap: f64,
+    ) -> Result<Option<(Bridge, u32)>, EngineError> {
+        let k = self.form_of(particles, i as usize, j as usize)?;
+        let form = &self.cache.forms()[k as usize];
+        Ok(form.at(gap.max(0.0)).map(|s| {
+            (
+                Bridge {
+                    i,
+                    j,
+                    volume: s.volume,
+                    rupture_gap: form.max_gap(),
+                    hint: f64::NAN,
+                },
+                k,
+            )
+        }))
     }
 }
 
@@ -221,7 +234,7 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
         particles: &Particles,
         neighbours: &NeighbourList,
     ) -> Result<(), EngineError> {
-        let mut bridges = Vec::new();
+        let (mut records, mut forms) = (Vec::new(), Vec::new());
         for &(i, j) in &neighbours.pairs {
             let (_, gap) = gap_of(domain, particles, i as usize, j as usize);
             let (ri, rj) = (particles.radius[i as usize], particles.radius[j as usize]);
@@ -230,13 +243,13 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
                 Formation::OnContact => 0.0,
             };
             if gap <= window {
-                if let Some(b) = self.form(particles, i, j, gap)? {
-                    bridges.push(b);
+                if let Some((b, k)) = self.form(particles, i, j, gap)? {
+                    records.push(b);
+                    forms.push(k);
                 }
             }
         }
-        self.bridges = bridges;
-        self.refresh_pairs(particles.len());
+        self.store.replace(records, forms, particles.len());
         Ok(())
     }
 
@@ -247,116 +260,71 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
         particles: &Particles,
         neighbours: &NeighbourList,
     ) -> Result<(), EngineError> {
-        let mut changed = false;
         if let Formation::OnContact = self.params.formation {
             let mut new = Vec::new();
             for &(i, j) in &neighbours.pairs {
                 let (_, gap) = gap_of(domain, particles, i as usize, j as usize);
-                if gap <= 0.0
-                    && self
-                        .bridges
-                        .binary_search_by(|b| (b.i, b.j).cmp(&(i, j)))
-                        .is_err()
-                {
+                if gap <= 0.0 && !self.store.contains(i, j) {
                     if let Some(b) = self.form(particles, i, j, gap)? {
                         new.push(b);
                     }
                 }
             }
-            if !new.is_empty() {
-                self.bridges.extend(new);
-                self.bridges.sort_by_key(|b| (b.i, b.j));
-                changed = true;
-            }
+            self.store.insert(new, particles.len());
         }
-        if changed {
-            self.refresh_pairs(particles.len());
+        if self.unprepared {
+            let mut store = std::mem::take(&mut self.store);
+            let result = store.prepare_missing(|b| self.form_of(particles, b.i as usize, b.j as usize));
+            self.store = store;
+            result?;
+            self.unprepared = false;
         }
-        self.eval.resize(self.bridges.len(), BridgeEval::default());
-        let params = self.params;
-        let law = &self.law;
-        exec.for_each_mut2(&mut self.bridges, &mut self.eval, |_, b, out| {
-            let (i, j) = (b.i as usize, b.j as usize);
-            let (normal, gap) = gap_of(domain, particles, i, j);
-            *out = BridgeEval {
-                gap,
-                ..BridgeEval::default()
-            };
-            let r = effective_radius(particles.radius[i], particles.radius[j]);
-            match law.at_suction(
-                r,
-                gap.max(0.0),
-                params.suction,
-                params.contact_angle,
-                params.surface_tension,
-            ) {
-                Ok(Some(s)) => {
+        let forms = self.cache.forms();
+        let ruptured = self.store.evaluate(
+            exec,
+            domain,
+            particles,
+            self.params.viscous_damping,
+            #[inline(always)]
+            |form, gap, b| {
+                forms[form as usize].at(gap).map(|s| {
                     b.volume = s.volume;
-                    b.hint = s.filling_angle;
-                    out.magnitude = s.force;
-                    out.force = normal * s.force;
-                    if params.viscous_damping > 0.0 {
-                        let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
-                        out.force -= normal * (params.viscous_damping * approach);
-                    }
-                }
-                Ok(None) => out.ruptured = true,
-                Err(_) => out.failed = true,
-            }
-        });
-        if let Some(k) = self.eval.iter().position(|e| e.failed) {
-            let b = self.bridges[k];
-            let source = match self.bridge_at(particles, b.i as usize, b.j as usize, self.eval[k].gap) {
-                Err(EngineError::BridgeLaw { source, .. }) => source,
-                _ => CapillaryError::NoConvergence {
-                    solver: "suction law",
-                    detail: "failed in the parallel loop but not when repeated".into(),
-                },
-            };
-            return Err(EngineError::BridgeLaw {
-                i: b.i as usize,
-                j: b.j as usize,
-                source,
-            });
-        }
-        if self.eval.iter().any(|e| e.ruptured) {
-            let (gone, count) = drop_ruptured(&mut self.bridges, &mut self.eval);
-            self.evaporated += gone;
-            self.ruptures += count;
-            self.refresh_pairs(particles.len());
+                    s.force
+                })
+            },
+        );
+        if ruptured {
+            let before = self.store.ruptures;
+            self.store.drop_ruptured(particles.len());
+            self.ruptures += self.store.ruptures - before;
         }
         Ok(())
     }
 
     #[inline]
     fn add_forces(&self, p: usize, force: &mut Vec3) {
-        add_bridge_forces(&self.adjacency, &self.eval, p, force);
+        self.store.add_forces(p, force);
     }
 
     fn bridges(&self) -> &[Bridge] {
-        &self.bridges
+        self.store.records()
     }
     fn evaluations(&self) -> &[BridgeEval] {
-        &self.eval
+        self.store.evaluations()
     }
     fn last_pairs(&self) -> &[(u32, u32)] {
-        &self.eval_pairs
+        self.store.pairs()
     }
     /// Liquid of the bridges that ruptured, at their last volume [m^3] (evaporated).
     fn released_liquid(&self) -> f64 {
-        self.evaporated
+        self.store.released
     }
     fn restore(&mut self, bridges: Vec<Bridge>, released: f64, n: usize) -> Result<(), EngineError> {
-        if !bridges.windows(2).all(|w| (w[0].i, w[0].j) < (w[1].i, w[1].j)) {
-            return Err(EngineError::InvalidSetup(
-                "checkpoint bridges must be sorted by (i, j)".into(),
-            ));
-        }
-        self.bridges = bridges;
-        self.evaporated = released;
-        self.refresh_pairs(n);
-        self.eval.clear();
-        self.eval.resize(self.bridges.len(), BridgeEval::default());
+        check_restored(&bridges, n)?;
+        let forms = vec![UNPREPARED; bridges.len()];
+        self.unprepared = !bridges.is_empty();
+        self.store.replace(bridges, forms, n);
+        self.store.released = released;
         Ok(())
     }
 }

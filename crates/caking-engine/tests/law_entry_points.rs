@@ -1,69 +1,128 @@
-//! The engine's per-bridge entry points into the bridge laws give exactly what the checked
-//! entry points give: `evaluate_prevalidated` (no per-call input checks) against
-//! `evaluate_below_rupture`, and `BridgeLaw::visit` (one dispatch per loop) against the law
-//! it holds. A fast path may skip work, never change an answer.
+//! The engine's one per-bridge entry point into the bridge laws (a prepared form, made once
+//! when the bridge forms) gives the force the law's own `evaluate` gives at the bridge's
+//! gap, for every law, in a two-sphere simulation; and equal bridges share one form.
+//!
+//! Reference: `BridgeLaw::evaluate` at the gap the stage reports. Tolerances: the prepared
+//! forms' own (tests/prepared.rs of caking-capillary): closed forms the same bits, the
+//! tabulated law 1e-12 (its sums in another order), the interpolated toroidal law 1e-6.
 
-use caking_capillary::law::{AnyLaw, LawKind, LawVisitor};
-use caking_capillary::{BridgeInput, BridgeLaw};
+use caking_capillary::law::{AnyLaw, LawKind};
+use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome};
+use caking_engine::contact::Off;
+use caking_engine::{
+    CapillaryParams, CapillaryStage, Composed, Domain, Formation, LinearSpringDashpot, Particles, Settings,
+    Simulation, Sphere, Vec3, VolumeRule, Wetting,
+};
 use rstest::rstest;
 
+const R: f64 = 2.285e-6;
+const GAMMA: f64 = 0.07197;
+
+fn simulation(
+    kind: LawKind,
+    gap_star: f64,
+    volume_star: f64,
+    n_pairs: usize,
+) -> Simulation<Composed<LinearSpringDashpot, Off>, CapillaryStage<AnyLaw>> {
+    // `n_pairs` separate pairs along y, each at the same gap.
+    let mut spheres = Vec::new();
+    for k in 0..n_pairs {
+        let y = 10.0 * R * k as f64;
+        let half = R + 0.5 * gap_star * R;
+        spheres.push(Sphere::at_rest(Vec3::new(-half, y, 0.0), R, 1500.0));
+        spheres.push(Sphere::at_rest(Vec3::new(half, y, 0.0), R, 1500.0));
+    }
+    let params = CapillaryParams {
+        surface_tension: GAMMA,
+        contact_angle: 0.2,
+        formation: Formation::Condensation { cutoff_ratio: 0.3 },
+        volume: VolumeRule::PerBridge(volume_star * 4.0 / 3.0 * std::f64::consts::PI * R.powi(3)),
+        viscous_damping: 0.0,
+    };
+    let contact = Composed {
+        normal: LinearSpringDashpot::new(100.0, 1.0).unwrap(),
+        tangential: Off,
+    };
+    let size = 10.0 * R * n_pairs as f64 + 10.0 * R;
+    Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        Domain::new(
+            Vec3::new(-size, -size, -size),
+            Vec3::new(size, size, size),
+            [false; 3],
+        )
+        .unwrap(),
+        contact,
+        CapillaryStage::new(AnyLaw::new(kind), params).unwrap(),
+        Settings {
+            dt: 1e-10,
+            skin: None,
+            gravity: None,
+            damping: None,
+            walls: vec![],
+            threads: 1,
+            energy: false,
+        },
+    )
+    .unwrap()
+}
+
 #[rstest]
-fn prevalidated_matches_checked_for_every_law(
-    #[values(1e-4, 1e-3, 1e-2)] volume_star: f64,
-    #[values(0.0, 20.0)] theta_deg: f64,
+fn stage_force_is_the_laws_force(
+    #[values(
+        LawKind::Toroidal,
+        LawKind::ToroidalGorge,
+        LawKind::Tabulated,
+        LawKind::WillettNumeric,
+        LawKind::WillettAnalytic,
+        LawKind::Rabinovich,
+        LawKind::Lambert,
+        LawKind::Soulie,
+        LawKind::Weigert,
+        LawKind::Easo,
+        LawKind::Washino
+    )]
+    kind: LawKind,
+    #[values(0.0, 0.05, 0.12)] gap_star: f64,
 ) {
-    let radius = 2.285e-6;
-    for kind in LawKind::ALL {
-        if kind == LawKind::YoungLaplace {
-            continue; // its prevalidated path is the default (the checked call) and it is slow
-        }
-        let law = AnyLaw::new(kind);
-        let base = BridgeInput::from_star(radius, 0.0, volume_star, theta_deg.to_radians(), 0.07197);
-        let Some(rupture) = law.rupture_gap(&base).unwrap() else {
-            continue;
-        };
-        for step in 0..=24 {
-            let input = BridgeInput {
-                gap: rupture * step as f64 / 20.0,
-                ..base
-            };
-            let (mut hint_a, mut hint_b) = (f64::NAN, f64::NAN);
-            let a = law.evaluate_below_rupture(&input, rupture, &mut hint_a);
-            let b = law.evaluate_prevalidated(&input, rupture, &mut hint_b);
-            assert_eq!(
-                a, b,
-                "{kind} V*={volume_star} theta={theta_deg} gap={}",
-                input.gap
+    let volume_star = 1e-3;
+    let sim = simulation(kind, gap_star, volume_star, 1);
+    let eval = sim.wetting.evaluations();
+    assert_eq!(eval.len(), 1, "{kind}: one bridge");
+    let law = AnyLaw::new(kind);
+    let input = BridgeInput::from_star(R, 0.0, volume_star, 0.2, GAMMA);
+    let input = BridgeInput {
+        gap: eval[0].gap.max(0.0),
+        ..input
+    };
+    let tolerance = match kind {
+        LawKind::Toroidal | LawKind::ToroidalGorge => 1e-6,
+        LawKind::Tabulated => 1e-12,
+        _ => 0.0,
+    };
+    match law.evaluate(&input).unwrap() {
+        BridgeOutcome::Bridge(f) => {
+            let rel = (eval[0].magnitude - f.force).abs() / f.force;
+            assert!(
+                rel <= tolerance,
+                "{kind} gap* {gap_star}: stage {} law {} ({rel:.2e})",
+                eval[0].magnitude,
+                f.force
             );
-            assert_eq!(hint_a.to_bits(), hint_b.to_bits(), "{kind}: hints");
         }
+        BridgeOutcome::NoBridge(_) => assert_eq!(eval[0].magnitude, 0.0, "{kind}"),
     }
+    assert_eq!(
+        sim.wetting.bridges()[0].rupture_gap.to_bits(),
+        law.rupture_gap(&input).unwrap().unwrap().to_bits(),
+        "{kind}: rupture gap"
+    );
 }
 
-/// Visits a law and reports its name and its force at one input.
-struct Probe(BridgeInput);
-
-impl LawVisitor for Probe {
-    type Output = (&'static str, f64);
-    fn visit<L: BridgeLaw>(self, law: &L) -> (&'static str, f64) {
-        (law.name(), law.evaluate(&self.0).expect("valid input").force())
-    }
-}
-
+/// Equal radii and volumes: every bridge of the scene shares one prepared form.
 #[test]
-fn visit_reaches_the_law_inside_any_law() {
-    let input = BridgeInput::from_star(2.285e-6, 0.01, 1e-3, 0.0, 0.07197);
-    for kind in LawKind::ALL {
-        if kind == LawKind::YoungLaplace {
-            continue; // slow, and dispatched by the same match arm pattern as the others
-        }
-        let law = AnyLaw::new(kind);
-        let (name, force) = law.visit(Probe(input));
-        assert_eq!(name, kind.name());
-        assert_eq!(
-            force.to_bits(),
-            law.evaluate(&input).unwrap().force().to_bits(),
-            "{kind}"
-        );
-    }
+fn equal_bridges_share_one_prepared_form() {
+    let sim = simulation(LawKind::Toroidal, 0.05, 1e-3, 5);
+    assert_eq!(sim.wetting.bridges().len(), 5);
+    assert_eq!(sim.wetting.prepared_forms(), 1);
 }

@@ -521,9 +521,10 @@ fn time_step_is_checked_against_the_critical_step() {
     assert!(!make(0.1 * tc).unwrap().time_step_check().warning);
 }
 
-/// A law that returns NaN makes the run stop with the particle ids, not carry on.
+/// A law that returns NaN is refused when its bridge forms, with the particle ids: a
+/// prepared form holds finite values only, so no NaN force can enter the run.
 #[test]
-fn non_finite_state_stops_the_run_with_particle_ids() {
+fn nan_law_is_refused_when_the_bridge_forms_with_particle_ids() {
     #[derive(Clone, Copy)]
     struct NanLaw;
     impl BridgeLaw for NanLaw {
@@ -531,7 +532,7 @@ fn non_finite_state_stops_the_run_with_particle_ids() {
             "nan"
         }
         fn rupture_gap(&self, _: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
-            Ok(None)
+            Ok(Some(0.3 * R))
         }
         fn evaluate(&self, _: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
             Ok(BridgeOutcome::Bridge(BridgeForce {
@@ -564,8 +565,13 @@ fn non_finite_state_stops_the_run_with_particle_ids() {
         stage,
         settings(1e-6),
     ) {
-        Err(EngineError::NonFinite { ids, .. }) => assert_eq!(ids, vec![1, 2]),
-        other => panic!("expected NonFinite, got {:?}", other.map(|_| ())),
+        Err(e @ EngineError::BridgeLaw { i: 1, j: 2, .. }) => {
+            assert!(e.to_string().contains("no finite value"), "{e}")
+        }
+        other => panic!(
+            "expected a bridge-law error for (1, 2), got {:?}",
+            other.map(|_| ())
+        ),
     }
 }
 

@@ -25,7 +25,9 @@ use std::path::Path;
 
 use anyhow::{anyhow, ensure, Context, Result};
 use caking_capillary::closed_form::{Washino, WillettNumeric};
-use caking_capillary::{BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, CapillaryError, NoBridgeReason};
+use caking_capillary::{
+    BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, BridgeSpec, CapillaryError, NoBridgeReason, Prepared,
+};
 use caking_engine::contact::{Composed, Off};
 use caking_engine::{
     CapillaryParams, CapillaryStage, Domain, Formation, LinearSpringDashpot, Particles, Settings, Simulation,
@@ -119,27 +121,11 @@ impl<L: BridgeLaw> BridgeLaw for PeerContactRule<L> {
         }
         self.law.evaluate(input)
     }
-    fn evaluate_below_rupture(
-        &self,
-        input: &BridgeInput,
-        rupture_gap: f64,
-        hint: &mut f64,
-    ) -> Result<BridgeOutcome, CapillaryError> {
-        if input.gap <= 0.0 {
-            return Ok(self.contact(input));
-        }
-        self.law.evaluate_below_rupture(input, rupture_gap, hint)
-    }
-    fn evaluate_prevalidated(
-        &self,
-        input: &BridgeInput,
-        rupture_gap: f64,
-        hint: &mut f64,
-    ) -> Result<BridgeOutcome, CapillaryError> {
-        if input.gap <= 0.0 {
-            return Ok(self.contact(input));
-        }
-        self.law.evaluate_prevalidated(input, rupture_gap, hint)
+    /// The law's prepared form with the peer's value at contact (gap 0, where the engine
+    /// evaluates overlapping spheres).
+    fn prepare(&self, spec: &BridgeSpec) -> Result<Prepared, CapillaryError> {
+        let contact = self.contact(&spec.at(0.0)).force();
+        Ok(self.law.prepare(spec)?.with_contact_force(contact))
     }
 }
 
