@@ -1,13 +1,16 @@
 //! Accuracy against cost: every bridge law's force error relative to the exact
 //! Young-Laplace solution over a grid of volumes, gaps and contact angles, beside its time
-//! per evaluation from the criterion bench `law/<name>` of caking-capillary.
+//! per evaluation from the criterion bench `law/<name>` of caking-capillary; and the same
+//! for the laws' prepared forms (what the engine evaluates), beside their cost in the
+//! engine's bridge loop (criterion bench `bridge_loop/<name>` of caking-engine, ns per
+//! bridge-step).
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
 
 use caking_capillary::exact::ExactSolver;
 use caking_capillary::law::AnyLaw;
-use caking_capillary::{BridgeInput, BridgeLaw, LawKind};
+use caking_capillary::{BridgeInput, BridgeLaw, BridgeSpec, CapillaryError, LawKind, Prepared};
 
 use crate::bridge_figures::{SEED_RADIUS, WATER_GAMMA};
 use crate::table::Table;
@@ -122,56 +125,114 @@ pub fn compare_laws(points: &[ExactPoint]) -> (Vec<LawAccuracy>, Table) {
             continue;
         }
         let law = AnyLaw::new(kind);
-        let mut errors_abs = Vec::new();
-        let (mut missing, mut errors) = (0, 0);
-        let mut worst = (0.0, (f64::NAN, f64::NAN, f64::NAN));
-        for p in points {
-            let volume = p.volume_star * 4.0 / 3.0 * std::f64::consts::PI * SEED_RADIUS.powi(3);
-            let input = BridgeInput::equal(
-                SEED_RADIUS,
-                p.gap_star * SEED_RADIUS,
-                volume,
-                p.theta_deg.to_radians(),
-                WATER_GAMMA,
-            );
-            match law.evaluate(&input) {
-                Ok(outcome) if outcome.exists() => {
-                    let rel = outcome.force() / p.force - 1.0;
-                    table.push(vec![
-                        index as f64,
-                        p.volume_star,
-                        p.theta_deg,
-                        p.gap_star,
-                        f_star(p.force),
-                        f_star(outcome.force()),
-                        rel,
-                    ]);
-                    if rel.abs() > worst.0 {
-                        worst = (rel.abs(), (p.volume_star, p.theta_deg, p.gap_star));
-                    }
-                    errors_abs.push(rel.abs());
-                }
-                Ok(_) => missing += 1,
-                Err(_) => errors += 1,
+        out.push(accuracy_of(kind, points, |p| {
+            let outcome = law.evaluate(&input_at(p))?;
+            if outcome.exists() {
+                let rel = outcome.force() / p.force - 1.0;
+                table.push(vec![
+                    index as f64,
+                    p.volume_star,
+                    p.theta_deg,
+                    p.gap_star,
+                    f_star(p.force),
+                    f_star(outcome.force()),
+                    rel,
+                ]);
             }
-        }
-        errors_abs.sort_by(f64::total_cmp);
-        let median = if errors_abs.is_empty() {
-            f64::NAN
-        } else {
-            errors_abs[errors_abs.len() / 2]
-        };
-        out.push(LawAccuracy {
-            kind,
-            median_abs_error: median,
-            max_abs_error: worst.0,
-            worst_point: worst.1,
-            missing,
-            compared: errors_abs.len(),
-            errors,
-        });
+            Ok(outcome.exists().then_some(outcome.force()))
+        }));
     }
     (out, table)
+}
+
+/// As [`compare_laws`] for the laws' prepared forms (the engine's per-bridge entry point,
+/// [`BridgeLaw::prepare`]), every law including the exact one: one form per grid (V*, theta),
+/// evaluated at the grid's gaps. A prepared "no bridge" (zero force or ruptured) where the
+/// exact bridge exists is counted as missing; a failed preparation counts every point of its
+/// (V*, theta) as an error.
+pub fn compare_prepared(points: &[ExactPoint]) -> Vec<LawAccuracy> {
+    LawKind::ALL
+        .iter()
+        .map(|&kind| {
+            let law = AnyLaw::new(kind);
+            let mut forms: HashMap<(u64, u64), Result<Prepared, CapillaryError>> = HashMap::new();
+            accuracy_of(kind, points, |p| {
+                let input = input_at(p);
+                let form = forms
+                    .entry((p.volume_star.to_bits(), p.theta_deg.to_bits()))
+                    .or_insert_with(|| law.prepare(&BridgeSpec::of(&input)));
+                match form {
+                    Ok(form) => Ok(form.force(input.gap).filter(|&f| f > 0.0)),
+                    Err(e) => Err(e.clone()),
+                }
+            })
+        })
+        .collect()
+}
+
+/// The input of grid point `p` (equal spheres of the seed's radius, water).
+fn input_at(p: &ExactPoint) -> BridgeInput {
+    let volume = p.volume_star * 4.0 / 3.0 * std::f64::consts::PI * SEED_RADIUS.powi(3);
+    BridgeInput::equal(
+        SEED_RADIUS,
+        p.gap_star * SEED_RADIUS,
+        volume,
+        p.theta_deg.to_radians(),
+        WATER_GAMMA,
+    )
+}
+
+/// Error statistics of `kind` over `points`, its force at each from `force` (`None`: no
+/// bridge).
+fn accuracy_of(
+    kind: LawKind,
+    points: &[ExactPoint],
+    mut force: impl FnMut(&ExactPoint) -> Result<Option<f64>, CapillaryError>,
+) -> LawAccuracy {
+    let mut errors_abs = Vec::new();
+    let (mut missing, mut errors) = (0, 0);
+    let mut worst = (0.0, (f64::NAN, f64::NAN, f64::NAN));
+    for p in points {
+        match force(p) {
+            Ok(Some(f)) => {
+                let rel = (f / p.force - 1.0).abs();
+                if rel > worst.0 {
+                    worst = (rel, (p.volume_star, p.theta_deg, p.gap_star));
+                }
+                errors_abs.push(rel);
+            }
+            Ok(None) => missing += 1,
+            Err(_) => errors += 1,
+        }
+    }
+    errors_abs.sort_by(f64::total_cmp);
+    let median = if errors_abs.is_empty() {
+        f64::NAN
+    } else {
+        errors_abs[errors_abs.len() / 2]
+    };
+    LawAccuracy {
+        kind,
+        median_abs_error: median,
+        max_abs_error: worst.0,
+        worst_point: worst.1,
+        missing,
+        compared: errors_abs.len(),
+        errors,
+    }
+}
+
+/// Time per element [ns] of the criterion benchmark `id` found under `criterion_dir`: its
+/// mean time per iteration over the `Elements` of its throughput (for `bridge_loop/<law>`,
+/// one iteration of the bridge loop over that many bridges: ns per bridge-step).
+pub fn criterion_per_element(criterion_dir: &Path, id: &str) -> Option<f64> {
+    let dir = criterion_dir.join(id).join("new");
+    let read = |name: &str| -> Option<serde_json::Value> {
+        serde_json::from_str(&std::fs::read_to_string(dir.join(name)).ok()?).ok()
+    };
+    let ns = read("estimates.json")?["mean"]["point_estimate"].as_f64()?;
+    let elements = read("benchmark.json")?["throughput"]["Elements"].as_f64()?;
+    (elements > 0.0).then(|| ns / elements)
 }
 
 /// Mean time per iteration [ns] of every criterion benchmark found under

@@ -237,29 +237,26 @@ fn bridge_figures_section(out: &Path, report: &mut Report) -> Result<()> {
     Ok(())
 }
 
-/// Runs the criterion bench of the bridge laws unless told not to.
+/// Runs the criterion benches of the bridge laws (per call) and of the engine's bridge loop
+/// (per bridge-step) unless told not to.
 fn run_law_bench(root: &Path, options: &ValidateOptions) -> Result<()> {
     if options.no_bench {
         eprintln!("[validate] --no-bench: using the criterion estimates already in target/criterion");
         return Ok(());
     }
-    eprintln!("[validate] criterion bench of the bridge laws (cargo bench -p caking-capillary --bench laws)");
-    let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
-        .current_dir(root)
-        .args([
-            "bench",
-            "-p",
-            "caking-capillary",
-            "--bench",
-            "laws",
-            "--",
-            "--noplot",
-            "law/",
-        ])
-        .status()
-        .context("running cargo bench")?;
-    if !status.success() {
-        bail!("cargo bench -p caking-capillary --bench laws failed: {status}");
+    for (package, bench, filter) in [
+        ("caking-capillary", "laws", "law/"),
+        ("caking-engine", "bridge_loop", "bridge_loop/"),
+    ] {
+        eprintln!("[validate] criterion bench (cargo bench -p {package} --bench {bench})");
+        let status = Command::new(std::env::var("CARGO").unwrap_or_else(|_| "cargo".into()))
+            .current_dir(root)
+            .args(["bench", "-p", package, "--bench", bench, "--", "--noplot", filter])
+            .status()
+            .context("running cargo bench")?;
+        if !status.success() {
+            bail!("cargo bench -p {package} --bench {bench} failed: {status}");
+        }
     }
     Ok(())
 }
@@ -348,6 +345,47 @@ fn accuracy_section(root: &Path, out: &Path, options: &ValidateOptions, report: 
             "| young-laplace (reference) | 0 | 0 | - | - | {t:.0} |\n"
         ));
     }
+    // The prepared forms: what the engine evaluates per bridge and step.
+    let prepared = accuracy::compare_prepared(&points);
+    let criterion = root.join("target/criterion");
+    let per_step =
+        |kind: LawKind| accuracy::criterion_per_element(&criterion, &format!("bridge_loop/{}", kind.name()));
+    let mut prepared_md = String::from(
+        "| law (prepared) | median abs. error | max abs. error | no bridge where exact has one | failed | ns / prepared evaluation | ns / bridge-step in the engine |\n|---|---|---|---|---|---|---|\n",
+    );
+    for s in &prepared {
+        prepared_md.push_str(&format!(
+            "| {} | {:.2e} | {:.2e} | {} of {} | {} | {} | {} |\n",
+            s.kind,
+            s.median_abs_error,
+            s.max_abs_error,
+            s.missing,
+            s.missing + s.compared + s.errors,
+            s.errors,
+            times
+                .get(&format!("law/prepared-{}", s.kind.name()))
+                .map_or("not measured".into(), |t| format!("{t:.0}")),
+            per_step(s.kind).map_or("not measured".into(), |t| format!("{t:.1}")),
+        ));
+    }
+    report.checks([report::Check::new(
+        "prepared forms: every law prepared on the whole grid, and timed in the engine's bridge loop",
+        prepared
+            .iter()
+            .all(|s| s.errors == 0 && per_step(s.kind).is_some()),
+        prepared
+            .iter()
+            .map(|s| {
+                format!(
+                    "{}: {} failed, {}",
+                    s.kind,
+                    s.errors,
+                    per_step(s.kind).map_or("not timed".into(), |t| format!("{t:.1} ns/bridge-step"))
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+    )]);
     summary.write_csv(&out.join("accuracy/summary.csv"))?;
     if !scatter.is_empty() {
         plot::labelled_scatter_loglog(
@@ -379,7 +417,13 @@ fn accuracy_section(root: &Path, out: &Path, options: &ValidateOptions, report: 
              R = 2.285 um). Points where a law has already ruptured are counted, not compared. \
              Times: criterion bench `law/<name>` of caking-capillary on this machine, one thread.\n\n{md}\n\
              ![error vs cost](accuracy/error_vs_cost.svg)\n\nSeries: `accuracy/errors.csv` \
-             (law_index into {:?}), `accuracy/summary.csv`.\n",
+             (law_index into {:?}), `accuracy/summary.csv`.\n\n\
+             The prepared forms (`BridgeLaw::prepare`, the engine's one per-bridge entry point: \
+             closed forms their own formula, the tabulated law its table contracted at the bridge's \
+             volume and angle, toroidal and exact laws an interpolant within 1e-6 of the law) on the \
+             same grid, against the exact bridge; costs: criterion `law/prepared-<name>` (one \
+             prepared evaluation) and `bridge_loop/<name>` of caking-engine (the engine's whole \
+             bridge loop on a 1 000-sphere REV, one thread, per bridge and step).\n\n{prepared_md}\n",
             accuracy::GRID_VOLUMES,
             accuracy::GRID_THETAS,
             accuracy::GRID_GAP_FRACTIONS,

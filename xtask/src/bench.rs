@@ -7,9 +7,11 @@
 //!    and YADE text, under `target/bench/`;
 //! 2. caking's engine on it (through a scene file loaded by caking-scene): linear
 //!    spring-dashpot, tangential spring with Coulomb limit, capillary bridges on every pair
-//!    with gap <= 0.3 R (condensation) with LIGGGHTS's closed-form `washino` law and with the
-//!    seed's `toroidal` law (a filling-angle solve per bridge per step), on 1 and 2 threads;
-//!    and two dry variants (no capillary stage; frictionless) to show where the time goes;
+//!    with gap <= 0.3 R (condensation) with LIGGGHTS's closed-form `washino` law, the seed's
+//!    `toroidal` law, the exact `young-laplace` law and its `tabulated` form (every law
+//!    prepared once per bridge, then one short evaluation per bridge per step), on 1 and 2
+//!    threads; the floor (a hand-written lean step, one thread); and two dry variants (no
+//!    capillary stage; frictionless) to show where the time goes;
 //! 3. with `--peers`: the same scene in LIGGGHTS (1 rank and 2 MPI ranks, hooke/stiffness,
 //!    tangential history, washino/capillary/viscous) and YADE (-j1, -j2, ViscElCapMat
 //!    Willett_numeric; bridges there form only on contact, see [`peers`]);
@@ -24,6 +26,7 @@
 //! depend on the machine and its load (the load average is recorded with every run).
 
 mod caking;
+mod floor;
 mod peers;
 mod report;
 
@@ -244,9 +247,19 @@ fn workspace_root() -> Result<PathBuf> {
         .to_path_buf())
 }
 
-/// caking's runs: the two bridge laws, then the dry variants (no capillary stage; also
+/// caking's runs: the bridge laws (LIGGGHTS's closed form, the seed's toroidal law, the
+/// exact Young-Laplace law and its table, each prepared once per bridge), the floor (a
+/// hand-written lean step, [`floor`]), then the dry variants (no capillary stage; also
 /// frictionless) that show what each stage costs.
-const CAKING_RUNS: [&str; 4] = ["washino", "toroidal", "dry", "dry-frictionless"];
+const CAKING_RUNS: [&str; 7] = [
+    "washino",
+    "toroidal",
+    "young-laplace",
+    "tabulated",
+    "floor",
+    "dry",
+    "dry-frictionless",
+];
 
 struct Options {
     peers: bool,
@@ -304,7 +317,7 @@ fn parse_args(args: &[String]) -> Result<Options> {
             }
             "-h" | "--help" => {
                 println!(
-                    "usage: cargo xtask bench [--peers] [--steps N (default 1000)] [--threads 1,2] [--repeat K] [--caking washino,toroidal,dry,dry-frictionless]\n\
+                    "usage: cargo xtask bench [--peers] [--steps N (default 1000)] [--threads 1,2] [--repeat K] [--caking washino,toroidal,young-laplace,tabulated,floor,dry,dry-frictionless]\n\
                      Times caking on the seed's REV (10 000 spheres, bridges on every pair within 0.3 R) and, with\n\
                      --peers, LIGGGHTS 3.8.0 and YADE 2023.02a on the same packing; writes target/bench/peers.json."
                 );
@@ -345,8 +358,9 @@ pub fn main(args: &[String]) -> Result<()> {
     let mut runs: Vec<Measurement> = Vec::new();
     let mut plan: Vec<(&str, usize)> = Vec::new();
     for law in &opts.runs {
-        if law.starts_with("dry") {
-            // The dry variants only show the cost of the stages: one thread.
+        if law.starts_with("dry") || law == "floor" {
+            // The dry variants only show the cost of the stages, the floor is one core's:
+            // one thread.
             plan.push((law, 1));
         } else {
             for &t in &opts.threads {
@@ -361,7 +375,11 @@ pub fn main(args: &[String]) -> Result<()> {
             plan.len(),
             scene.steps
         );
-        let m = best_of(opts.repeat, || caking::run(&scene, &out, &files, law, *threads))?;
+        let m = if *law == "floor" {
+            best_of(opts.repeat, || floor::run(&scene, &files))?
+        } else {
+            best_of(opts.repeat, || caking::run(&scene, &out, &files, law, *threads))?
+        };
         println!(
             "    {:.3} s, {:.3e} particle-steps/s ({}), load {}",
             m.seconds, m.particle_steps_per_s, m.detail, m.load_after
@@ -370,7 +388,7 @@ pub fn main(args: &[String]) -> Result<()> {
     }
 
     // 3. Peers.
-    let mut notes: Vec<String> = vec![caking::NOTE.to_string()];
+    let mut notes: Vec<String> = vec![caking::NOTE.to_string(), floor::NOTE.to_string()];
     if opts.peers {
         let (peer_runs, peer_notes) =
             peers::run_all(&root, &scene, &out, &files, &opts.threads, opts.repeat)?;

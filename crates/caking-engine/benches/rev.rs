@@ -1,11 +1,12 @@
 //! Throughput on the seed's REV-like scene (10 000 spheres, porosity 0.5, periodic, linear
 //! contact + Coulomb friction + a bridge on every pair with gap <= 0.3 R), in
 //! particle-steps per second on 1 and 2 threads, closed-form and toroidal laws separately;
-//! and the zero-cost check: the composed dry law with `Off` parts against a hand-written
-//! loop over the same pairs.
+//! a 1 000-sphere wet REV step with each law (`rev1000_step`: the exact and toroidal laws
+//! against washino); and the zero-cost check: the composed dry law with `Off` parts against
+//! a hand-written loop over the same pairs.
 //!
 //! The packing is a jittered simple cubic lattice (20 x 20 x 25): ~3 bridges per particle,
-//! the seed's REV has ~3.3 (peers.md). Run: `cargo bench -p caking-engine --bench rev`.
+//! the seed's REV has ~3.3 (peers.md). Run: `cargo bench -p caking-engine --bench rev` (one group: `-- rev1000_step`).
 
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
@@ -13,6 +14,7 @@
 use std::f64::consts::PI;
 
 use caking_capillary::closed_form::WillettNumeric;
+use caking_capillary::law::{AnyLaw, LawKind};
 use caking_capillary::toroidal::Toroidal;
 use caking_capillary::BridgeLaw;
 use caking_engine::{
@@ -69,7 +71,19 @@ fn wet<L: BridgeLaw + 'static>(
     law: L,
     threads: usize,
 ) -> Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<L>> {
-    let (spheres, domain) = rev_spheres([20, 20, 25]);
+    wet_rev(law, threads, [20, 20, 25], 0.0064, 0.0)
+}
+
+/// The wet REV of `count` spheres per axis at saturation `saturation` [-] and contact
+/// angle `theta` [rad], after 200 steps of settling.
+fn wet_rev<L: BridgeLaw + 'static>(
+    law: L,
+    threads: usize,
+    count: [usize; 3],
+    saturation: f64,
+    theta: f64,
+) -> Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<L>> {
+    let (spheres, domain) = rev_spheres(count);
     let contact = Composed {
         normal: LinearSpringDashpot::new(K, 1.0).expect("valid"),
         tangential: Coulomb::new(0.3, 2.0 / 7.0, 1.0).expect("valid"),
@@ -78,9 +92,9 @@ fn wet<L: BridgeLaw + 'static>(
         law,
         CapillaryParams {
             surface_tension: 0.072,
-            contact_angle: 0.0,
+            contact_angle: theta,
             formation: Formation::Condensation { cutoff_ratio: 0.3 },
-            volume: VolumeRule::Saturation(0.0064),
+            volume: VolumeRule::Saturation(saturation),
             viscous_damping: 0.0,
         },
     )
@@ -117,6 +131,33 @@ fn bench_rev(c: &mut Criterion) {
         g.bench_function(BenchmarkId::new("toroidal", threads), |b| {
             b.iter(|| sim.run(STEPS).expect("runs"))
         });
+    }
+    g.finish();
+}
+
+/// One step of a 1 000-sphere wet REV (10 x 10 x 10, periodic, saturation 2.56 %, contact
+/// angle 15 deg) with each law prepared once per bridge: the exact Young-Laplace law and the
+/// seed's toroidal law against LIGGGHTS's closed form washino (the target: at most 1.5 times
+/// washino's step), and the tabulated exact law. One thread. `rev1000_step/<law>` gives the
+/// time of one step.
+fn bench_rev1000(c: &mut Criterion) {
+    let mut g = c.benchmark_group("rev1000_step");
+    g.sampling_mode(SamplingMode::Flat).sample_size(20);
+    g.throughput(Throughput::Elements(1_000));
+    let theta = 15f64.to_radians();
+    for kind in [
+        LawKind::Washino,
+        LawKind::Toroidal,
+        LawKind::YoungLaplace,
+        LawKind::Tabulated,
+    ] {
+        let mut sim = wet_rev(AnyLaw::new(kind), 1, [10, 10, 10], 0.0256, theta);
+        eprintln!(
+            "rev1000 {kind}: {} bridges, {} prepared form(s)",
+            sim.wetting_bridges(),
+            sim.wetting.prepared_forms()
+        );
+        g.bench_function(kind.name(), |b| b.iter(|| sim.run(1).expect("runs")));
     }
     g.finish();
 }
@@ -296,5 +337,5 @@ impl<C: caking_engine::ContactLaw, W: caking_engine::Wetting> BridgeCount for Si
     }
 }
 
-criterion_group!(benches, bench_rev, bench_zero_cost);
+criterion_group!(benches, bench_rev, bench_rev1000, bench_zero_cost);
 criterion_main!(benches);

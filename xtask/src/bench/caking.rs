@@ -13,8 +13,10 @@ use super::{loadavg, BenchScene, Measurement};
 /// What the caking runs are, for the report's notes.
 pub const NOTE: &str = "caking: scene files target/bench/caking_<law>.toml loaded by caking-scene, timed \
     around Dynamics::run(steps) after construction (neighbour list, bridge formation and first forces \
-    excluded); washino = LIGGGHTS's closed form, toroidal = the seed's law (filling-angle solve per bridge \
-    per step, warm-started from the last step's angle); dry and dry-frictionless drop the capillary stage \
+    excluded); washino = LIGGGHTS's closed form, toroidal = the seed's law, young-laplace = the exact bridge, \
+    tabulated = its table: every bridge prepared once when it forms (all bridges of the REV share one \
+    volume, so one prepared form; toroidal and young-laplace: an interpolant within 1e-6 of the law), then \
+    one short evaluation per bridge per step; dry and dry-frictionless drop the capillary stage \
     (and friction) to show the cost of each stage; their neighbour range is the skin only, so they hold \
     fewer candidate pairs";
 

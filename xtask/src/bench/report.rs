@@ -9,10 +9,10 @@ use serde_json::json;
 use super::caking::PackingFiles;
 use super::{loadavg, BenchScene, Measurement};
 
-/// The project's targets: caking at least this many times LIGGGHTS on one thread ...
-pub const TARGET_RATIO: f64 = 2.0;
+/// The targets: every law at least this many times LIGGGHTS washino on one thread ...
+pub const TARGET_RATIO: f64 = 4.0;
 /// ... and at least this speed-up from one to two threads.
-pub const TARGET_SPEEDUP: f64 = 1.7;
+pub const TARGET_SPEEDUP: f64 = 1.8;
 
 /// The CPU model from /proc/cpuinfo.
 pub fn cpu_model() -> String {
@@ -47,7 +47,7 @@ fn speedup(runs: &[Measurement], m: &Measurement) -> Option<f64> {
 
 /// caking's rate over LIGGGHTS's at the same thread / rank count.
 fn ratio(runs: &[Measurement], m: &Measurement) -> Option<f64> {
-    if m.code != "caking" {
+    if m.code != "caking" && m.code != "floor" {
         return None;
     }
     find(runs, "LIGGGHTS", "washino", m.threads).map(|l| m.particle_steps_per_s / l.particle_steps_per_s)
@@ -56,7 +56,7 @@ fn ratio(runs: &[Measurement], m: &Measurement) -> Option<f64> {
 /// caking's rate per CPU-second over LIGGGHTS's, one thread against one rank only (where
 /// CPU time stands for undisturbed wall time).
 fn cpu_ratio(runs: &[Measurement], m: &Measurement) -> Option<f64> {
-    if m.code != "caking" || m.threads != 1 {
+    if (m.code != "caking" && m.code != "floor") || m.threads != 1 {
         return None;
     }
     find(runs, "LIGGGHTS", "washino", 1).map(|l| m.particle_steps_per_cpu_s / l.particle_steps_per_cpu_s)
@@ -106,7 +106,15 @@ pub fn print_table(runs: &[Measurement]) {
          count; CPU share: cores the run got (CPU time / wall time; peers: whole process); CPU ratio: the same \
          ratio per CPU-second, 1 thread only, less sensitive to other load)"
     );
-    for law in ["washino", "toroidal"] {
+    if let Some(f) = runs.iter().find(|m| m.code == "floor") {
+        let engine = find(runs, "caking", "washino", 1);
+        println!(
+            "floor: the lean hand-written step runs {:.3e} particle-steps/s on one thread; caking washino {} of it",
+            f.particle_steps_per_s,
+            engine.map_or("not measured".into(), |m| format!("{:.2}", m.particle_steps_per_s / f.particle_steps_per_s))
+        );
+    }
+    for law in ["washino", "toroidal", "young-laplace", "tabulated"] {
         let r1 = find(runs, "caking", law, 1).and_then(|m| ratio(runs, m));
         let s2 = find(runs, "caking", law, 2).and_then(|m| speedup(runs, m));
         println!(
@@ -177,7 +185,13 @@ pub fn write_json(
         },
         "packing": files,
         "runs": rows,
-        "targets": { "washino": target("washino"), "toroidal": target("toroidal") },
+        "targets": {
+            "washino": target("washino"),
+            "toroidal": target("toroidal"),
+            "young-laplace": target("young-laplace"),
+            "tabulated": target("tabulated"),
+        },
+        "floor_particle_steps_per_s": runs.iter().find(|m| m.code == "floor").map(|m| m.particle_steps_per_s),
         "notes": notes,
     });
     let text = serde_json::to_string_pretty(&doc)?;
