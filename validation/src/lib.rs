@@ -345,47 +345,7 @@ fn accuracy_section(root: &Path, out: &Path, options: &ValidateOptions, report: 
             "| young-laplace (reference) | 0 | 0 | - | - | {t:.0} |\n"
         ));
     }
-    // The prepared forms: what the engine evaluates per bridge and step.
-    let prepared = accuracy::compare_prepared(&points);
-    let criterion = root.join("target/criterion");
-    let per_step =
-        |kind: LawKind| accuracy::criterion_per_element(&criterion, &format!("bridge_loop/{}", kind.name()));
-    let mut prepared_md = String::from(
-        "| law (prepared) | median abs. error | max abs. error | no bridge where exact has one | failed | ns / prepared evaluation | ns / bridge-step in the engine |\n|---|---|---|---|---|---|---|\n",
-    );
-    for s in &prepared {
-        prepared_md.push_str(&format!(
-            "| {} | {:.2e} | {:.2e} | {} of {} | {} | {} | {} |\n",
-            s.kind,
-            s.median_abs_error,
-            s.max_abs_error,
-            s.missing,
-            s.missing + s.compared + s.errors,
-            s.errors,
-            times
-                .get(&format!("law/prepared-{}", s.kind.name()))
-                .map_or("not measured".into(), |t| format!("{t:.0}")),
-            per_step(s.kind).map_or("not measured".into(), |t| format!("{t:.1}")),
-        ));
-    }
-    report.checks([report::Check::new(
-        "prepared forms: every law prepared on the whole grid, and timed in the engine's bridge loop",
-        prepared
-            .iter()
-            .all(|s| s.errors == 0 && per_step(s.kind).is_some()),
-        prepared
-            .iter()
-            .map(|s| {
-                format!(
-                    "{}: {} failed, {}",
-                    s.kind,
-                    s.errors,
-                    per_step(s.kind).map_or("not timed".into(), |t| format!("{t:.1} ns/bridge-step"))
-                )
-            })
-            .collect::<Vec<_>>()
-            .join("; "),
-    )]);
+    let prepared_md = prepared_table(root, &points, &times, report);
     summary.write_csv(&out.join("accuracy/summary.csv"))?;
     if !scatter.is_empty() {
         plot::labelled_scatter_loglog(
@@ -431,6 +391,59 @@ fn accuracy_section(root: &Path, out: &Path, options: &ValidateOptions, report: 
         ),
     );
     Ok(())
+}
+
+/// The accuracy table of the laws' prepared forms (what the engine evaluates per bridge and
+/// step) against the exact `points`, with their costs: `times` (criterion `law/...` means
+/// [ns]) and the engine's bridge loop per bridge-step (criterion `bridge_loop/<law>`); adds
+/// the check that every law prepares on the whole grid and is timed.
+fn prepared_table(
+    root: &Path,
+    points: &[accuracy::ExactPoint],
+    times: &std::collections::BTreeMap<String, f64>,
+    report: &mut Report,
+) -> String {
+    let prepared = accuracy::compare_prepared(points);
+    let criterion = root.join("target/criterion");
+    let per_step =
+        |kind: LawKind| accuracy::criterion_per_element(&criterion, &format!("bridge_loop/{}", kind.name()));
+    let mut prepared_md = String::from(
+        "| law (prepared) | median abs. error | max abs. error | no bridge where exact has one | failed | ns / prepared evaluation | ns / bridge-step in the engine |\n|---|---|---|---|---|---|---|\n",
+    );
+    for s in &prepared {
+        prepared_md.push_str(&format!(
+            "| {} | {:.2e} | {:.2e} | {} of {} | {} | {} | {} |\n",
+            s.kind,
+            s.median_abs_error,
+            s.max_abs_error,
+            s.missing,
+            s.missing + s.compared + s.errors,
+            s.errors,
+            times
+                .get(&format!("law/prepared-{}", s.kind.name()))
+                .map_or("not measured".into(), |t| format!("{t:.0}")),
+            per_step(s.kind).map_or("not measured".into(), |t| format!("{t:.1}")),
+        ));
+    }
+    report.checks([report::Check::new(
+        "prepared forms: every law prepared on the whole grid, and timed in the engine's bridge loop",
+        prepared
+            .iter()
+            .all(|s| s.errors == 0 && per_step(s.kind).is_some()),
+        prepared
+            .iter()
+            .map(|s| {
+                format!(
+                    "{}: {} failed, {}",
+                    s.kind,
+                    s.errors,
+                    per_step(s.kind).map_or("not timed".into(), |t| format!("{t:.1} ns/bridge-step"))
+                )
+            })
+            .collect::<Vec<_>>()
+            .join("; "),
+    )]);
+    prepared_md
 }
 
 /// `cargo xtask validate [--full] [--no-bench]`.

@@ -17,37 +17,16 @@ use std::f64::consts::PI;
 use caking_capillary::law::{AnyLaw, LawKind};
 use caking_engine::exec::Exec;
 use caking_engine::neighbours::NeighbourList;
-use caking_engine::{
-    CapillaryParams, CapillaryStage, Domain, Formation, Particles, Sphere, Vec3, VolumeRule, Wetting,
-};
+use caking_engine::{CapillaryParams, CapillaryStage, Domain, Formation, Particles, VolumeRule, Wetting};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+
+mod common;
 
 const R: f64 = 2.285e-6;
 
 fn lattice(n: usize) -> (Particles, Domain) {
-    let a = R * (4.0 * PI / (3.0 * 0.5)).cbrt();
-    let mut state: u64 = 0x9E3779B97F4A7C15;
-    let mut next = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    let mut spheres = Vec::new();
-    for k in 0..n {
-        for j in 0..n {
-            for i in 0..n {
-                let c = Vec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * a
-                    + Vec3::new(next(), next(), next()) * (0.9 * (a - 2.0 * R));
-                spheres.push(Sphere::at_rest(c, R, 1500.0));
-            }
-        }
-    }
-    let side = n as f64 * a;
-    (
-        Particles::new(&spheres).expect("valid"),
-        Domain::new(Vec3::ZERO, Vec3::new(side, side, side), [true; 3]).expect("valid box"),
-    )
+    let (spheres, domain) = common::jittered_lattice([n; 3], R, 1500.0);
+    (Particles::new(&spheres).expect("valid"), domain)
 }
 
 fn bench_bridge_loop(c: &mut Criterion) {

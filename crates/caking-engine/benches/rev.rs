@@ -11,8 +11,6 @@
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
 
-use std::f64::consts::PI;
-
 use caking_capillary::closed_form::WillettNumeric;
 use caking_capillary::law::{AnyLaw, LawKind};
 use caking_capillary::toroidal::Toroidal;
@@ -23,6 +21,8 @@ use caking_engine::{
 };
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, SamplingMode, Throughput};
 
+mod common;
+
 const R: f64 = 2.285e-6;
 const RHO: f64 = 1500.0;
 const K: f64 = 100.0;
@@ -30,29 +30,7 @@ const DT: f64 = 5e-9;
 const STEPS: u64 = 5;
 
 fn rev_spheres(count: [usize; 3]) -> (Vec<Sphere>, Domain) {
-    let a = R * (4.0 * PI / (3.0 * 0.5)).cbrt();
-    let mut state: u64 = 0x9E3779B97F4A7C15;
-    let mut next = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    let mut spheres = Vec::new();
-    for k in 0..count[2] {
-        for j in 0..count[1] {
-            for i in 0..count[0] {
-                let c = Vec3::new(i as f64 + 0.5, j as f64 + 0.5, k as f64 + 0.5) * a
-                    + Vec3::new(next(), next(), next()) * (0.9 * (a - 2.0 * R));
-                spheres.push(Sphere::at_rest(c, R, RHO));
-            }
-        }
-    }
-    let max = Vec3::new(count[0] as f64 * a, count[1] as f64 * a, count[2] as f64 * a);
-    (
-        spheres,
-        Domain::new(Vec3::ZERO, max, [true; 3]).expect("valid box"),
-    )
+    common::jittered_lattice(count, R, RHO)
 }
 
 fn settings(threads: usize) -> Settings {

@@ -1,30 +1,38 @@
 //! The engine's one per-bridge entry point into the bridge laws (a prepared form, made once
 //! when the bridge forms) gives the force the law's own `evaluate` gives at the bridge's
-//! gap, for every law, in a two-sphere simulation; and equal bridges share one form.
+//! gap, for every law, in a two-sphere simulation; equal bridges share one form; and a law
+//! answering NaN is refused when its bridge forms.
 //!
 //! Reference: `BridgeLaw::evaluate` at the gap the stage reports. Tolerances: the prepared
 //! forms' own (tests/prepared.rs of caking-capillary): closed forms the same bits, the
 //! tabulated law 1e-12 (its sums in another order), the interpolated toroidal law 1e-6.
 
 use caking_capillary::law::{AnyLaw, LawKind};
-use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome};
+use caking_capillary::{BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, CapillaryError};
 use caking_engine::contact::Off;
 use caking_engine::{
-    CapillaryParams, CapillaryStage, Composed, Domain, Formation, LinearSpringDashpot, Particles, Settings,
-    Simulation, Sphere, Vec3, VolumeRule, Wetting,
+    CapillaryParams, CapillaryStage, Composed, Domain, EngineError, Formation, LinearSpringDashpot,
+    Particles, Settings, Simulation, Sphere, Vec3, VolumeRule, Wetting,
 };
 use rstest::rstest;
 
 const R: f64 = 2.285e-6;
 const GAMMA: f64 = 0.07197;
 
-fn simulation(
-    kind: LawKind,
+type Wet<L> = Simulation<Composed<LinearSpringDashpot, Off>, CapillaryStage<L>>;
+
+fn simulation(kind: LawKind, gap_star: f64, volume_star: f64, n_pairs: usize) -> Wet<AnyLaw> {
+    build(AnyLaw::new(kind), gap_star, volume_star, n_pairs).unwrap()
+}
+
+/// `n_pairs` separate pairs of spheres along y, each at the gap `gap_star` R, bridged with
+/// `law` at V* `volume_star`.
+fn build<L: BridgeLaw>(
+    law: L,
     gap_star: f64,
     volume_star: f64,
     n_pairs: usize,
-) -> Simulation<Composed<LinearSpringDashpot, Off>, CapillaryStage<AnyLaw>> {
-    // `n_pairs` separate pairs along y, each at the same gap.
+) -> Result<Wet<L>, EngineError> {
     let mut spheres = Vec::new();
     for k in 0..n_pairs {
         let y = 10.0 * R * k as f64;
@@ -53,7 +61,7 @@ fn simulation(
         )
         .unwrap(),
         contact,
-        CapillaryStage::new(AnyLaw::new(kind), params).unwrap(),
+        CapillaryStage::new(law, params)?,
         Settings {
             dt: 1e-10,
             skin: None,
@@ -64,7 +72,6 @@ fn simulation(
             energy: false,
         },
     )
-    .unwrap()
 }
 
 #[rstest]
@@ -125,4 +132,36 @@ fn equal_bridges_share_one_prepared_form() {
     let sim = simulation(LawKind::Toroidal, 0.05, 1e-3, 5);
     assert_eq!(sim.wetting.bridges().len(), 5);
     assert_eq!(sim.wetting.prepared_forms(), 1);
+}
+
+/// A law that returns NaN is refused when its bridge forms, with the particle ids: a
+/// prepared form holds finite values only, so no NaN force can enter the run.
+#[test]
+fn nan_law_is_refused_when_the_bridge_forms_with_particle_ids() {
+    #[derive(Clone, Copy)]
+    struct NanLaw;
+    impl BridgeLaw for NanLaw {
+        fn name(&self) -> &'static str {
+            "nan"
+        }
+        fn rupture_gap(&self, _: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
+            Ok(Some(0.3 * R))
+        }
+        fn evaluate(&self, _: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
+            Ok(BridgeOutcome::Bridge(BridgeForce {
+                force: f64::NAN,
+                filling_angle: None,
+                suction: None,
+            }))
+        }
+    }
+    match build(NanLaw, 0.05, 1e-3, 2) {
+        Err(e @ EngineError::BridgeLaw { i: 0, j: 1, .. }) => {
+            assert!(e.to_string().contains("no finite value"), "{e}")
+        }
+        other => panic!(
+            "expected a bridge-law error for (0, 1), got {:?}",
+            other.map(|_| ())
+        ),
+    }
 }

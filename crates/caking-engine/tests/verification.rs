@@ -521,60 +521,6 @@ fn time_step_is_checked_against_the_critical_step() {
     assert!(!make(0.1 * tc).unwrap().time_step_check().warning);
 }
 
-/// A law that returns NaN is refused when its bridge forms, with the particle ids: a
-/// prepared form holds finite values only, so no NaN force can enter the run.
-#[test]
-fn nan_law_is_refused_when_the_bridge_forms_with_particle_ids() {
-    #[derive(Clone, Copy)]
-    struct NanLaw;
-    impl BridgeLaw for NanLaw {
-        fn name(&self) -> &'static str {
-            "nan"
-        }
-        fn rupture_gap(&self, _: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
-            Ok(Some(0.3 * R))
-        }
-        fn evaluate(&self, _: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
-            Ok(BridgeOutcome::Bridge(BridgeForce {
-                force: f64::NAN,
-                filling_angle: None,
-                suction: None,
-            }))
-        }
-    }
-    let spheres = [
-        Sphere::at_rest(Vec3::ZERO, R, RHO),
-        Sphere::at_rest(Vec3::new(5.0 * R, 0.0, 0.0), R, RHO),
-        Sphere::at_rest(Vec3::new(7.1 * R, 0.0, 0.0), R, RHO),
-    ];
-    let stage = CapillaryStage::new(
-        NanLaw,
-        CapillaryParams {
-            surface_tension: 0.072,
-            contact_angle: 0.0,
-            formation: Formation::Condensation { cutoff_ratio: 0.3 },
-            volume: VolumeRule::PerBridge(1e-12),
-            viscous_damping: 0.0,
-        },
-    )
-    .unwrap();
-    match Simulation::new(
-        Particles::new(&spheres).unwrap(),
-        open_box(0.1),
-        linear(1.0),
-        stage,
-        settings(1e-6),
-    ) {
-        Err(e @ EngineError::BridgeLaw { i: 1, j: 2, .. }) => {
-            assert!(e.to_string().contains("no finite value"), "{e}")
-        }
-        other => panic!(
-            "expected a bridge-law error for (1, 2), got {:?}",
-            other.map(|_| ())
-        ),
-    }
-}
-
 /// A jittered 10 x 10 x 10 cubic lattice at porosity 0.5 (periodic), with deterministic
 /// pseudo-random jitter and velocities (an LCG; no RNG crate needed).
 fn lattice_scene(
