@@ -381,7 +381,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
                 let (ri, rj) = (particles.radius[b.i as usize], particles.radius[b.j as usize]);
                 let k = self.form_of(ri, rj, b.volume, b.i, b.j)?;
                 b.rupture_gap = self.cache.forms()[k as usize].rupture_gap();
-                Ok(k)
+                Ok::<u32, EngineError>(k)
             });
             self.store = store;
             result?;
