@@ -4,11 +4,12 @@
 //! threads (each simulation single-threaded, independent runs in parallel: the efficient
 //! use of a few cores), longest first, identical jobs once.
 //!
-//! The simulation is the seed's REV ([`caking_engine::protocol::seed_rev`], seed section
-//! 3.2; physics.md sections 6-7) with the bridge law as a parameter: linear spring-dashpot
-//! K_n = 100 N/m at critical damping, Coulomb friction 0.3, condensation within 0.3 R,
-//! water, the time step of the spec. With the toroidal law it is `seed_rev` itself (a test
-//! checks the same bits).
+//! A tensile run is the seed's REV scene ([`caking_scene::seed::rev_tensile`], the shipped
+//! `scenes/rev-tensile.toml`: seed section 3.2, physics.md sections 6-7) with the spec's
+//! packing, saturation, bridge law, time step and speed ([`rev_scene`]), run through the
+//! experiment runner as `caking run` runs it (a test checks the same bits as the protocol
+//! sequenced by hand). The energy-balance runs build the REV by hand ([`build_rev`], the
+//! dashpots and friction off) and integrate the capillary work step by step.
 //!
 //! The studies themselves (tables, plots, the choice of defaults) are in
 //! [`crate::studies_report`].
@@ -18,19 +19,18 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use caking_capillary::closed_form::WillettNumeric;
-use caking_capillary::tabulated::TabulatedExact;
 use caking_capillary::toroidal::Toroidal;
 use caking_capillary::BridgeLaw;
 use caking_engine::protocol::{
-    distribute_liquid, equilibrate, tensile, EquilibrateOptions, Equilibrium, Layers, LiquidReport,
-    SeedRevParams, TensileCurve, TensileOptions,
+    distribute_liquid, Equilibrium, LiquidReport, SeedRevParams, StressSample, TensileCurve,
 };
 use caking_engine::{
     CapillaryParams, CapillaryStage, Composed, Coulomb, Domain, Formation, LinearSpringDashpot, Particles,
     Settings, Simulation, Sphere, Vec3, VolumeRule, Wetting,
 };
 use caking_packing::{pack, PackRequest, Packing, SizeDistribution};
+use caking_scene::experiment::{Experiment, Observer};
+use caking_scene::file::{SceneFile, SphereTable};
 
 /// The seed's particle radius [m] (section 3.2).
 pub const RADIUS: f64 = 2.285e-6;
@@ -81,7 +81,7 @@ pub struct RevSpec {
     /// End of the pull, displacement over R [-].
     pub max_displacement_ratio: f64,
     /// End earlier once softened below this fraction of the peak for 0.05 R
-    /// ([`TensileOptions::stop_below_fraction`]).
+    /// ([`caking_engine::protocol::TensileOptions::stop_below_fraction`]).
     pub stop_below_fraction: Option<f64>,
 }
 
@@ -357,30 +357,72 @@ pub fn build_rev<L: BridgeLaw>(
     )?)
 }
 
-/// Distributes, equilibrates and pulls `sim` (built on `packing`) as `spec` says.
-fn pull<L: BridgeLaw>(
-    mut sim: Rev<L>,
-    packing: &Packing,
-    spec: &RevSpec,
-    started: Instant,
-    progress: &mut dyn FnMut(f64),
-) -> Result<RevOutcome> {
-    let params = SeedRevParams::default();
-    let liquid = distribute_liquid(&mut sim, spec.saturation, params.cutoff_ratio)?;
-    let r = packing.mean_radius();
-    let layers = Layers::fix(&mut sim, 2.0 * r)?;
-    let step0 = sim.step;
-    let equilibrium = equilibrate(&mut sim, &EquilibrateOptions::default())?;
-    let options = TensileOptions {
-        velocity: spec.velocity,
-        max_displacement_ratio: spec.max_displacement_ratio,
-        stop_below_fraction: spec.stop_below_fraction,
-        stop_window_ratio: 0.05,
-        sample_every: sample_every(spec),
+/// The scene of a tensile spec on `packing`: the seed's REV ([`caking_scene::seed::rev_tensile`],
+/// the shipped scene) with the packing's spheres and box, the spec's saturation, law, time
+/// step, speed, end and sampling.
+pub fn rev_scene(packing: &Packing, spec: &RevSpec) -> SceneFile {
+    let mut f = caking_scene::seed::rev_tensile();
+    f.simulation.dt = spec.dt;
+    f.simulation.threads = Some(1);
+    let d = packing.domain();
+    f.domain.min = Some(d.min);
+    f.domain.max = Some(d.max);
+    f.particles.packing = None;
+    f.particles.spheres = Some(
+        packing
+            .centres()
+            .iter()
+            .zip(packing.radii())
+            .map(|(&position, &radius)| SphereTable {
+                position,
+                radius,
+                velocity: None,
+            })
+            .collect(),
+    );
+    if let Some(c) = f.capillary.as_mut() {
+        c.law = spec.law.name().to_string();
+    }
+    if let Some(l) = f.distribute_liquid_mut() {
+        l.saturation = Some(spec.saturation);
+        l.humidity = None;
+    }
+    if let Some(t) = f.tensile_mut() {
+        t.velocity = spec.velocity;
+        t.displacement_radii = spec.max_displacement_ratio;
+        t.sample_every = Some(sample_every(spec));
+        t.stop_below_fraction = spec.stop_below_fraction;
+        t.stop_window_radii = None;
+    }
+    f
+}
+
+/// The experiment runner's observer of a study run: the displacement of every sample.
+struct Progress<'a>(&'a mut dyn FnMut(f64));
+
+impl Observer for Progress<'_> {
+    fn tensile_sample(&mut self, sample: &StressSample) {
+        (self.0)(sample.displacement_ratio);
+    }
+}
+
+/// Runs one tensile spec on `packing` (which must be `seed_packing(spec.particles,
+/// spec.seed)`; passed in so that callers can share it) through the experiment runner, as
+/// `caking run` runs a scene; `progress` gets the displacement over R of every sample.
+pub fn run_rev_on(packing: &Packing, spec: &RevSpec, progress: &mut dyn FnMut(f64)) -> Result<RevOutcome> {
+    let t = Instant::now();
+    let name = std::path::Path::new("study-rev.toml");
+    let scene = caking_scene::seed::lower_value(name, std::path::Path::new("."), &rev_scene(packing, spec))?;
+    let mut experiment = Experiment::new(&scene, Some(1))?;
+    let outcome = experiment.run(&mut Progress(progress))?;
+    let sim = experiment.sim();
+    let (Some(liquid), Some(equilibrium), Some(tensile)) =
+        (outcome.state.liquid, outcome.state.equilibrium, outcome.tensile)
+    else {
+        anyhow::bail!("the REV scene has a liquid, an equilibrate and a tensile phase");
     };
-    let curve = tensile(&mut sim, &layers, &options, &mut |s| {
-        progress(s.displacement_ratio)
-    })?;
+    let curve = tensile.curve;
+    let r = packing.mean_radius();
     let pk = curve.peak_sample();
     let porosity = packing.porosity();
     let rumpf_k = crate::rumpf::strength_k(porosity, pk.coordination, pk.mean_bridge_force, 2.0 * r)?;
@@ -395,40 +437,9 @@ fn pull<L: BridgeLaw>(
         curve,
         rumpf_k,
         rumpf_eps,
-        wall_time_s: started.elapsed().as_secs_f64(),
-        steps: sim.step - step0,
+        wall_time_s: t.elapsed().as_secs_f64(),
+        steps: outcome.steps,
     })
-}
-
-/// Runs one tensile spec on `packing` (which must be `seed_packing(spec.particles,
-/// spec.seed)`; passed in so that callers can share it); `progress` gets the displacement
-/// over R of every sample.
-pub fn run_rev_on(packing: &Packing, spec: &RevSpec, progress: &mut dyn FnMut(f64)) -> Result<RevOutcome> {
-    let t = Instant::now();
-    let nu = spec.saturation;
-    match spec.law {
-        Law::Toroidal => pull(
-            build_rev(packing, Toroidal::boundary(), nu, spec.dt, false)?,
-            packing,
-            spec,
-            t,
-            progress,
-        ),
-        Law::Tabulated => pull(
-            build_rev(packing, TabulatedExact::shared().clone(), nu, spec.dt, false)?,
-            packing,
-            spec,
-            t,
-            progress,
-        ),
-        Law::WillettNumeric => pull(
-            build_rev(packing, WillettNumeric, nu, spec.dt, false)?,
-            packing,
-            spec,
-            t,
-            progress,
-        ),
-    }
 }
 
 /// Packs and runs one tensile spec.

@@ -1,19 +1,23 @@
-//! The study machinery on tiny REVs (tens of particles): the REV builder is the engine's
-//! `seed_rev` for the toroidal law, the job pool gives the sequential results in job order
+//! The study machinery on tiny REVs (tens to hundreds of particles): a run through the
+//! experiment runner gives the bits of the protocol sequenced by hand, the job pool gives the sequential results in job order
 //! and runs identical jobs once, the energy error of the conservative REV falls with the
 //! time step as velocity Verlet's should, the other laws run, the helpers match hand
 //! values, and the studies section writes its tables and plots.
 
+use caking_capillary::closed_form::WillettNumeric;
+use caking_capillary::tabulated::TabulatedExact;
+use caking_capillary::BridgeLaw;
 use caking_engine::protocol::{
-    distribute_liquid, equilibrate, seed_rev, tensile, EquilibrateOptions, Layers, SeedRevParams,
-    TensileOptions,
+    distribute_liquid, equilibrate, seed_rev, tensile, EquilibrateOptions, Equilibrium, Layers, LiquidReport,
+    SeedRevParams, TensileCurve, TensileOptions,
 };
 use caking_engine::{Domain, Vec3};
+use caking_packing::Packing;
 use caking_validation::fig7::NU_REF;
 use caking_validation::report::Report;
 use caking_validation::studies::{
     build_rev, cheapest_within, critical_step, inertial_number, mean_std, run_energy, run_job, run_jobs,
-    run_rev_on, sample_every, seed_packing, EnergySpec, Job, Law, RevSpec, RADIUS,
+    run_rev_on, sample_every, seed_packing, EnergySpec, Job, Law, Rev, RevSpec, RADIUS,
 };
 use caking_validation::studies_report::{studies_section, StudyConfig};
 use rstest::rstest;
@@ -31,44 +35,82 @@ fn spec(particles: usize, seed: u64, law: Law) -> RevSpec {
     }
 }
 
-/// The study's REV with the toroidal law is the engine's `seed_rev` REV: the same protocol
-/// run by hand on `seed_rev` gives the same curve, bit for bit.
-#[test]
-fn toroidal_study_rev_is_the_engines_seed_rev() {
-    let s = spec(40, 11, Law::Toroidal);
-    let packing = seed_packing(40, 11).unwrap();
-    let ours = run_rev_on(&packing, &s, &mut |_| {}).unwrap();
-
-    let d = packing.domain();
-    let domain = Domain::new(
-        Vec3::new(d.min[0], d.min[1], d.min[2]),
-        Vec3::new(d.max[0], d.max[1], d.max[2]),
-        [true, true, false],
-    )
-    .unwrap();
-    let centres: Vec<Vec3> = packing
-        .centres()
-        .iter()
-        .map(|c| Vec3::new(c[0], c[1], c[2]))
-        .collect();
+/// The protocol sequenced by hand on a built REV, as the studies ran it before they went
+/// through the experiment runner: liquid, layers, rest, pull.
+fn by_hand<L: BridgeLaw>(
+    mut sim: Rev<L>,
+    packing: &Packing,
+    s: &RevSpec,
+) -> (LiquidReport, Equilibrium, TensileCurve, f64) {
     let params = SeedRevParams::default();
-    let mut sim = seed_rev(&centres, packing.radii(), domain, s.saturation, &params).unwrap();
-    distribute_liquid(&mut sim, s.saturation, params.cutoff_ratio).unwrap();
+    let liquid = distribute_liquid(&mut sim, s.saturation, params.cutoff_ratio).unwrap();
     let layers = Layers::fix(&mut sim, 2.0 * packing.mean_radius()).unwrap();
-    equilibrate(&mut sim, &EquilibrateOptions::default()).unwrap();
+    let eq = equilibrate(&mut sim, &EquilibrateOptions::default()).unwrap();
     let options = TensileOptions {
         velocity: s.velocity,
         max_displacement_ratio: s.max_displacement_ratio,
         stop_below_fraction: None,
         stop_window_ratio: 0.05,
-        sample_every: sample_every(&s),
+        sample_every: sample_every(s),
     };
-    let theirs = tensile(&mut sim, &layers, &options, &mut |_| {}).unwrap();
-    assert_eq!(ours.curve.samples.len(), theirs.samples.len());
-    assert_eq!(ours.strength(), theirs.strength);
-    assert_eq!(ours.curve.samples.last(), theirs.samples.last());
-    // Same critical step as the hand formula below.
-    assert_eq!(ours.critical_dt, sim.time_step_check().critical);
+    let curve = tensile(&mut sim, &layers, &options, &mut |_| {}).unwrap();
+    (liquid, eq, curve, sim.time_step_check().critical)
+}
+
+/// A study run goes through the experiment runner (the shipped scene with the spec's
+/// packing, saturation, law, step and speed), as `caking run` runs a scene; the protocol
+/// sequenced by hand on the engine (the studies' path before: the engine's `seed_rev` for
+/// the toroidal law, [`build_rev`] with the concrete law for the others) gives the same
+/// liquid, equilibrium and curve, bit for bit, on a 200-particle REV. So figure 7 and the
+/// studies, which call [`run_rev_on`], give the numbers they gave before.
+#[rstest]
+#[case(Law::Toroidal)]
+#[case(Law::Tabulated)]
+#[case(Law::WillettNumeric)]
+fn the_runner_gives_the_bits_of_the_protocol_sequenced_by_hand(#[case] law: Law) {
+    let s = RevSpec {
+        max_displacement_ratio: 0.1,
+        ..spec(200, 11, law)
+    };
+    let packing = seed_packing(200, 11).unwrap();
+    let ours = run_rev_on(&packing, &s, &mut |_| {}).unwrap();
+    let theirs = match law {
+        Law::Toroidal => {
+            let d = packing.domain();
+            let domain = Domain::new(
+                Vec3::new(d.min[0], d.min[1], d.min[2]),
+                Vec3::new(d.max[0], d.max[1], d.max[2]),
+                [true, true, false],
+            )
+            .unwrap();
+            let centres: Vec<Vec3> = packing
+                .centres()
+                .iter()
+                .map(|c| Vec3::new(c[0], c[1], c[2]))
+                .collect();
+            let params = SeedRevParams::default();
+            let sim = seed_rev(&centres, packing.radii(), domain, s.saturation, &params).unwrap();
+            by_hand(sim, &packing, &s)
+        }
+        Law::Tabulated => {
+            let law = TabulatedExact::shared().clone();
+            by_hand(
+                build_rev(&packing, law, s.saturation, s.dt, false).unwrap(),
+                &packing,
+                &s,
+            )
+        }
+        Law::WillettNumeric => by_hand(
+            build_rev(&packing, WillettNumeric, s.saturation, s.dt, false).unwrap(),
+            &packing,
+            &s,
+        ),
+    };
+    assert!(ours.curve.samples.len() > 5);
+    assert_eq!(ours.liquid, theirs.0);
+    assert_eq!(ours.equilibrium, theirs.1);
+    assert_eq!(ours.curve, theirs.2);
+    assert_eq!(ours.critical_dt, theirs.3);
 }
 
 /// The pool returns what sequential runs give, in job order, and a repeated job is the same
