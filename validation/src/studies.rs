@@ -365,8 +365,8 @@ pub fn rev_scene(packing: &Packing, spec: &RevSpec) -> SceneFile {
     f.simulation.dt = spec.dt;
     f.simulation.threads = Some(1);
     let d = packing.domain();
-    f.domain.min = Some(d.min);
-    f.domain.max = Some(d.max);
+    f.domain.min = Some(d.min.to_array());
+    f.domain.max = Some(d.max.to_array());
     f.particles.packing = None;
     f.particles.spheres = Some(
         packing

@@ -70,6 +70,14 @@ fn yade_mpfr150_hard_cases_within_a_few_ulps_where_f64_allows() {
         rows += r.rows;
     }
     assert_eq!(rows, peers::HARD_ROWS, "rows compared");
+    // Refused as outside the fit: only Willett numeric at V* = 1e-9, both angles, the seven
+    // gaps where YADE has a bridge (its force rises with the gap there: the reference data).
+    let outside: Vec<(&str, usize)> = laws
+        .iter()
+        .filter(|r| r.outside_fit > 0)
+        .map(|r| (r.case.as_str(), r.outside_fit))
+        .collect();
+    assert_eq!(outside, [("Willett_numeric", 14)]);
 }
 
 #[test]

@@ -495,7 +495,11 @@ pub fn check_dependencies(crates: &[Crate], toml_allowed: &BTreeMap<String, Stri
     }
     let mut toml_users = BTreeSet::new();
     for c in crates {
-        if c.dependencies.iter().any(|d| d.name == "toml") {
+        // A test may read its data as TOML; the code users run may not.
+        if c.dependencies
+            .iter()
+            .any(|d| d.name == "toml" && d.is_normal_or_build())
+        {
             toml_users.insert(c.name.as_str());
             if !TOML_CRATES.contains(&c.name.as_str()) && !toml_allowed.contains_key(&c.name) {
                 findings.push(Finding::new(
@@ -755,6 +759,9 @@ mod m {
         let allowed: BTreeMap<String, String> = [("caking-engine".to_string(), "reason".to_string())].into();
         assert!(check_dependencies(&toml, &allowed).is_empty());
         assert_eq!(check_dependencies(&good, &allowed)[0].place, "caking-engine");
+        let mut toml_in_tests = good.to_vec();
+        toml_in_tests[2].dependencies.push(dep("toml", Some("dev")));
+        assert!(check_dependencies(&toml_in_tests, &BTreeMap::new()).is_empty());
 
         // anyhow in a library crate, but not as a dev-dependency.
         let mut anyhow = good.to_vec();

@@ -21,16 +21,16 @@ pub struct SeriesFile {
 
 impl SeriesFile {
     fn io(path: &Path) -> impl Fn(std::io::Error) -> WriteError + '_ {
-        move |source| WriteError::Io {
+        move |error| WriteError::Io {
             path: path.to_path_buf(),
-            source,
+            error,
         }
     }
 
     fn invalid(path: &Path, message: String) -> WriteError {
         WriteError::Io {
             path: path.to_path_buf(),
-            source: std::io::Error::new(std::io::ErrorKind::InvalidData, message),
+            error: std::io::Error::new(std::io::ErrorKind::InvalidData, message),
         }
     }
 
