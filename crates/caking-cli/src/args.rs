@@ -10,10 +10,11 @@ use crate::CliError;
 /// on the work of the slowest law (the exact Young-Laplace solve).
 pub const MAX_POINTS: usize = 10_000;
 
-/// Parses a whole number in `min ..= max`; the error states the rule and the value typed.
+/// Parses a whole number in `min ..= max`, as Rust reads a `u64` (digits, an optional `+`;
+/// no blank, fraction or exponent); the error states the rule and the value typed.
 fn whole(text: &str, min: u64, max: u64) -> Result<u64, String> {
     let rule = || format!("must be a whole number from {min} to {max}, got {text:?}");
-    let value: u64 = text.trim().parse().map_err(|_| rule())?;
+    let value: u64 = text.parse().map_err(|_| rule())?;
     if value < min || value > max {
         return Err(rule());
     }
@@ -108,7 +109,17 @@ mod tests {
     #[test]
     fn counts_name_the_rule_and_the_value_typed() {
         assert_eq!(threads("2"), Ok(2));
-        for bad in ["-1", "0", "1.5", "1e3", "100000", "18446744073709551616", ""] {
+        for bad in [
+            "-1",
+            "0",
+            "1.5",
+            "1e3",
+            "100000",
+            "18446744073709551616",
+            "",
+            " 2",
+            "2\n",
+        ] {
             let e = threads(bad).unwrap_err();
             assert!(
                 e.contains("from 1 to 1024") && e.contains(&format!("{bad:?}")),

@@ -57,6 +57,10 @@ pub enum VolumeRule {
     /// V_b = nu V_pores / N_b, V_pores = box volume - solid volume (seed section 3.2).
     /// Bridges formed later (on contact) get the same V_b.
     Saturation(f64),
+    /// No liquid yet: the stage starts without bridges and forms none until
+    /// [`crate::distribute_liquid`] or [`crate::distribute_humidity`] places the liquid (a
+    /// scene whose liquid comes from a distribute_liquid phase).
+    Dry,
 }
 
 /// Parameters of the capillary stage.
@@ -85,9 +89,14 @@ impl CapillaryParams {
             require_non_negative("capillary.cutoff_ratio", cutoff_ratio)?;
         }
         match self.volume {
-            VolumeRule::PerBridge(v) => require_positive("capillary.volume", v)?,
-            VolumeRule::Saturation(s) => require_positive("capillary.saturation", s)?,
-        };
+            VolumeRule::PerBridge(v) => {
+                require_positive("capillary.volume", v)?;
+            }
+            VolumeRule::Saturation(s) => {
+                require_positive("capillary.saturation", s)?;
+            }
+            VolumeRule::Dry => {}
+        }
         Ok(())
     }
 }
@@ -229,7 +238,7 @@ impl<L: BridgeLaw> CapillaryStage<L> {
             cache: PreparedCache::new(),
             volume_per_new_bridge: match params.volume {
                 VolumeRule::PerBridge(v) => v,
-                VolumeRule::Saturation(_) => f64::NAN,
+                VolumeRule::Saturation(_) | VolumeRule::Dry => f64::NAN,
             },
             unprepared: false,
             ruptures: 0,
@@ -287,6 +296,14 @@ impl<L: BridgeLaw> CapillaryStage<L> {
     pub fn prepared_forms(&self) -> usize {
         self.cache.len()
     }
+
+    /// Removes every bridge and the count of liquid released so far (before the liquid is
+    /// placed again); the rupture count stays.
+    pub(crate) fn remove_all_bridges(&mut self, n: usize) {
+        self.store.replace(Vec::new(), Vec::new(), n);
+        self.store.released = 0.0;
+        self.unprepared = false;
+    }
 }
 
 #[inline(always)]
@@ -318,6 +335,10 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
         particles: &Particles,
         neighbours: &NeighbourList,
     ) -> Result<(), EngineError> {
+        if self.params.volume == VolumeRule::Dry {
+            self.remove_all_bridges(particles.len());
+            return Ok(());
+        }
         let mut pairs = Vec::new();
         for &(i, j) in &neighbours.pairs {
             let (_, gap) = gap_of(domain, particles, i as usize, j as usize);
@@ -365,7 +386,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
         particles: &Particles,
         neighbours: &NeighbourList,
     ) -> Result<(), EngineError> {
-        if let Formation::OnContact = self.params.formation {
+        if self.params.formation == Formation::OnContact && self.params.volume != VolumeRule::Dry {
             let mut new = Vec::new();
             for &(i, j) in &neighbours.pairs {
                 let (_, gap) = gap_of(domain, particles, i as usize, j as usize);

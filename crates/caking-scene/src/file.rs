@@ -211,7 +211,8 @@ pub struct CapillaryTable {
     pub law: String,
     /// `condensation` (default) or `on-contact`.
     pub formation: Option<String>,
-    /// Condensation cut-off gap over R (default 0.3).
+    /// Condensation cut-off gap over R (default [`DEFAULT_CUTOFF_RATIO`]; read through
+    /// [`CapillaryTable::cutoff_ratio`]).
     pub cutoff_ratio: Option<f64>,
     /// Surface tension [N/m] (default 0.072, water at 25 C).
     pub surface_tension: Option<f64>,
@@ -233,6 +234,17 @@ pub struct CapillaryTable {
     pub molar_volume: Option<f64>,
     /// Viscous bridge damping [N s/m] (default 0: off, as in the seed).
     pub viscous_damping: Option<f64>,
+}
+
+/// The condensation cut-off gap over R* where `[capillary] cutoff_ratio` is not given (the
+/// seed's 0.3).
+pub const DEFAULT_CUTOFF_RATIO: f64 = 0.3;
+
+impl CapillaryTable {
+    /// The condensation cut-off gap over R*, the default where not given.
+    pub fn cutoff_ratio(&self) -> f64 {
+        self.cutoff_ratio.unwrap_or(DEFAULT_CUTOFF_RATIO)
+    }
 }
 
 /// `[gravity]`.

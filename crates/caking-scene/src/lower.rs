@@ -9,7 +9,7 @@ use caking_engine::protocol::Protocol;
 use caking_engine::{
     CapillaryParams, CapillaryStage, Composed, ContactLaw, Coulomb, Domain, Dynamics, EngineError, Formation,
     Hertz, LinearSpringDashpot, NoCapillary, NumericalDamping, Off, Particles, Settings, Simulation, Sphere,
-    Vec3, VolumeRule, Wall, Wetting,
+    Vec3, VolumeRule, Wall,
 };
 use rand::{Rng, SeedableRng};
 
@@ -89,10 +89,6 @@ pub struct Scene {
     /// Steps between checkpoints (0: none).
     pub checkpoint_every: u64,
 }
-
-/// Volume over R_max^3 of the bridges a stage is built with when a distribute_liquid phase
-/// gives the liquid; they are removed before the first step.
-const PLACEHOLDER_VOLUME_STAR: f64 = 1e-4;
 
 /// Box corners and periodicity a particle source may define.
 type FileBox = (Option<[f64; 3]>, Option<[f64; 3]>, Option<[bool; 3]>);
@@ -274,7 +270,6 @@ impl Scene {
                 .map_err(|e| engine_error(path, text, e))?,
             ),
         };
-        let r_max = spheres.iter().map(|s| s.radius).fold(0.0, f64::max);
         let wet = match &f.capillary {
             None => None,
             Some(c) => {
@@ -284,7 +279,7 @@ impl Scene {
                     .map_err(|e: caking_capillary::law::UnknownLaw| bad("capillary", "law", e.to_string()))?;
                 let formation = match c.formation.as_deref().unwrap_or("condensation") {
                     "condensation" => Formation::Condensation {
-                        cutoff_ratio: c.cutoff_ratio.unwrap_or(0.3),
+                        cutoff_ratio: c.cutoff_ratio(),
                     },
                     "on-contact" => {
                         if c.cutoff_ratio.is_some() {
@@ -410,11 +405,8 @@ impl Scene {
                                     .into(),
                             ));
                         }
-                        // No liquid before the distribute_liquid phase: the stage is built with a
-                        // placeholder volume and its bridges removed at once (see `finish`).
-                        (None, None) if distributes => {
-                            VolumeRule::PerBridge(PLACEHOLDER_VOLUME_STAR * r_max.powi(3))
-                        }
+                        // No liquid before the distribute_liquid phase, which places it once.
+                        (None, None) if distributes => VolumeRule::Dry,
                         (Some(v), None) => VolumeRule::PerBridge(v),
                         (None, Some(s)) => VolumeRule::Saturation(
                             crate::phases::saturation_rule(s)
@@ -486,7 +478,11 @@ impl Scene {
             return Err(bad("output", "csv_every", "must be >= 1".into()));
         }
         let steps = match (f.simulation.steps, f.phases.is_empty()) {
-            (Some(s), true) => s,
+            (Some(s), true) => {
+                crate::phases::step_rule(s as f64, || "steps".into())
+                    .map_err(|m| bad("simulation", "steps", m))?;
+                s
+            }
             (None, true) => {
                 return Err(bad(
                     "simulation",
@@ -649,16 +645,10 @@ impl Scene {
                 rule: WetRule::Volume(params),
             }) => {
                 let stage = CapillaryStage::new(AnyLaw::new(*law), *params).map_err(|e| self.engine(e))?;
-                let mut sim = Simulation::new(particles, self.domain, contact, stage, settings)
-                    .map_err(|e| self.engine(e))?;
-                if self.liquid_from_phase() {
-                    let n = sim.particles.len();
-                    sim.wetting
-                        .restore(Vec::new(), 0.0, n)
-                        .map_err(|e| self.engine(e))?;
-                    sim.compute_forces().map_err(|e| self.engine(e))?;
-                }
-                Box::new(sim)
+                Box::new(
+                    Simulation::new(particles, self.domain, contact, stage, settings)
+                        .map_err(|e| self.engine(e))?,
+                )
             }
         };
         Ok(sim)

@@ -193,7 +193,49 @@ fn positive(bad: PhaseError, n: usize, key: &str, v: f64) -> Result<f64, crate::
     }
 }
 
-/// Validates the `[[phase]]` tables of `f` (box `domain`, particles of `mean_radius`).
+/// Most steps one run or phase may take: 1e12 (a 10 000-sphere REV at 1e7 particle-steps/s
+/// would take 30 years), so that a mistyped duration is refused instead of running for ever
+/// or overflowing a step counter.
+pub const MAX_STEPS: u64 = 1_000_000_000_000;
+
+/// Checks that `steps` (a count, or a duration over the time step) is at most [`MAX_STEPS`].
+pub(crate) fn step_rule(steps: f64, what: impl FnOnce() -> String) -> Result<(), String> {
+    if steps <= MAX_STEPS as f64 {
+        Ok(())
+    } else {
+        Err(format!(
+            "{} is {steps:.3e} steps, more than the {MAX_STEPS:e} a run may take",
+            what()
+        ))
+    }
+}
+
+/// Checks that a phase lasting `seconds` (described by `what`) takes at most [`MAX_STEPS`]
+/// steps of the scene's time step (an invalid time step is refused by its own rule).
+fn duration_rule(
+    f: &crate::file::SceneFile,
+    bad: PhaseError,
+    n: usize,
+    key: &str,
+    seconds: f64,
+    what: impl FnOnce() -> String,
+) -> Result<(), crate::SceneError> {
+    let dt = f.simulation.dt;
+    if dt.is_finite() && dt > 0.0 {
+        step_rule(seconds / dt, || format!("{} at dt = {dt:e} s", what())).map_err(|m| bad(n, key, m))?;
+    }
+    Ok(())
+}
+
+/// A fraction in (0, 1).
+fn fraction(bad: PhaseError, n: usize, key: &str, v: f64) -> Result<f64, crate::SceneError> {
+    if v.is_finite() && v > 0.0 && v < 1.0 {
+        Ok(v)
+    } else {
+        Err(bad(n, key, format!("must be in (0, 1), got {v}")))
+    }
+}
+
 /// The rule of a saturation degree nu = liquid volume / pore volume, wherever a scene gives
 /// one: in (0, 1) (the pores cannot hold more liquid than their volume).
 pub(crate) fn saturation_rule(nu: f64) -> Result<f64, String> {
@@ -228,6 +270,7 @@ fn liquid_before(f: &crate::file::SceneFile, n: usize, bad: PhaseError) -> Resul
     ))
 }
 
+/// Validates the `[[phase]]` tables of `f` (box `domain`, particles of `mean_radius`).
 pub(crate) fn lower_phases(
     f: &crate::file::SceneFile,
     domain: &caking_engine::Domain,
@@ -283,7 +326,7 @@ pub(crate) fn lower_phases(
                             .into(),
                     ));
                 }
-                let cutoff_ratio = cap.cutoff_ratio.unwrap_or(0.3);
+                let cutoff_ratio = cap.cutoff_ratio();
                 let source = match (d.saturation, d.humidity) {
                     (Some(nu), None) => {
                         saturation_rule(nu).map_err(|m| bad(n, "saturation", m))?;
@@ -336,6 +379,7 @@ pub(crate) fn lower_phases(
                     e.kinetic_energy_ratio.unwrap_or(d.relative_threshold),
                 )?;
                 let max_time = positive(bad, n, "max_time", e.max_time.unwrap_or(d.max_time))?;
+                duration_rule(f, bad, n, "max_time", max_time, || format!("{max_time:e} s"))?;
                 let window_critical_steps = positive(
                     bad,
                     n,
@@ -414,6 +458,10 @@ pub(crate) fn lower_phases(
                 tensile_at = Some(n);
                 let velocity = positive(bad, n, "velocity", t.velocity)?;
                 let displacement = positive(bad, n, "displacement_radii", t.displacement_radii)?;
+                let pull_time = displacement * mean_radius / velocity;
+                duration_rule(f, bad, n, "displacement_radii", pull_time, || {
+                    format!("{displacement} R at {velocity:e} m/s")
+                })?;
                 let thickness = match (layers_at, t.layer_thickness_radii) {
                     (Some(first), Some(_)) => {
                         return Err(bad(
@@ -433,24 +481,12 @@ pub(crate) fn lower_phases(
                     return Err(bad(n, "sample_every", "must be >= 1".into()));
                 }
                 if let Some(s) = t.stop_below_fraction {
-                    if !(s.is_finite() && s > 0.0 && s < 1.0) {
-                        return Err(bad(
-                            n,
-                            "stop_below_fraction",
-                            format!("must be in (0, 1), got {s}"),
-                        ));
-                    }
+                    fraction(bad, n, "stop_below_fraction", s)?;
                 }
                 let stop_window_ratio =
                     positive(bad, n, "stop_window_radii", t.stop_window_radii.unwrap_or(0.05))?;
-                let failure_fraction = t.failure_fraction.unwrap_or(0.5);
-                if !(failure_fraction.is_finite() && failure_fraction > 0.0 && failure_fraction < 1.0) {
-                    return Err(bad(
-                        n,
-                        "failure_fraction",
-                        format!("must be in (0, 1), got {failure_fraction}"),
-                    ));
-                }
+                let failure_fraction =
+                    fraction(bad, n, "failure_fraction", t.failure_fraction.unwrap_or(0.5))?;
                 Phase::Tensile {
                     layer_thickness_radii: thickness,
                     failure_fraction,
@@ -467,6 +503,7 @@ pub(crate) fn lower_phases(
                 if r.steps == 0 {
                     return Err(bad(n, "steps", "must be >= 1".into()));
                 }
+                step_rule(r.steps as f64, || "steps".into()).map_err(|m| bad(n, "steps", m))?;
                 Phase::Run {
                     steps: r.steps,
                     csv_every: csv_every.unwrap_or((r.steps / 100).max(1)),

@@ -245,6 +245,21 @@ fn built_protocol_runs_the_phases_and_conserves_the_liquid() {
     else {
         panic!("{:?}", scene.phases[0])
     };
+    // The liquid is placed once, by the phase: the stage is built dry (no stand-in bridges
+    // formed and removed) and holds no bridge and no liquid before it.
+    let Some(caking_scene::WetChoice {
+        rule: caking_scene::WetRule::Volume(params),
+        ..
+    }) = scene.wet
+    else {
+        panic!("{:?}", scene.wet)
+    };
+    assert_eq!(params.volume, caking_engine::VolumeRule::Dry);
+    let before = sim.as_dynamics().observe();
+    assert_eq!(
+        (before.bridges, before.liquid_in_bridges, before.liquid_released),
+        (0, 0.0, 0.0)
+    );
     let report = sim.distribute_saturation(nu, cutoff_ratio).unwrap();
     let l = scene.domain.lengths();
     let solid: f64 = scene
