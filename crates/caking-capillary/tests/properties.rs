@@ -3,7 +3,8 @@
 //! answers a bridge with a zero force; the closed forms give a bridge everywhere below their
 //! rupture gap within their fits' data (except where a formula is undefined: Weigert, Willett
 //! numeric outside its fit's range); and the force falls as the gap opens for the laws that
-//! promise it.
+//! promise it; and the same for every law's prepared form (the engine's per-bridge entry
+//! point), which must also agree with its law.
 
 use std::f64::consts::PI;
 
@@ -129,6 +130,112 @@ fn check_law(
     Ok(())
 }
 
+/// The relative agreement the prepared forms promise with their law (`prepared.rs`: an
+/// interpolant is built to a tenth of it at its check points).
+const PREPARED_TOLERANCE: f64 = 1e-6;
+
+/// Checks the prepared form of `kind` for one bridge against the same properties as the law
+/// itself and against the law: the rupture gap is the law's own; below it the prepared force
+/// is finite, within the bound, positive and within [`PREPARED_TOLERANCE`] of the law where
+/// the law has a bridge, and zero (the bridge kept) where it has none for another reason than
+/// rupture; past it the bridge is gone; and it falls with the gap where the law does, to twice
+/// the tolerance (two interpolation errors of opposite sign).
+fn check_prepared(
+    kind: LawKind,
+    radius: f64,
+    volume_star: f64,
+    theta_deg: f64,
+    fractions: &[f64],
+) -> Result<(), String> {
+    use caking_capillary::prepared::BridgeSpec;
+    let law = AnyLaw::new(kind);
+    let probe = input(radius, 0.0, volume_star, theta_deg);
+    let name = kind.name();
+    let prepared = match law.prepare(&BridgeSpec::of(&probe)) {
+        Ok(p) => p,
+        // Fixed inputs the law refuses: its own evaluation must refuse them too.
+        Err(e) => {
+            return match law.evaluate(&probe) {
+                Err(_) => Ok(()),
+                Ok(o) => Err(format!(
+                    "{name}: prepare refuses ({e}) what evaluate answers ({o:?})"
+                )),
+            }
+        }
+    };
+    let rupture = prepared.rupture_gap();
+    let law_rupture = law
+        .rupture_gap(&probe)
+        .map_err(|e| format!("{name}: rupture gap: {e}"))?
+        .unwrap_or(f64::INFINITY);
+    if rupture.to_bits() != law_rupture.to_bits() {
+        return Err(format!(
+            "{name}: prepared rupture {rupture:e} m, the law's {law_rupture:e} m"
+        ));
+    }
+    let span = if rupture.is_finite() {
+        rupture
+    } else {
+        0.3 * radius
+    };
+    let mut sorted = fractions.to_vec();
+    sorted.sort_by(f64::total_cmp);
+    let mut last: Option<f64> = None;
+    for f in sorted {
+        let i = BridgeInput {
+            gap: f * span,
+            ..probe
+        };
+        let want = law.evaluate(&i).map_err(|e| format!("{name}: {e} at {i:?}"))?;
+        let got = prepared.force(i.gap);
+        let force = match (&want, got) {
+            (BridgeOutcome::Bridge(b), Some(p)) => {
+                if !(p.is_finite() && p > 0.0 && p <= bound(&i)) {
+                    return Err(format!(
+                        "{name}: prepared force {p:e} N at {i:?} (bound {:e} N)",
+                        bound(&i)
+                    ));
+                }
+                if (p - b.force).abs() > PREPARED_TOLERANCE * b.force {
+                    return Err(format!(
+                        "{name}: prepared {p:e} N, the law {:e} N at {i:?}",
+                        b.force
+                    ));
+                }
+                p
+            }
+            (BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture), None) => continue,
+            (BridgeOutcome::NoBridge(_), Some(p)) if p == 0.0 => continue,
+            (w, p) => {
+                return Err(format!(
+                    "{name}: at {i:?} the law says {w:?}, the prepared form {p:?}"
+                ))
+            }
+        };
+        let compare = falls_with_gap(kind) && !(kind == LawKind::Washino && i.gap == 0.0);
+        if let (Some(before), true) = (last, compare) {
+            if force > before * (1.0 + 2.0 * PREPARED_TOLERANCE) {
+                return Err(format!(
+                    "{name}: prepared force rises with the gap, {before:e} -> {force:e} N at {i:?}"
+                ));
+            }
+        }
+        if compare {
+            last = Some(force);
+        }
+    }
+    if rupture.is_finite()
+        && prepared
+            .force(rupture * (1.0 + 1e-12) + f64::MIN_POSITIVE)
+            .is_some()
+    {
+        return Err(format!(
+            "{name}: a prepared bridge past its rupture gap {rupture:e} m"
+        ));
+    }
+    Ok(())
+}
+
 /// The closed forms: every law but the toroidal model, the exact bridge and its table.
 fn closed_form_kinds() -> impl Strategy<Value = LawKind> {
     let solved = [
@@ -159,8 +266,9 @@ proptest! {
     ) {
         let mut fractions = fractions;
         fractions.push(0.0);
-        check_law(kind, 10f64.powf(log_radius), 10f64.powf(log_volume), theta_deg, &fractions)
-            .map_err(TestCaseError::fail)?;
+        let (radius, volume_star) = (10f64.powf(log_radius), 10f64.powf(log_volume));
+        check_law(kind, radius, volume_star, theta_deg, &fractions).map_err(TestCaseError::fail)?;
+        check_prepared(kind, radius, volume_star, theta_deg, &fractions).map_err(TestCaseError::fail)?;
     }
 }
 
@@ -177,8 +285,12 @@ proptest! {
         theta_deg in 0.0f64..40.0,
         fractions in prop::collection::vec(0.0f64..1.0, 1..5),
     ) {
-        check_law(kind, 10f64.powf(log_radius), 10f64.powf(log_volume), theta_deg, &fractions)
-            .map_err(TestCaseError::fail)?;
+        let (radius, volume_star) = (10f64.powf(log_radius), 10f64.powf(log_volume));
+        check_law(kind, radius, volume_star, theta_deg, &fractions).map_err(TestCaseError::fail)?;
+        // The prepared form near rupture too, where an interpolant is hardest.
+        let mut fractions = fractions;
+        fractions.push(1.0 - 1e-7);
+        check_prepared(kind, radius, volume_star, theta_deg, &fractions).map_err(TestCaseError::fail)?;
     }
 }
 
@@ -192,7 +304,10 @@ proptest! {
         theta_deg in 0.0f64..40.0,
         fractions in prop::collection::vec(0.0f64..1.0, 1..4),
     ) {
-        check_law(LawKind::YoungLaplace, 2.285e-6, 10f64.powf(log_volume), theta_deg, &fractions)
+        let volume_star = 10f64.powf(log_volume);
+        check_law(LawKind::YoungLaplace, 2.285e-6, volume_star, theta_deg, &fractions)
+            .map_err(TestCaseError::fail)?;
+        check_prepared(LawKind::YoungLaplace, 2.285e-6, volume_star, theta_deg, &fractions)
             .map_err(TestCaseError::fail)?;
     }
 }
