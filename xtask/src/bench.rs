@@ -5,7 +5,8 @@
 //! 1. the REV packing from caking-packing (10 000 spheres, R = 2.285 um, porosity 0.5,
 //!    periodic in x, y, z, fixed seed), exported to CSV (caking), LIGGGHTS `read_data` (cgs)
 //!    and YADE text, under `target/bench/`;
-//! 2. caking's engine on it (through a scene file loaded by caking-scene): linear
+//! 2. caking's engine on it (a scene file, `target/bench/caking_<law>.toml`, loaded by
+//!    caking-scene and run by its experiment runner, as `caking run` runs it): linear
 //!    spring-dashpot, tangential spring with Coulomb limit, capillary bridges on every pair
 //!    with gap <= 0.3 R (condensation) with LIGGGHTS's closed-form `washino` law, the seed's
 //!    `toroidal` law, the exact `young-laplace` law and its `tabulated` form (every law
@@ -18,8 +19,8 @@
 //! 4. a table and `target/bench/peers.json` with every figure, the machine, the date and
 //!    the commands.
 //!
-//! Only the stepping is timed: caking's `Dynamics::run(steps)` (setup, neighbour build and
-//! bridge formation excluded), LIGGGHTS's own "Loop time of" line, YADE's wall time around
+//! Only the stepping is timed: caking's `Experiment::run` of the scene's plain steps (setup,
+//! neighbour build and bridge formation excluded), LIGGGHTS's own "Loop time of" line, YADE's wall time around
 //! `O.run(steps, True)` after one warm-up step. The figure is particle-steps per second,
 //! N_particles x steps / seconds. `--repeat K` runs everything K times and keeps the fastest
 //! (the least disturbed on a shared machine; every time is recorded). Nothing here is committed as reference data: timings
@@ -74,20 +75,30 @@ pub struct BenchScene {
 }
 
 impl Default for BenchScene {
+    /// The seed's REV ([`caking_scene::seed::rev_tensile`], where its materials are
+    /// defined) at the bench's size, packing seed, tangential numbers, liquid, step and skin.
     fn default() -> Self {
+        let seed = caking_scene::seed::rev_tensile();
+        let packing = seed
+            .particles
+            .packing
+            .as_ref()
+            .expect("the seed's REV is a generated packing");
+        let capillary = seed.capillary.as_ref().expect("the seed's REV is wet");
+        let given = "the seed's REV scene gives it";
         BenchScene {
             count: 10_000,
-            radius: 2.285e-6,
-            porosity: 0.5,
+            radius: packing.radius.expect(given),
+            porosity: packing.porosity,
             seed: 20_261_214,
-            density: 1500.0,
-            stiffness: 100.0,
-            damping_ratio: 1.0,
-            friction: 0.3,
+            density: seed.particles.density,
+            stiffness: seed.contact.stiffness.expect(given),
+            damping_ratio: seed.contact.damping_ratio.expect(given),
+            friction: seed.friction.as_ref().expect(given).coefficient,
             tangential_stiffness_ratio: 2.0 / 7.0,
             tangential_damping_ratio: 1.0,
-            surface_tension: 0.072,
-            cutoff_ratio: 0.3,
+            surface_tension: capillary.surface_tension.expect(given),
+            cutoff_ratio: capillary.cutoff_ratio.expect(given),
             // V_b = 0.01 V_p: V_b^(1/3) = 0.347 R exceeds the 0.3 R cut-off, so that the
             // stateless washino law (bridge while s < V^(1/3)) keeps every bridge that the
             // condensation rule forms, in caking and in LIGGGHTS alike.
@@ -407,4 +418,23 @@ pub fn main(args: &[String]) -> Result<()> {
         println!("note: {n}");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The bench's published figures were measured on the seed's REV materials (seed section
+    /// 3.2, physics.md section 6: R = 2.285 um, porosity 0.5, rho = 1500 kg/m^3, K_n = 100
+    /// N/m at critical damping, mu = 0.3, water, condensation within 0.3 R); they are read
+    /// from the shipped scene, and a change there shows here.
+    #[test]
+    fn the_bench_scene_has_the_seeds_materials() {
+        let b = BenchScene::default();
+        assert_eq!(
+            [b.radius, b.porosity, b.density, b.stiffness, b.damping_ratio],
+            [2.285e-6, 0.5, 1500.0, 100.0, 1.0]
+        );
+        assert_eq!([b.friction, b.surface_tension, b.cutoff_ratio], [0.3, 0.072, 0.3]);
+    }
 }

@@ -1,24 +1,28 @@
 //! The caking side of the benchmark: the REV packing (caking-packing) and its exports, the
-//! scene files written to `target/bench/`, and the timed runs through caking-scene.
+//! scene files written to `target/bench/` (the seed's REV scene value with the bench's
+//! numbers, which `caking run` reruns), and the timed runs through caking-scene's
+//! experiment runner, the path `caking run` takes.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, ensure, Context, Result};
 use caking_packing::{pack, PackRequest, SizeDistribution};
+use caking_scene::experiment::{Experiment, Quiet};
+use caking_scene::file::{DomainTable, FrictionTable, OutputTable, ParticlesTable, SceneFile};
 use serde::Serialize;
 
 use super::{loadavg, BenchScene, Measurement};
 
 /// What the caking runs are, for the report's notes.
-pub const NOTE: &str = "caking: scene files target/bench/caking_<law>.toml loaded by caking-scene, timed \
-    around Dynamics::run(steps) after construction (neighbour list, bridge formation and first forces \
-    excluded); washino = LIGGGHTS's closed form, toroidal = the seed's law, young-laplace = the exact bridge, \
-    tabulated = its table: every bridge prepared once when it forms (all bridges of the REV share one \
-    volume, so one prepared form; toroidal and young-laplace: an interpolant within 1e-6 of the law), then \
-    one short evaluation per bridge per step; dry and dry-frictionless drop the capillary stage \
-    (and friction) to show the cost of each stage; their neighbour range is the skin only, so they hold \
-    fewer candidate pairs";
+pub const NOTE: &str = "caking: scene files target/bench/caking_<law>.toml (rerun them with `caking run`) \
+    loaded by caking-scene and run by its experiment runner, timed around Experiment::run (the scene's plain \
+    steps, nothing observed) after construction (neighbour list, bridge formation and first forces excluded); \
+    washino = LIGGGHTS's closed form, toroidal = the seed's law, young-laplace = the exact bridge, tabulated = \
+    its table: every bridge prepared once when it forms (all bridges of the REV share one volume, so one \
+    prepared form; toroidal and young-laplace: an interpolant within 1e-6 of the law), then one short \
+    evaluation per bridge per step; dry and dry-frictionless drop the capillary stage (and friction) to show \
+    the cost of each stage; their neighbour range is the skin only, so they hold fewer candidate pairs";
 
 /// The packing's files under `target/bench/`.
 #[derive(Debug, Clone, Serialize)]
@@ -85,49 +89,68 @@ pub fn make_packing(scene: &BenchScene, out: &Path) -> Result<PackingFiles> {
     Ok(files)
 }
 
-/// The scene file of one caking run: `law` is a caking-capillary law name, `dry` (no
-/// capillary stage) or `dry-frictionless`.
-pub fn scene_toml(scene: &BenchScene, csv_name: &str, law: &str) -> String {
-    let mut s = format!(
-        "# cargo xtask bench: the seed's REV (caking-packing, {count} spheres), timed.\n\
-         [simulation]\ndt = {dt:e}\nsteps = {steps}\nskin = {skin:e}\n\n\
-         [domain]\nperiodic = [true, true, true]\n\n\
-         [particles]\ndensity = {rho:?}\nfile = \"{csv_name}\"\n\n\
-         [contact]\nmodel = \"linear\"\nstiffness = {k:?}\ndamping_ratio = {zeta:?}\n",
-        count = scene.count,
-        dt = scene.dt,
-        steps = scene.steps,
-        skin = scene.skin(),
-        rho = scene.density,
-        k = scene.stiffness,
-        zeta = scene.damping_ratio,
-    );
-    if law != "dry-frictionless" {
-        s.push_str(&format!(
-            "\n[friction]\ncoefficient = {:?}\nstiffness_ratio = {:?}\ndamping_ratio = {:?}\n",
-            scene.friction, scene.tangential_stiffness_ratio, scene.tangential_damping_ratio
-        ));
-    }
-    if law != "dry" && law != "dry-frictionless" {
-        s.push_str(&format!(
-            "\n[capillary]\nlaw = \"{law}\"\nformation = \"condensation\"\ncutoff_ratio = {:?}\n\
-             surface_tension = {:?}\ncontact_angle_deg = 0.0\nvolume = {:e}\n",
-            scene.cutoff_ratio,
-            scene.surface_tension,
-            scene.bridge_volume()
-        ));
-    }
-    s
+/// Whether `law` names a run with a capillary stage (not `dry` or `dry-frictionless`).
+fn wet(law: &str) -> bool {
+    law != "dry" && law != "dry-frictionless"
 }
 
-/// Writes the scene file for `law`, builds it with `threads` threads and times the steps.
-pub fn run(
-    scene: &BenchScene,
-    out: &Path,
-    files: &PackingFiles,
-    law: &str,
-    threads: usize,
-) -> Result<Measurement> {
+/// The scene of one caking run: the seed's REV ([`caking_scene::seed::rev_tensile`]) with
+/// what the bench varies: the particles from the packing CSV `csv_name` (periodic in x, y
+/// and z), the bench's time step, steps and skin, its contact, friction and capillary
+/// numbers (every one from `scene`, the numbers the peers get), a fixed volume per bridge
+/// and plain steps instead of the seed's phases, one series chunk (`[output] csv_every` =
+/// the steps: the runner steps them in one call). `law` is a caking-capillary law name,
+/// `dry` (no capillary stage) or `dry-frictionless` (no friction either).
+pub fn scene_file(scene: &BenchScene, csv_name: &str, law: &str) -> SceneFile {
+    let mut f = caking_scene::seed::rev_tensile();
+    f.simulation.dt = scene.dt;
+    f.simulation.steps = Some(scene.steps);
+    f.simulation.skin = Some(scene.skin());
+    f.domain = DomainTable {
+        min: None,
+        max: None,
+        periodic: Some([true; 3]),
+    };
+    f.particles = ParticlesTable {
+        density: scene.density,
+        spheres: None,
+        file: Some(csv_name.to_string()),
+        lattice: None,
+        packing: None,
+    };
+    f.contact.model = "linear".into();
+    f.contact.stiffness = Some(scene.stiffness);
+    f.contact.damping_ratio = Some(scene.damping_ratio);
+    f.friction = (law != "dry-frictionless").then(|| FrictionTable {
+        coefficient: scene.friction,
+        stiffness_ratio: Some(scene.tangential_stiffness_ratio),
+        damping_ratio: Some(scene.tangential_damping_ratio),
+    });
+    f.capillary = match f.capillary.take() {
+        Some(mut c) if wet(law) => {
+            c.law = law.to_string();
+            c.formation = Some("condensation".into());
+            c.cutoff_ratio = Some(scene.cutoff_ratio);
+            c.surface_tension = Some(scene.surface_tension);
+            c.volume = Some(scene.bridge_volume());
+            c.saturation = None;
+            c.humidity = None;
+            Some(c)
+        }
+        _ => None,
+    };
+    f.output = Some(OutputTable {
+        csv_every: Some(scene.steps),
+        vtk_every: None,
+        checkpoint_every: None,
+    });
+    f.phases.clear();
+    f
+}
+
+/// Writes the scene file of `law` as `out/caking_<law>.toml` (the file `caking run`
+/// reruns), its particles the packing CSV of `files`.
+pub fn write_scene(scene: &BenchScene, out: &Path, files: &PackingFiles, law: &str) -> Result<PathBuf> {
     let path = out.join(format!("caking_{law}.toml"));
     let csv_name = files
         .csv
@@ -135,24 +158,51 @@ pub fn run(
         .context("packing CSV has no file name")?
         .to_string_lossy()
         .into_owned();
-    std::fs::write(&path, scene_toml(scene, &csv_name, law))
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    let body = scene_file(scene, &csv_name, law)
+        .to_toml()
+        .with_context(|| format!("the scene of {law} cannot be written as TOML"))?;
+    let text = format!(
+        "# cargo xtask bench: the seed's REV (caking-packing, {} spheres), {law}, timed.\n{body}",
+        scene.count
+    );
+    std::fs::write(&path, text).with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(path)
+}
+
+/// Writes the scene file for `law`, loads it as `caking run` does, builds its experiment
+/// with `threads` threads and times the experiment's run (its plain steps; nothing observed).
+pub fn run(
+    scene: &BenchScene,
+    out: &Path,
+    files: &PackingFiles,
+    law: &str,
+    threads: usize,
+) -> Result<Measurement> {
+    let path = write_scene(scene, out, files, law)?;
     let total = Instant::now();
     let loaded = caking_scene::load(&path).map_err(|e| anyhow!("{e}"))?;
-    let mut sim = loaded.build(Some(threads)).map_err(|e| anyhow!("{e}"))?;
-    let check = sim.time_step_check();
-    let before = sim.observe();
-    let pairs = sim.candidate_pairs();
+    let mut experiment = Experiment::new(&loaded, Some(threads)).map_err(|e| anyhow!("{e}"))?;
+    let check = experiment.sim().time_step_check();
+    let before = experiment.sim().observe();
+    let pairs = experiment.sim().candidate_pairs();
     let load_before = loadavg();
     let cpu = super::process_cpu_seconds();
     let t = Instant::now();
-    sim.run(scene.steps)
+    let outcome = experiment
+        .run(&mut Quiet)
         .map_err(|e| anyhow!("caking {law}, {threads} thread(s): {e}"))?;
     let seconds = t.elapsed().as_secs_f64();
     let cpu_seconds = super::process_cpu_seconds() - cpu;
     let load_after = loadavg();
+    ensure!(
+        outcome.steps == scene.steps,
+        "caking {law}: the scene ran {} steps, the bench asked for {}",
+        outcome.steps,
+        scene.steps
+    );
+    let sim = experiment.sim();
     let after = sim.observe();
-    let wet = law != "dry" && law != "dry-frictionless";
+    let wet = wet(law);
     Ok(Measurement {
         code: "caking".into(),
         law: law.into(),
@@ -180,7 +230,7 @@ pub fn run(
             after.bridges
         ),
         command: format!(
-            "caking-scene load {} + build(threads {threads}) + Dynamics::run({})",
+            "caking-scene load {} + Experiment::new(threads {threads}) + Experiment::run ({} steps)",
             path.display(),
             scene.steps
         ),
@@ -189,4 +239,93 @@ pub fn run(
         repeats: Vec::new(),
     }
     .finish())
+}
+
+#[cfg(test)]
+mod tests {
+    use caking_capillary::LawKind;
+    use caking_engine::{Formation, VolumeRule};
+    use caking_scene::{ContactChoice, WetRule};
+
+    use super::*;
+
+    /// Every run's scene file, written as the bench writes it, loads through caking-scene as
+    /// `caking run` loads it, to the bench scene's numbers (the ones the peers receive): the
+    /// particles of the packing file, periodic in x, y, z; the step, steps and skin; the
+    /// contact, friction and capillary numbers; plain steps in one series chunk.
+    #[test]
+    fn the_written_scene_files_lower_to_the_bench_scenes_numbers() {
+        let dir = tempfile::tempdir().expect("a temporary folder");
+        let b = BenchScene {
+            count: 40,
+            steps: 30,
+            ..BenchScene::default()
+        };
+        let files = make_packing(&b, dir.path()).expect("packing");
+        for law in [
+            "washino",
+            "toroidal",
+            "young-laplace",
+            "tabulated",
+            "dry",
+            "dry-frictionless",
+        ] {
+            let path = write_scene(&b, dir.path(), &files, law).expect("written");
+            assert_eq!(path, dir.path().join(format!("caking_{law}.toml")));
+            let s = caking_scene::load(&path).unwrap_or_else(|e| panic!("{law}: {e}"));
+            assert_eq!(s.settings.dt, b.dt, "{law}");
+            assert_eq!(s.steps, b.steps, "{law}");
+            assert!(s.phases.is_empty(), "{law}");
+            assert_eq!(s.csv_every, b.steps, "{law}");
+            assert_eq!(s.settings.skin, Some(b.skin()), "{law}");
+            assert_eq!(s.domain.periodic(), [true; 3], "{law}");
+            assert_eq!(s.domain.min.to_array(), files.box_min, "{law}");
+            assert_eq!(s.domain.max.to_array(), files.box_max, "{law}");
+            assert_eq!(s.spheres.len(), b.count, "{law}");
+            assert!(s
+                .spheres
+                .iter()
+                .all(|p| p.radius == b.radius && p.density == b.density));
+            let ContactChoice::Linear(contact) = s.contact else {
+                panic!("{law}: not the linear contact");
+            };
+            assert_eq!(
+                (contact.stiffness, contact.damping_ratio),
+                (b.stiffness, b.damping_ratio)
+            );
+            match s.friction {
+                None => assert_eq!(law, "dry-frictionless"),
+                Some(c) => {
+                    assert_ne!(law, "dry-frictionless");
+                    assert_eq!(
+                        (c.friction, c.stiffness_ratio, c.damping_ratio),
+                        (
+                            b.friction,
+                            b.tangential_stiffness_ratio,
+                            b.tangential_damping_ratio
+                        )
+                    );
+                }
+            }
+            match s.wet {
+                None => assert!(!wet(law), "{law} has no capillary stage"),
+                Some(w) => {
+                    assert!(wet(law));
+                    assert_eq!(w.law, law.parse::<LawKind>().expect("a law name"));
+                    let WetRule::Volume(p) = w.rule else {
+                        panic!("{law}: not a fixed volume per bridge");
+                    };
+                    assert_eq!(p.volume, VolumeRule::PerBridge(b.bridge_volume()));
+                    assert_eq!(p.surface_tension, b.surface_tension);
+                    assert_eq!(p.contact_angle, 0.0);
+                    assert_eq!(
+                        p.formation,
+                        Formation::Condensation {
+                            cutoff_ratio: b.cutoff_ratio
+                        }
+                    );
+                }
+            }
+        }
+    }
 }
