@@ -9,6 +9,7 @@ use crate::error::EngineError;
 use crate::observe::Observables;
 use crate::particles::Particles;
 use crate::sim::{Simulation, TimeStepCheck, Wall};
+use crate::vec3::Vec3;
 
 /// What a caller can do with a simulation whose types it does not know.
 pub trait Dynamics: Send {
@@ -26,6 +27,9 @@ pub trait Dynamics: Send {
     fn particles(&self) -> &Particles;
     /// Live bridges.
     fn bridges(&self) -> &[Bridge];
+    /// Capillary force on each particle [N] ([`Simulation::capillary_forces`]; zero without
+    /// a capillary stage).
+    fn capillary_forces(&self) -> Vec<Vec3>;
     /// Walls.
     fn walls(&self) -> &[Wall];
     /// Steps done.
@@ -66,6 +70,9 @@ where
     }
     fn bridges(&self) -> &[Bridge] {
         self.wetting.bridges()
+    }
+    fn capillary_forces(&self) -> Vec<Vec3> {
+        Simulation::capillary_forces(self)
     }
     fn walls(&self) -> &[Wall] {
         &self.walls

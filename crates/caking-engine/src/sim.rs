@@ -438,8 +438,9 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         self.energy.as_ref()
     }
 
-    /// Capillary force on each particle [N].
-    fn capillary_forces(&self) -> Vec<Vec3> {
+    /// Capillary force on each particle [N]: the sum over its bridges, in the order of the
+    /// stage's incidence lists (the order the step adds them in).
+    pub fn capillary_forces(&self) -> Vec<Vec3> {
         (0..self.particles.len())
             .map(|i| {
                 let mut f = Vec3::ZERO;
