@@ -18,7 +18,7 @@ use anyhow::{Context, Result};
 use crate::plot::{line_plot, Curve, PlotSpec};
 use crate::report::{Check, Report};
 use crate::studies::{mean_std, Job, Law, Outcome, RevOutcome, RevSpec};
-pub use crate::studies::{run_rev_on, seed_packing, POROSITY, RADIUS};
+pub use crate::studies::{porosity, radius, run_rev_on, seed_packing};
 use crate::table::{significant, Table};
 
 /// The seed's reference saturation degree (0.64 %).
@@ -456,9 +456,9 @@ pub fn figure7_section(
          | saturation [%] | start [Pa] | DEM peak, mean [Pa] | std [Pa] | range [Pa] | Rumpf k [Pa] | DEM / Rumpf k | Rumpf eps [Pa] | DEM / Rumpf eps | k | F [N] | bridges formed | ruptured at once | wall time [s] |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         cfg.particles,
-        RADIUS * 1e6,
-        POROSITY,
-        first.height / RADIUS,
+        radius() * 1e6,
+        porosity(),
+        first.height / radius(),
         cfg.seeds,
         cfg.velocity,
         reference.inertial_number(),

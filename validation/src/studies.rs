@@ -8,8 +8,10 @@
 //! `scenes/rev-tensile.toml`: seed section 3.2, physics.md sections 6-7) with the spec's
 //! packing, saturation, bridge law, time step and speed ([`rev_scene`]), run through the
 //! experiment runner as `caking run` runs it (a test checks the same bits as the protocol
-//! sequenced by hand). The energy-balance runs build the REV by hand ([`build_rev`], the
-//! dashpots and friction off) and integrate the capillary work step by step.
+//! sequenced by hand). An energy-balance run is the same scene with the dashpots and the
+//! friction off and plain steps after the liquid phase ([`energy_scene`]), run through the
+//! runner with an observer that integrates the capillary work step by step (a test checks
+//! the same bits as the run sequenced by hand).
 //!
 //! The studies themselves (tables, plots, the choice of defaults) are in
 //! [`crate::studies_report`].
@@ -19,23 +21,32 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
-use caking_capillary::toroidal::Toroidal;
-use caking_capillary::BridgeLaw;
-use caking_engine::protocol::{
-    distribute_liquid, Equilibrium, LiquidReport, SeedRevParams, StressSample, TensileCurve,
-};
-use caking_engine::{
-    CapillaryParams, CapillaryStage, Composed, Coulomb, Domain, Formation, LinearSpringDashpot, Particles,
-    Settings, Simulation, Sphere, Vec3, VolumeRule, Wetting,
-};
+use caking_engine::protocol::{Equilibrium, LiquidReport, StressSample, TensileCurve};
+use caking_engine::{Domain, Dynamics, Vec3};
 use caking_packing::{pack, PackRequest, Packing, SizeDistribution};
 use caking_scene::experiment::{Experiment, Observer};
-use caking_scene::file::{SceneFile, SphereTable};
+use caking_scene::file::{
+    FrictionTable, OutputTable, PackingTable, PhaseTable, RunTable, SceneFile, SphereTable,
+};
+use caking_scene::seed::rev_tensile;
 
-/// The seed's particle radius [m] (section 3.2).
-pub const RADIUS: f64 = 2.285e-6;
-/// The seed's porosity.
-pub const POROSITY: f64 = 0.5;
+/// The seed REV's packing table (the shipped scene's).
+fn seed_packing_table() -> PackingTable {
+    rev_tensile()
+        .particles
+        .packing
+        .expect("the seed's REV is a generated packing")
+}
+
+/// The seed's particle radius [m] (section 3.2), as the shipped REV scene gives it.
+pub fn radius() -> f64 {
+    seed_packing_table().radius.expect("the seed's REV is monosized")
+}
+
+/// The seed's porosity [-], as the shipped REV scene gives it.
+pub fn porosity() -> f64 {
+    seed_packing_table().porosity
+}
 
 /// The bridge law of a run (the three of the bridge-law study).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -95,7 +106,7 @@ impl RevSpec {
     /// Estimated particle-steps of the run (equilibration + pull), for scheduling and for
     /// the `--full` time estimate.
     pub fn estimated_cost(&self) -> f64 {
-        let pull = self.max_displacement_ratio * RADIUS / (self.velocity * self.dt);
+        let pull = self.max_displacement_ratio * radius() / (self.velocity * self.dt);
         let eq = EQUILIBRATION_STEPS_AT_REF_DT * REF_DT / self.dt;
         self.particles as f64 * (pull + eq)
     }
@@ -185,16 +196,16 @@ impl RevOutcome {
         inertial_number(
             self.spec.velocity,
             self.height,
-            SeedRevParams::default().density,
+            rev_tensile().particles.density,
             self.strength(),
         )
     }
 }
 
-/// I = (v / H) d sqrt(rho / sigma), d = 2 [`RADIUS`] (GDR MiDi 2004); `sigma` clamped to
+/// I = (v / H) d sqrt(rho / sigma), d = 2 [`radius`] (GDR MiDi 2004); `sigma` clamped to
 /// 1e-30 Pa so that a zero strength gives a large, finite number.
 pub fn inertial_number(velocity: f64, height: f64, density: f64, sigma: f64) -> f64 {
-    velocity / height * 2.0 * RADIUS * (density / sigma.max(1e-30)).sqrt()
+    velocity / height * 2.0 * radius() * (density / sigma.max(1e-30)).sqrt()
 }
 
 /// What an energy-balance run gave.
@@ -259,12 +270,13 @@ impl Outcome {
 }
 
 /// The critical time step of the seed's REV, pi sqrt(m*/K_n) with m* = m / 2 the reduced
-/// mass of two equal spheres of [`RADIUS`] and [`SeedRevParams::default`]'s density and
-/// stiffness (physics.md section 6; what `Simulation::time_step_check` reports) [s].
+/// mass of two equal spheres of [`radius`] and the shipped scene's density and stiffness
+/// (physics.md section 6; what `Simulation::time_step_check` reports) [s].
 pub fn critical_step() -> f64 {
-    let p = SeedRevParams::default();
-    let m = p.density * 4.0 / 3.0 * std::f64::consts::PI * RADIUS.powi(3);
-    std::f64::consts::PI * (0.5 * m / p.stiffness).sqrt()
+    let seed = rev_tensile();
+    let stiffness = seed.contact.stiffness.expect("the seed's contact is linear");
+    let m = seed.particles.density * 4.0 / 3.0 * std::f64::consts::PI * radius().powi(3);
+    std::f64::consts::PI * (0.5 * m / stiffness).sqrt()
 }
 
 /// Steps between two samples of the tensile curve: one sample per [`SAMPLE_SPACING_RATIO`]
@@ -272,19 +284,19 @@ pub fn critical_step() -> f64 {
 /// depend on where the pull ends, so two runs that differ only in their end have the same
 /// samples up to the shorter end.
 pub fn sample_every(spec: &RevSpec) -> u64 {
-    let steps = SAMPLE_SPACING_RATIO * RADIUS / (spec.velocity * spec.dt);
+    let steps = SAMPLE_SPACING_RATIO * radius() / (spec.velocity * spec.dt);
     (steps.round() as u64).clamp(1, 5000)
 }
 
 /// Displacement between two samples of a curve, over R (0.002: 300 samples over 0.6 R).
 pub const SAMPLE_SPACING_RATIO: f64 = 0.002;
 
-/// A packing of the seed's spheres at porosity 0.5, periodic in x and y, walled in z.
+/// A packing of the seed's spheres at the seed's porosity, periodic in x and y, walled in z.
 pub fn seed_packing(particles: usize, seed: u64) -> Result<Packing> {
     let request = PackRequest {
         count: particles,
-        porosity: POROSITY,
-        sizes: SizeDistribution::Mono { radius: RADIUS },
+        porosity: porosity(),
+        sizes: SizeDistribution::Mono { radius: radius() },
         periodic: [true, true, false],
         seed,
     };
@@ -292,77 +304,11 @@ pub fn seed_packing(particles: usize, seed: u64) -> Result<Packing> {
     Ok(p)
 }
 
-/// The seed REV's contact law and capillary stage type for bridge law `L`.
-pub type Rev<L> = Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<L>>;
-
-/// Builds the seed's REV on `packing` with bridge `law` and time step `dt`, as
-/// [`caking_engine::protocol::seed_rev`] does (same materials, [`SeedRevParams::default`]);
-/// `conservative` switches the dashpots and the friction off (for the energy balance).
-pub fn build_rev<L: BridgeLaw>(
-    packing: &Packing,
-    law: L,
-    saturation: f64,
-    dt: f64,
-    conservative: bool,
-) -> Result<Rev<L>> {
-    let params = SeedRevParams::default();
-    let d = packing.domain();
-    let domain = Domain::new(
-        Vec3::new(d.min[0], d.min[1], d.min[2]),
-        Vec3::new(d.max[0], d.max[1], d.max[2]),
-        [true, true, false],
-    )?;
-    let spheres: Vec<Sphere> = packing
-        .centres()
-        .iter()
-        .zip(packing.radii())
-        .map(|(c, &r)| Sphere::at_rest(Vec3::new(c[0], c[1], c[2]), r, params.density))
-        .collect();
-    let (damping, friction) = if conservative {
-        (0.0, 0.0)
-    } else {
-        (params.damping_ratio, params.friction)
-    };
-    let contact = Composed {
-        normal: LinearSpringDashpot::new(params.stiffness, damping)?,
-        tangential: Coulomb::new(friction, 2.0 / 7.0, damping)?,
-    };
-    let stage = CapillaryStage::new(
-        law,
-        CapillaryParams {
-            surface_tension: params.surface_tension,
-            contact_angle: params.contact_angle,
-            formation: Formation::Condensation {
-                cutoff_ratio: params.cutoff_ratio,
-            },
-            volume: VolumeRule::Saturation(saturation),
-            viscous_damping: 0.0,
-        },
-    )?;
-    let settings = Settings {
-        dt,
-        skin: None,
-        gravity: None,
-        damping: None,
-        walls: vec![],
-        threads: 1,
-        energy: false,
-    };
-    Ok(Simulation::new(
-        Particles::new(&spheres)?,
-        domain,
-        contact,
-        stage,
-        settings,
-    )?)
-}
-
-/// The scene of a tensile spec on `packing`: the seed's REV ([`caking_scene::seed::rev_tensile`],
-/// the shipped scene) with the packing's spheres and box, the spec's saturation, law, time
-/// step, speed, end and sampling.
-pub fn rev_scene(packing: &Packing, spec: &RevSpec) -> SceneFile {
-    let mut f = caking_scene::seed::rev_tensile();
-    f.simulation.dt = spec.dt;
+/// The seed's REV ([`caking_scene::seed::rev_tensile`], the shipped scene) with the spheres
+/// and box of `packing`, time step `dt`, one thread.
+fn seed_scene_on(packing: &Packing, dt: f64) -> SceneFile {
+    let mut f = rev_tensile();
+    f.simulation.dt = dt;
     f.simulation.threads = Some(1);
     let d = packing.domain();
     f.domain.min = Some(d.min.to_array());
@@ -380,6 +326,14 @@ pub fn rev_scene(packing: &Packing, spec: &RevSpec) -> SceneFile {
             })
             .collect(),
     );
+    f
+}
+
+/// The scene of a tensile spec on `packing`: the seed's REV ([`caking_scene::seed::rev_tensile`],
+/// the shipped scene) with the packing's spheres and box, the spec's saturation, law, time
+/// step, speed, end and sampling.
+pub fn rev_scene(packing: &Packing, spec: &RevSpec) -> SceneFile {
+    let mut f = seed_scene_on(packing, spec.dt);
     if let Some(c) = f.capillary.as_mut() {
         c.law = spec.law.name().to_string();
     }
@@ -448,65 +402,146 @@ pub fn run_rev(spec: &RevSpec, progress: &mut dyn FnMut(f64)) -> Result<RevOutco
     run_rev_on(&packing, spec, progress)
 }
 
-/// Capillary force on every particle [N].
-fn capillary_forces<W: Wetting>(wetting: &W, n: usize) -> Vec<Vec3> {
-    (0..n)
-        .map(|i| {
-            let mut f = Vec3::ZERO;
-            wetting.add_forces(i, &mut f);
-            f
-        })
-        .collect()
+/// The scene of an energy-balance spec on `packing`: the seed's REV with the packing, the
+/// spec's step and saturation (toroidal bridges), the dashpots and the friction off (normal
+/// and tangential damping ratios 0, friction coefficient 0), then plain steps for the
+/// spec's duration with a series row after every step (where the work is summed).
+pub fn energy_scene(packing: &Packing, spec: &EnergySpec) -> SceneFile {
+    let mut f = seed_scene_on(packing, spec.dt);
+    f.contact.damping_ratio = Some(0.0);
+    f.friction = Some(FrictionTable {
+        coefficient: 0.0,
+        stiffness_ratio: None,
+        damping_ratio: Some(0.0),
+    });
+    if let Some(c) = f.capillary.as_mut() {
+        c.law = "toroidal".into();
+    }
+    f.phases.retain(|p| matches!(p, PhaseTable::DistributeLiquid(_)));
+    if let Some(l) = f.distribute_liquid_mut() {
+        l.saturation = Some(spec.saturation);
+        l.humidity = None;
+    }
+    f.phases.push(PhaseTable::Run(RunTable {
+        steps: energy_steps(spec),
+    }));
+    f.output = Some(OutputTable {
+        csv_every: Some(1),
+        vtk_every: None,
+        checkpoint_every: None,
+    });
+    f
 }
 
-/// The energy-balance run of `spec` (toroidal bridges): E_0 + W_capillary - KE - E_elastic
-/// with W summed per step as (F_old + F_new) / 2 . dx (trapezoidal, the integrator's
-/// order), dx the minimum-image displacement of the step. The engine's own account
-/// (`Settings::energy`) is not used: it is never switched on by `Simulation::new` at
-/// present (reported to the engine's owner).
+/// Steps of an energy-balance run: its duration over its step, rounded.
+fn energy_steps(spec: &EnergySpec) -> u64 {
+    (spec.duration / spec.dt).round() as u64
+}
+
+/// The experiment runner's observer of an energy-balance run: from the state after the
+/// liquid phase (the last row of that phase), the capillary work summed per step as
+/// (F_old + F_new) / 2 . dx (trapezoidal, the integrator's order), dx the minimum-image
+/// displacement of the step; the balance's relative error sampled every 10 steps and at the
+/// last.
+struct EnergyBalance {
+    domain: Domain,
+    steps: u64,
+    /// Kinetic + elastic energy after the liquid phase [J].
+    initial: f64,
+    /// Live bridges after the liquid phase.
+    bridges: usize,
+    first_step: u64,
+    position: Vec<Vec3>,
+    capillary: Vec<Vec3>,
+    work: f64,
+    max_relative_error: f64,
+}
+
+impl EnergyBalance {
+    fn new(domain: Domain, steps: u64) -> Self {
+        EnergyBalance {
+            domain,
+            steps,
+            initial: 0.0,
+            bridges: 0,
+            first_step: 0,
+            position: Vec::new(),
+            capillary: Vec::new(),
+            work: 0.0,
+            max_relative_error: 0.0,
+        }
+    }
+
+    /// |E_0 + W - KE - E_el| of the state `sim` [J].
+    fn error(&self, sim: &dyn Dynamics) -> f64 {
+        let o = sim.observe();
+        (self.initial + self.work - o.kinetic_energy - o.elastic_energy).abs()
+    }
+}
+
+impl Observer for EnergyBalance {
+    // `u64::is_multiple_of` needs Rust 1.87; the workspace's rust-version is 1.85.
+    #[allow(clippy::manual_is_multiple_of)]
+    fn series(&mut self, sim: &dyn Dynamics, phase: &str) -> Result<(), String> {
+        if phase == "distribute_liquid" {
+            // Before and after the liquid phase: the row after it is the start.
+            let o = sim.observe();
+            self.initial = o.kinetic_energy + o.elastic_energy;
+            self.bridges = sim.bridges().len();
+            self.first_step = sim.step();
+            self.position = sim.particles().position.clone();
+            self.capillary = sim.capillary_forces();
+            return Ok(());
+        }
+        let position = &sim.particles().position;
+        let capillary = sim.capillary_forces();
+        for i in 0..position.len() {
+            let dx = self.domain.min_image(position[i] - self.position[i]);
+            self.work += 0.5 * (self.capillary[i] + capillary[i]).dot(dx);
+        }
+        self.position.clone_from(position);
+        self.capillary = capillary;
+        let step = sim.step() - self.first_step;
+        if (step % 10 == 0 || step == self.steps) && self.work > 0.0 {
+            self.max_relative_error = self.max_relative_error.max(self.error(sim) / self.work);
+        }
+        Ok(())
+    }
+}
+
+/// The energy-balance run of `spec` (toroidal bridges; [`energy_scene`]) through the
+/// experiment runner: E_0 + W_capillary - KE - E_elastic with W summed per step by the
+/// observer ([`EnergyBalance`]). Bridges form by condensation only at the liquid phase, so
+/// the ruptures are the bridges lost since. The engine's own account (`[simulation]
+/// energy`) is not used: it starts at construction, before the liquid phase places the
+/// bridges.
 pub fn run_energy(spec: &EnergySpec) -> Result<EnergyOutcome> {
     let t = Instant::now();
     let packing = seed_packing(spec.particles, spec.seed)?;
-    let mut sim = build_rev(&packing, Toroidal::boundary(), spec.saturation, spec.dt, true)?;
-    let params = SeedRevParams::default();
-    distribute_liquid(&mut sim, spec.saturation, params.cutoff_ratio)?;
-    let ruptures0 = sim.wetting.ruptures;
-    let n = sim.particles.len();
+    let name = std::path::Path::new("study-energy.toml");
+    let scene =
+        caking_scene::seed::lower_value(name, std::path::Path::new("."), &energy_scene(&packing, spec))?;
+    let mut experiment = Experiment::new(&scene, Some(1))?;
+    let mut balance = EnergyBalance::new(scene.domain, energy_steps(spec));
+    experiment.run(&mut balance)?;
+    let sim = experiment.sim().as_dynamics();
     let o = sim.observe();
-    let initial = o.kinetic_energy + o.elastic_energy;
-    let mut work = 0.0;
-    let mut f_old = capillary_forces(&sim.wetting, n);
-    let steps = (spec.duration / spec.dt).round() as u64;
-    let mut max_rel: f64 = 0.0;
-    for step in 1..=steps {
-        let x_old = sim.particles.position.clone();
-        sim.advance()?;
-        let f_new = capillary_forces(&sim.wetting, n);
-        for i in 0..n {
-            let dx = sim.domain.min_image(sim.particles.position[i] - x_old[i]);
-            work += 0.5 * (f_old[i] + f_new[i]).dot(dx);
-        }
-        f_old = f_new;
-        if step % 10 == 0 || step == steps {
-            let o = sim.observe();
-            let err = (initial + work - o.kinetic_energy - o.elastic_energy).abs();
-            if work > 0.0 {
-                max_rel = max_rel.max(err / work);
-            }
-        }
-    }
-    let o = sim.observe();
-    let err = (initial + work - o.kinetic_energy - o.elastic_energy).abs();
+    let work = balance.work;
+    let err = balance.error(sim);
     Ok(EnergyOutcome {
         spec: spec.clone(),
         critical_dt: sim.time_step_check().critical,
-        initial,
+        initial: balance.initial,
         work_capillary: work,
         kinetic: o.kinetic_energy,
         elastic: o.elastic_energy,
-        max_relative_error: max_rel,
+        max_relative_error: balance.max_relative_error,
         final_relative_error: if work > 0.0 { err / work } else { f64::INFINITY },
-        ruptures: sim.wetting.ruptures - ruptures0,
+        ruptures: balance
+            .bridges
+            .checked_sub(sim.bridges().len())
+            .context("bridges formed after the liquid phase (condensation forms them only there)")?
+            as u64,
         wall_time_s: t.elapsed().as_secs_f64(),
     })
 }

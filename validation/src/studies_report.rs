@@ -277,7 +277,7 @@ pub fn studies_section(
          |---|---|---|---|---|---|---|\n",
         cfg.speed_particles,
         cfg.seed,
-        slowest.height / crate::studies::RADIUS,
+        slowest.height / crate::studies::radius(),
         100.0 * cfg.saturation,
         DEFAULT_DT,
         slowest.spec.velocity,

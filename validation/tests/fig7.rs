@@ -6,7 +6,7 @@
 use std::f64::consts::PI;
 
 use caking_validation::fig7::{
-    curve_table, figure7_section, run_rev_on, seed_packing, Fig7Config, MULTIPLES, NU_REF, RADIUS,
+    curve_table, figure7_section, radius, run_rev_on, seed_packing, Fig7Config, MULTIPLES, NU_REF,
 };
 use caking_validation::report::Report;
 use caking_validation::studies::{run_jobs, Law, RevSpec};
@@ -37,7 +37,7 @@ fn strength_rises_with_saturation_and_rumpf_uses_the_runs_statistics() {
         assert!(run.equilibrium.converged, "{:?}", run.equilibrium);
         let pk = run.curve.peak_sample();
         // physics.md section 8 by hand: ((1 - eps)/pi) k F / d^2 and ((1 - eps)/eps) F / d^2.
-        let d = 2.0 * RADIUS;
+        let d = 2.0 * radius();
         let by_hand_k = (1.0 - 0.5) / PI * pk.coordination * pk.mean_bridge_force / (d * d);
         let by_hand_eps = pk.mean_bridge_force / (d * d);
         // The packing's porosity is 0.5 to rounding (caking-packing sizes the box exactly).

@@ -1,26 +1,117 @@
 //! The study machinery on tiny REVs (tens to hundreds of particles): a run through the
-//! experiment runner gives the bits of the protocol sequenced by hand, the job pool gives the sequential results in job order
-//! and runs identical jobs once, the energy error of the conservative REV falls with the
+//! experiment runner gives the bits of the protocol sequenced by hand, and an energy-balance
+//! run the bits of the conservative run stepped by hand; the job pool gives the sequential
+//! results in job order and runs identical jobs once, the energy error of the conservative REV falls with the
 //! time step as velocity Verlet's should, the other laws run, the helpers match hand
 //! values, and the studies section writes its tables and plots.
 
 use caking_capillary::closed_form::WillettNumeric;
 use caking_capillary::tabulated::TabulatedExact;
+use caking_capillary::toroidal::Toroidal;
 use caking_capillary::BridgeLaw;
 use caking_engine::protocol::{
-    distribute_liquid, equilibrate, seed_rev, tensile, EquilibrateOptions, Equilibrium, Layers, LiquidReport,
-    SeedRevParams, TensileCurve, TensileOptions,
+    distribute_liquid, equilibrate, tensile, EquilibrateOptions, Equilibrium, Layers, LiquidReport,
+    TensileCurve, TensileOptions,
 };
-use caking_engine::{Domain, Vec3};
+use caking_engine::{
+    CapillaryParams, CapillaryStage, Composed, Coulomb, Domain, Formation, LinearSpringDashpot, Particles,
+    Settings, Simulation, Sphere, Vec3, VolumeRule, Wetting,
+};
 use caking_packing::Packing;
+use caking_scene::seed::rev_tensile;
 use caking_validation::fig7::NU_REF;
 use caking_validation::report::Report;
 use caking_validation::studies::{
-    build_rev, cheapest_within, critical_step, inertial_number, mean_std, run_energy, run_job, run_jobs,
-    run_rev_on, sample_every, seed_packing, EnergySpec, Job, Law, Rev, RevSpec, RADIUS,
+    cheapest_within, critical_step, inertial_number, mean_std, run_energy, run_job, run_jobs, run_rev_on,
+    sample_every, seed_packing, EnergySpec, Job, Law, RevSpec,
 };
 use caking_validation::studies_report::{studies_section, StudyConfig};
 use rstest::rstest;
+
+/// The seed REV's contact law and capillary stage type for bridge law `L`.
+type Rev<L> = Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<L>>;
+
+/// The seed's REV built by hand on the engine, the reference the runner is checked against:
+/// the spheres and box of `packing` with the shipped scene's values (density, periodicity,
+/// linear contact, friction with the scene's defaults K_t/K_n = 2/7 and tangential damping
+/// ratio 1, surface tension, contact angle, condensation cut-off), bridges of `law` at
+/// `saturation`, time step `dt`, one thread; `conservative` switches the dashpots and the
+/// friction off.
+fn build_rev<L: BridgeLaw>(
+    packing: &Packing,
+    law: L,
+    saturation: f64,
+    dt: f64,
+    conservative: bool,
+) -> Rev<L> {
+    let seed = rev_tensile();
+    let capillary = seed.capillary.expect("the seed's REV is wet");
+    let friction = seed.friction.expect("the seed's REV has friction");
+    let d = packing.domain();
+    let domain = Domain::new(d.min, d.max, seed.domain.periodic.expect("given")).unwrap();
+    let spheres: Vec<Sphere> = packing
+        .centres()
+        .iter()
+        .zip(packing.radii())
+        .map(|(c, &r)| Sphere::at_rest(Vec3::new(c[0], c[1], c[2]), r, seed.particles.density))
+        .collect();
+    let (normal_damping, mu, tangential_damping) = if conservative {
+        (0.0, 0.0, 0.0)
+    } else {
+        (
+            seed.contact.damping_ratio.expect("given"),
+            friction.coefficient,
+            friction.damping_ratio.unwrap_or(1.0),
+        )
+    };
+    let contact = Composed {
+        normal: LinearSpringDashpot::new(seed.contact.stiffness.expect("given"), normal_damping).unwrap(),
+        tangential: Coulomb::new(
+            mu,
+            friction.stiffness_ratio.unwrap_or(2.0 / 7.0),
+            tangential_damping,
+        )
+        .unwrap(),
+    };
+    let stage = CapillaryStage::new(
+        law,
+        CapillaryParams {
+            surface_tension: capillary.surface_tension.expect("given"),
+            contact_angle: capillary.contact_angle_deg.expect("given").to_radians(),
+            formation: Formation::Condensation {
+                cutoff_ratio: cutoff_ratio(),
+            },
+            volume: VolumeRule::Saturation(saturation),
+            viscous_damping: 0.0,
+        },
+    )
+    .unwrap();
+    let settings = Settings {
+        dt,
+        skin: None,
+        gravity: None,
+        damping: None,
+        walls: vec![],
+        threads: 1,
+        energy: false,
+    };
+    Simulation::new(
+        Particles::new(&spheres).unwrap(),
+        domain,
+        contact,
+        stage,
+        settings,
+    )
+    .unwrap()
+}
+
+/// The shipped scene's condensation cut-off over R.
+fn cutoff_ratio() -> f64 {
+    rev_tensile()
+        .capillary
+        .and_then(|c| c.cutoff_ratio)
+        .expect("given")
+}
 
 fn spec(particles: usize, seed: u64, law: Law) -> RevSpec {
     RevSpec {
@@ -42,8 +133,7 @@ fn by_hand<L: BridgeLaw>(
     packing: &Packing,
     s: &RevSpec,
 ) -> (LiquidReport, Equilibrium, TensileCurve, f64) {
-    let params = SeedRevParams::default();
-    let liquid = distribute_liquid(&mut sim, s.saturation, params.cutoff_ratio).unwrap();
+    let liquid = distribute_liquid(&mut sim, s.saturation, cutoff_ratio()).unwrap();
     let layers = Layers::fix(&mut sim, 2.0 * packing.mean_radius()).unwrap();
     let eq = equilibrate(&mut sim, &EquilibrateOptions::default()).unwrap();
     let options = TensileOptions {
@@ -59,8 +149,8 @@ fn by_hand<L: BridgeLaw>(
 
 /// A study run goes through the experiment runner (the shipped scene with the spec's
 /// packing, saturation, law, step and speed), as `caking run` runs a scene; the protocol
-/// sequenced by hand on the engine (the studies' path before: the engine's `seed_rev` for
-/// the toroidal law, [`build_rev`] with the concrete law for the others) gives the same
+/// sequenced by hand on the REV built by hand ([`build_rev`], the studies' path before)
+/// gives the same
 /// liquid, equilibrium and curve, bit for bit, on a 200-particle REV. So figure 7 and the
 /// studies, which call [`run_rev_on`], give the numbers they gave before.
 #[rstest]
@@ -75,33 +165,17 @@ fn the_runner_gives_the_bits_of_the_protocol_sequenced_by_hand(#[case] law: Law)
     let packing = seed_packing(200, 11).unwrap();
     let ours = run_rev_on(&packing, &s, &mut |_| {}).unwrap();
     let theirs = match law {
-        Law::Toroidal => {
-            let d = packing.domain();
-            let domain = Domain::new(
-                Vec3::new(d.min[0], d.min[1], d.min[2]),
-                Vec3::new(d.max[0], d.max[1], d.max[2]),
-                [true, true, false],
-            )
-            .unwrap();
-            let centres: Vec<Vec3> = packing
-                .centres()
-                .iter()
-                .map(|c| Vec3::new(c[0], c[1], c[2]))
-                .collect();
-            let params = SeedRevParams::default();
-            let sim = seed_rev(&centres, packing.radii(), domain, s.saturation, &params).unwrap();
-            by_hand(sim, &packing, &s)
-        }
+        Law::Toroidal => by_hand(
+            build_rev(&packing, Toroidal::boundary(), s.saturation, s.dt, false),
+            &packing,
+            &s,
+        ),
         Law::Tabulated => {
             let law = TabulatedExact::shared().clone();
-            by_hand(
-                build_rev(&packing, law, s.saturation, s.dt, false).unwrap(),
-                &packing,
-                &s,
-            )
+            by_hand(build_rev(&packing, law, s.saturation, s.dt, false), &packing, &s)
         }
         Law::WillettNumeric => by_hand(
-            build_rev(&packing, WillettNumeric, s.saturation, s.dt, false).unwrap(),
+            build_rev(&packing, WillettNumeric, s.saturation, s.dt, false),
             &packing,
             &s,
         ),
@@ -111,6 +185,90 @@ fn the_runner_gives_the_bits_of_the_protocol_sequenced_by_hand(#[case] law: Law)
     assert_eq!(ours.equilibrium, theirs.1);
     assert_eq!(ours.curve, theirs.2);
     assert_eq!(ours.critical_dt, theirs.3);
+}
+
+/// The energy balance of `spec` stepped by hand on the conservative REV built by hand (the
+/// studies' path before they went through the runner): liquid, then steps with the
+/// capillary work summed per step as (F_old + F_new) / 2 . dx. Returns (critical step,
+/// initial energy, work, kinetic and elastic energy at the end, largest and final relative
+/// error, ruptures).
+fn energy_by_hand(spec: &EnergySpec) -> (f64, f64, f64, f64, f64, f64, f64, u64) {
+    let packing = seed_packing(spec.particles, spec.seed).unwrap();
+    let mut sim = build_rev(&packing, Toroidal::boundary(), spec.saturation, spec.dt, true);
+    distribute_liquid(&mut sim, spec.saturation, cutoff_ratio()).unwrap();
+    let forces = |sim: &Rev<Toroidal>| -> Vec<Vec3> {
+        (0..sim.particles.len())
+            .map(|i| {
+                let mut f = Vec3::ZERO;
+                sim.wetting.add_forces(i, &mut f);
+                f
+            })
+            .collect()
+    };
+    let ruptures0 = sim.wetting.ruptures;
+    let o = sim.observe();
+    let initial = o.kinetic_energy + o.elastic_energy;
+    let (mut work, mut max_rel) = (0.0, 0.0f64);
+    let mut f_old = forces(&sim);
+    let steps = (spec.duration / spec.dt).round() as u64;
+    for step in 1..=steps {
+        let x_old = sim.particles.position.clone();
+        sim.advance().unwrap();
+        let f_new = forces(&sim);
+        for i in 0..sim.particles.len() {
+            let dx = sim.domain.min_image(sim.particles.position[i] - x_old[i]);
+            work += 0.5 * (f_old[i] + f_new[i]).dot(dx);
+        }
+        f_old = f_new;
+        if (step % 10 == 0 || step == steps) && work > 0.0 {
+            let o = sim.observe();
+            max_rel = max_rel.max((initial + work - o.kinetic_energy - o.elastic_energy).abs() / work);
+        }
+    }
+    let o = sim.observe();
+    let err = (initial + work - o.kinetic_energy - o.elastic_energy).abs();
+    (
+        sim.time_step_check().critical,
+        initial,
+        work,
+        o.kinetic_energy,
+        o.elastic_energy,
+        max_rel,
+        err / work,
+        sim.wetting.ruptures - ruptures0,
+    )
+}
+
+/// An energy-balance run goes through the experiment runner (the shipped scene with the
+/// dashpots and the friction off, the liquid, then plain steps, the work summed by an
+/// observer); the run stepped by hand on the REV built by hand gives the same energies,
+/// errors and ruptures, bit for bit, on a 40-particle REV whose bridges rupture.
+#[test]
+fn the_runner_gives_the_bits_of_the_energy_balance_stepped_by_hand() {
+    let spec = EnergySpec {
+        particles: 40,
+        seed: 4,
+        saturation: 4.0 * NU_REF,
+        dt: 1e-8,
+        duration: 20.0 * critical_step(),
+    };
+    let ours = run_energy(&spec).unwrap();
+    let theirs = energy_by_hand(&spec);
+    assert!(theirs.7 > 0, "the case has ruptures");
+    assert!(ours.work_capillary > 0.0);
+    assert_eq!(
+        (
+            ours.critical_dt,
+            ours.initial,
+            ours.work_capillary,
+            ours.kinetic,
+            ours.elastic,
+            ours.max_relative_error,
+            ours.final_relative_error,
+            ours.ruptures
+        ),
+        theirs
+    );
 }
 
 /// The pool returns what sequential runs give, in job order, and a repeated job is the same
@@ -203,20 +361,12 @@ fn critical_step_and_inertial_number_match_hand_values() {
     // pi sqrt(3.7482e-16) = 6.0822e-8 s (by hand, 5 figures).
     assert!((critical_step() / 6.0822e-8 - 1.0).abs() < 1e-4);
     let packing = seed_packing(40, 1).unwrap();
-    let sim = build_rev(
-        &packing,
-        caking_capillary::toroidal::Toroidal::boundary(),
-        NU_REF,
-        2.5e-9,
-        false,
-    )
-    .unwrap();
+    let sim = build_rev(&packing, Toroidal::boundary(), NU_REF, 2.5e-9, false);
     // The engine computes the same formula: rounding only.
     assert!((sim.time_step_check().critical / critical_step() - 1.0).abs() < 1e-12);
     // I = (v / H) d sqrt(rho / sigma): 0.1 m/s, H = 1e-4 m, d = 4.57e-6 m, rho = 1500,
     // sigma = 1.5e4 Pa: 1e3 x 4.57e-6 x 0.31623 = 1.4452e-3.
     assert!((inertial_number(0.1, 1e-4, 1500.0, 1.5e4) / 1.4452e-3 - 1.0).abs() < 1e-4);
-    let _ = RADIUS;
 }
 
 #[rstest]
