@@ -13,7 +13,6 @@ use crate::contact::ContactLaw;
 use crate::error::{require_positive, EngineError};
 use crate::particles::Motion;
 use crate::sim::Simulation;
-use crate::vec3::Vec3;
 
 pub use crate::tensile::{
     measure, tensile, tensile_observed, Layers, Pull, Role, StressSample, TensileCurve, TensileOptions,
@@ -305,106 +304,6 @@ impl Rest {
         });
         Ok((sample, end))
     }
-}
-
-/// The seed's REV materials and numerics (seed section 3.2; physics.md sections 6-7):
-/// linear spring-dashpot K_n = 100 N/m at critical damping, Coulomb friction, toroidal
-/// bridges (seed eqs. 1-4, 6) formed by condensation within 0.3 R, water.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SeedRevParams {
-    /// Density [kg/m^3] (the seed: 1500).
-    pub density: f64,
-    /// Normal stiffness K_n [N/m] (physics.md section 6: 100).
-    pub stiffness: f64,
-    /// Normal and tangential damping ratio (the seed: 1, critical).
-    pub damping_ratio: f64,
-    /// Friction coefficient (0.3, as the shipped seed-rev-wet scene).
-    pub friction: f64,
-    /// Surface tension [N/m] (water: 0.072).
-    pub surface_tension: f64,
-    /// Contact angle [rad] (0).
-    pub contact_angle: f64,
-    /// Condensation cut-off over R (the seed: 0.3).
-    pub cutoff_ratio: f64,
-    /// Time step [s]: 2.5e-9 = 0.04 of pi sqrt(m*/K_n) (at 5e-9 the frictional wet REV
-    /// does not come to rest; see the protocol tests).
-    pub dt: f64,
-    /// Worker threads.
-    pub threads: usize,
-}
-
-impl Default for SeedRevParams {
-    fn default() -> Self {
-        SeedRevParams {
-            density: 1500.0,
-            stiffness: 100.0,
-            damping_ratio: 1.0,
-            friction: 0.3,
-            surface_tension: 0.072,
-            contact_angle: 0.0,
-            cutoff_ratio: 0.3,
-            dt: 2.5e-9,
-            threads: 1,
-        }
-    }
-}
-
-/// The simulation type of the seed's REV.
-pub type SeedRev = Simulation<
-    crate::contact::Composed<crate::contact::LinearSpringDashpot, crate::contact::Coulomb>,
-    CapillaryStage<caking_capillary::toroidal::Toroidal>,
->;
-
-/// Builds the seed's REV from sphere centres and radii [m] in `domain` (which must be open
-/// in z for [`tensile`]), wetted at `saturation` by the stage's condensation rule.
-pub fn seed_rev(
-    centres: &[Vec3],
-    radii: &[f64],
-    domain: crate::domain::Domain,
-    saturation: f64,
-    params: &SeedRevParams,
-) -> Result<SeedRev, EngineError> {
-    use crate::capillary::CapillaryParams;
-    use crate::contact::{Composed, Coulomb, LinearSpringDashpot};
-    if centres.len() != radii.len() {
-        return Err(EngineError::InvalidSetup(format!(
-            "seed_rev: {} centres but {} radii",
-            centres.len(),
-            radii.len()
-        )));
-    }
-    let spheres: Vec<crate::particles::Sphere> = centres
-        .iter()
-        .zip(radii)
-        .map(|(&c, &r)| crate::particles::Sphere::at_rest(c, r, params.density))
-        .collect();
-    let particles = crate::particles::Particles::new(&spheres)?;
-    let contact = Composed {
-        normal: LinearSpringDashpot::new(params.stiffness, params.damping_ratio)?,
-        tangential: Coulomb::new(params.friction, 2.0 / 7.0, params.damping_ratio)?,
-    };
-    let stage = CapillaryStage::new(
-        caking_capillary::toroidal::Toroidal::boundary(),
-        CapillaryParams {
-            surface_tension: params.surface_tension,
-            contact_angle: params.contact_angle,
-            formation: Formation::Condensation {
-                cutoff_ratio: params.cutoff_ratio,
-            },
-            volume: VolumeRule::Saturation(saturation),
-            viscous_damping: 0.0,
-        },
-    )?;
-    let settings = crate::sim::Settings {
-        dt: params.dt,
-        skin: None,
-        gravity: None,
-        damping: None,
-        walls: vec![],
-        threads: params.threads,
-        energy: false,
-    };
-    Simulation::new(particles, domain, contact, stage, settings)
 }
 
 /// What [`distribute_humidity`] did.
