@@ -1,8 +1,8 @@
 //! The seed's REV (seed section 3.2, physics.md sections 6-7), defined once: the shipped
 //! scene `scenes/rev-tensile.toml`, built into the library. `caking tensile`, validation's
-//! figure 7 and studies, the peer REV comparison and the benches start from
+//! figure 7, studies and energy-balance runs, and `cargo xtask bench` start from
 //! [`rev_tensile`] and change the values they vary (particles, seed, liquid, speed, time
-//! step, law), so the materials are written in one place.
+//! step, law, phases), so the materials are written in one place.
 
 use std::path::Path;
 
