@@ -121,7 +121,7 @@ pub fn scene_file(scene: &BenchScene, csv_name: &str, law: &str) -> SceneFile {
     f.contact.model = "linear".into();
     f.contact.stiffness = Some(scene.stiffness);
     f.contact.damping_ratio = Some(scene.damping_ratio);
-    f.friction = (law != "dry-frictionless").then(|| FrictionTable {
+    f.friction = (law != "dry-frictionless").then_some(FrictionTable {
         coefficient: scene.friction,
         stiffness_ratio: Some(scene.tangential_stiffness_ratio),
         damping_ratio: Some(scene.tangential_damping_ratio),
