@@ -41,6 +41,11 @@ pub mod tabulated;
 pub mod toroidal;
 
 pub use error::CapillaryError;
+
+/// Surface tensions the project accepts [N/m], in `caking bridge` and in scenes: liquids lie
+/// between about 0.01 (liquid gases) and 0.6 (mercury); the bound keeps the forces of tiny
+/// particles representable and refuses a mistyped exponent.
+pub const SURFACE_TENSION_RANGE: (f64, f64) = (1e-6, 10.0);
 pub use law::{
     force_star, particle_volume, AnyLaw, BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, LawKind,
     NoBridgeReason, SuctionBridge, SuctionLaw,

@@ -8,6 +8,7 @@ use std::io::Write;
 
 use caking_capillary::law::AnyLaw;
 use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome, LawKind, NoBridgeReason};
+use caking_packing::RADIUS_RANGE;
 use serde::Serialize;
 
 use crate::args::shown;
@@ -59,13 +60,13 @@ pub struct BridgeArgs {
     #[arg(long, allow_hyphen_values = true, requires = "gap_to", conflicts_with_all = ["gap", "gap_star", "gap_star_from"])]
     gap_from: Option<f64>,
     /// Sweep: last gap [m].
-    #[arg(long, allow_hyphen_values = true, requires = "gap_from")]
+    #[arg(long, allow_hyphen_values = true, requires = "gap_from", conflicts_with_all = ["gap", "gap_star", "gap_star_from"])]
     gap_to: Option<f64>,
     /// Sweep: first gap relative to the radius, s/R.
     #[arg(long, allow_hyphen_values = true, requires = "gap_star_to", conflicts_with_all = ["gap", "gap_star"])]
     gap_star_from: Option<f64>,
     /// Sweep: last gap relative to the radius, s/R.
-    #[arg(long, allow_hyphen_values = true, requires = "gap_star_from")]
+    #[arg(long, allow_hyphen_values = true, requires = "gap_star_from", conflicts_with_all = ["gap", "gap_star"])]
     gap_star_to: Option<f64>,
     /// Sweep: number of gaps, evenly spaced, ends included.
     #[arg(long, default_value_t = 50, allow_hyphen_values = true, value_parser = crate::args::points)]
@@ -124,14 +125,6 @@ fn reason_name(reason: NoBridgeReason) -> &'static str {
 fn particle_volume(radius: f64) -> f64 {
     4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)
 }
-
-/// Radii `caking bridge` accepts [m]: far wider than any powder, and narrow enough that
-/// every derived volume (R^3), gap and force stays a normal floating-point number.
-const RADIUS_RANGE: (f64, f64) = (1e-12, 1e3);
-
-/// Surface tensions `caking bridge` accepts [N/m]: liquids lie between about 0.01 (liquid
-/// gases) and 0.6 (mercury); the bound keeps forces of tiny particles representable.
-const GAMMA_RANGE: (f64, f64) = (1e-6, 10.0);
 
 fn within(name: &str, value: f64, (lo, hi): (f64, f64), unit: &str) -> Result<f64, CliError> {
     if !(value.is_finite() && (lo..=hi).contains(&value)) {
@@ -244,7 +237,12 @@ fn gaps(args: &BridgeArgs, radius: f64) -> Result<Vec<f64>, CliError> {
 pub fn main(args: BridgeArgs) -> Result<(), CliError> {
     let kind: LawKind = args.model.parse().map_err(|e| usage!("--model: {e}"))?;
     let radius = within("radius", args.radius, RADIUS_RANGE, "m")?;
-    let gamma = within("gamma", args.gamma, GAMMA_RANGE, "N/m")?;
+    let gamma = within(
+        "gamma",
+        args.gamma,
+        caking_capillary::SURFACE_TENSION_RANGE,
+        "N/m",
+    )?;
     if !args.theta.is_finite() || !(0.0..90.0).contains(&args.theta) {
         return Err(usage!(
             "--theta must be in [0, 90) degrees, got {}",

@@ -6,6 +6,7 @@ use std::time::Instant;
 use anyhow::anyhow;
 use caking_packing::{
     pack, statistics, PackRequest, Packing, PackingError, Shell, SizeDistribution, Statistics, StatsOptions,
+    MAX_POROSITY, MIN_POROSITY,
 };
 use serde_json::json;
 
@@ -43,7 +44,7 @@ pub struct PackArgs {
     )]
     radius: Option<f64>,
     /// Size distribution: mono:R, uniform:MIN,MAX or lognormal:MEDIAN,SIGMA (radii in m).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     psd: Option<String>,
     /// Seed of the random stream: the same seed gives the same file, byte for byte.
     #[arg(long, default_value_t = 1, allow_hyphen_values = true, value_parser = crate::args::seed)]
@@ -52,10 +53,10 @@ pub struct PackArgs {
     #[arg(long)]
     out: PathBuf,
     /// Periodic axes, e.g. `x,y,z` (default) or `x,y`; `none` for walls everywhere.
-    #[arg(long, conflicts_with = "walls")]
+    #[arg(long, conflicts_with = "walls", allow_hyphen_values = true)]
     periodic: Option<String>,
     /// Axes bounded by walls, e.g. `z`; the others are periodic.
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     walls: Option<String>,
     /// Also write a LIGGGHTS read_data file (units cgs, atom_style granular).
     #[arg(long)]
@@ -107,7 +108,25 @@ pub fn main(args: PackArgs) -> Result<(), CliError> {
         periodic,
         seed: args.seed,
     };
-    caking_packing::validate(&request).map_err(classify)?;
+    let p = args.porosity;
+    if !(p.is_finite() && (MIN_POROSITY..=MAX_POROSITY).contains(&p)) {
+        return Err(crate::usage!(
+            "invalid --porosity {}: must be in [{MIN_POROSITY}, {MAX_POROSITY}] (random packings of spheres)",
+            crate::args::shown(p)
+        ));
+    }
+    caking_packing::validate(&request).map_err(|e| match e {
+        PackingError::InvalidParameter { name, value, reason } => {
+            let flag = match name {
+                "n" => "--n",
+                "porosity" => "--porosity",
+                psd if psd.starts_with("psd") => "--psd",
+                _ => "--radius",
+            };
+            crate::usage!("invalid {flag} ({name} = {value}): {reason}")
+        }
+        e => classify(e),
+    })?;
     let options = StatsOptions {
         contact_tolerance: args.contact_tolerance,
         gap_cutoffs: args.gap_cutoffs.clone(),
@@ -139,7 +158,10 @@ pub fn main(args: PackArgs) -> Result<(), CliError> {
         bar.set_message(p.stage);
         bar.set_position((p.fraction * 1000.0) as u64);
     })
-    .map_err(classify)?;
+    .map_err(|e| match e {
+        PackingError::BoxTooSmall { .. } => crate::usage!("--n {}: {e}", args.n),
+        e => classify(e),
+    })?;
     bar.set_message("stats");
     let t = Instant::now();
     let stats = statistics(&packing, &options).map_err(classify)?;

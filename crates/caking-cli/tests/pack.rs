@@ -29,15 +29,15 @@ fn impossible_requests_exit_with_code_2_and_name_the_value() {
     let cases: &[(&[&str], &str)] = &[
         (
             &["--n", "100", "--porosity", "0.8", "--radius", "2e-6"],
-            "porosity = 0.8",
+            "--porosity 0.8",
         ),
         (
             &["--n", "100", "--porosity", "0.2", "--radius", "2e-6"],
-            "porosity = 0.2",
+            "--porosity 0.2",
         ),
         (
             &["--n", "100", "--porosity", "nan", "--radius", "2e-6"],
-            "porosity = NaN",
+            "--porosity NaN",
         ),
         (&["--n", "0", "--porosity", "0.5", "--radius", "2e-6"], "--n"),
         (&["--n", "-5", "--porosity", "0.5", "--radius", "2e-6"], "-5"),

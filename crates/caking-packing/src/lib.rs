@@ -92,5 +92,5 @@ pub use generate::{
     MAX_OVERLAP, MAX_POROSITY, MIN_POROSITY, RELAX_TOLERANCE,
 };
 pub use packing::Packing;
-pub use psd::{SizeDistribution, MAX_SIZE_RATIO};
+pub use psd::{SizeDistribution, MAX_SIZE_RATIO, RADIUS_RANGE};
 pub use stats::{statistics, BondOrder, Fabric, GapHistogram, Shell, Statistics, StatsOptions};

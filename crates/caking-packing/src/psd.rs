@@ -49,17 +49,26 @@ pub enum SizeDistribution {
     },
 }
 
+/// The radii a sphere may have [m]: from a picometre (below any particle) to a kilometre
+/// (beyond any granular sample), so that a mistyped exponent is refused before it makes a
+/// box or a volume overflow.
+pub const RADIUS_RANGE: (f64, f64) = (1e-12, 1e3);
+
 impl SizeDistribution {
-    /// Checks every parameter: finite, positive, ordered and within [`MAX_SIZE_RATIO`].
+    /// Checks every parameter: finite, within [`RADIUS_RANGE`], ordered and within
+    /// [`MAX_SIZE_RATIO`].
     pub fn validate(&self) -> Result<(), PackingError> {
         let positive = |name: &'static str, v: f64| {
-            if v.is_finite() && v > 0.0 {
+            if v.is_finite() && (RADIUS_RANGE.0..=RADIUS_RANGE.1).contains(&v) {
                 Ok(())
             } else {
                 Err(PackingError::invalid(
                     name,
                     format!("{v:e}"),
-                    "a radius must be finite and positive (metres)",
+                    format!(
+                        "a radius must be from {:e} to {:e} m",
+                        RADIUS_RANGE.0, RADIUS_RANGE.1
+                    ),
                 ))
             }
         };

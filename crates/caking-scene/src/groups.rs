@@ -1,5 +1,5 @@
 //! Checks of the particles a scene lists and lowering of its kinematic groups (`[[group]]`):
-//! every value finite, one group per particle, ids or a slab but not both.
+//! every value finite, one group per particle, ids or a slab but not both, no empty group.
 
 use std::path::Path;
 
@@ -9,13 +9,13 @@ use crate::file::{GroupTable, SphereTable};
 use crate::lower::{invalid_in, Group};
 use crate::SceneError;
 
-/// Checks inline spheres: finite position and velocity, finite positive radius.
+/// Checks inline spheres: finite position and velocity, a radius within the packing's
+/// `RADIUS_RANGE`.
 pub(crate) fn check_inline_spheres(path: &Path, text: &str, list: &[SphereTable]) -> Result<(), SceneError> {
     for (k, sp) in list.iter().enumerate() {
         let velocity = sp.velocity.unwrap_or([0.0; 3]);
         if !(sp.position.iter().chain(&velocity).all(|v| v.is_finite())
-            && sp.radius.is_finite()
-            && sp.radius > 0.0)
+            && (caking_packing::RADIUS_RANGE.0..=caking_packing::RADIUS_RANGE.1).contains(&sp.radius))
         {
             return Err(invalid_in(
                 path,
@@ -24,8 +24,11 @@ pub(crate) fn check_inline_spheres(path: &Path, text: &str, list: &[SphereTable]
                 "spheres",
                 format!(
                     "sphere {k}: position {:?}, radius {} and velocity {velocity:?} must be finite, the \
-                 radius > 0",
-                    sp.position, sp.radius
+                 radius from {:e} to {:e} m",
+                    sp.position,
+                    sp.radius,
+                    caking_packing::RADIUS_RANGE.0,
+                    caking_packing::RADIUS_RANGE.1
                 ),
             ));
         }
@@ -125,6 +128,15 @@ pub(crate) fn lower_groups(
                 Some("x") => 0,
                 Some("y") => 1,
                 Some("z") => 2,
+                None => {
+                    return Err(at(
+                        "ids",
+                        format!(
+                            "group '{}': give its particles, as `ids` or a slab (`axis`, `min`, `max`)",
+                            g.name
+                        ),
+                    ))
+                }
                 other => {
                     return Err(at(
                         "axis",
@@ -137,6 +149,13 @@ pub(crate) fn lower_groups(
                 .filter(|&i| (lo..=hi).contains(&spheres[i].position[axis]))
                 .collect()
         };
+        if members.is_empty() {
+            // A group that moves nothing is a mistyped id list or a slab outside the box.
+            return Err(at(
+                if g.ids.is_some() { "ids" } else { "axis" },
+                format!("group '{}' holds no particle", g.name),
+            ));
+        }
         for &id in &members {
             if let Some(first) = group_of[id].filter(|&first| first != k) {
                 return Err(at(

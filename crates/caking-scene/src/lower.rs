@@ -277,6 +277,14 @@ impl Scene {
                     .law
                     .parse()
                     .map_err(|e: caking_capillary::law::UnknownLaw| bad("capillary", "law", e.to_string()))?;
+                let (g_lo, g_hi) = caking_capillary::SURFACE_TENSION_RANGE;
+                if let Some(g) = c.surface_tension.filter(|g| !(g_lo..=g_hi).contains(g)) {
+                    return Err(bad(
+                        "capillary",
+                        "surface_tension",
+                        format!("must be from {g_lo:e} to {g_hi} N/m (a liquid's), got {g}"),
+                    ));
+                }
                 let formation = match c.formation.as_deref().unwrap_or("condensation") {
                     "condensation" => Formation::Condensation {
                         cutoff_ratio: c.cutoff_ratio(),
@@ -477,29 +485,8 @@ impl Scene {
         if csv_given == Some(0) {
             return Err(bad("output", "csv_every", "must be >= 1".into()));
         }
-        let steps = match (f.simulation.steps, f.phases.is_empty()) {
-            (Some(s), true) => {
-                crate::phases::step_rule(s as f64, || "steps".into())
-                    .map_err(|m| bad("simulation", "steps", m))?;
-                s
-            }
-            (None, true) => {
-                return Err(bad(
-                    "simulation",
-                    "steps",
-                    "missing: give [simulation] steps, or [[phase]] tables".into(),
-                ))
-            }
-            (Some(_), false) => {
-                return Err(bad(
-                    "simulation",
-                    "steps",
-                    "not used with [[phase]] tables: give a phase with kind = \"run\" and steps instead"
-                        .into(),
-                ))
-            }
-            (None, false) => 0,
-        };
+        let steps = plain_steps(f.simulation.steps, !f.phases.is_empty())
+            .map_err(|m| bad("simulation", "steps", m))?;
         let csv_every = csv_given.unwrap_or((steps / 100).max(1));
         let mean_radius = spheres.iter().map(|s| s.radius).sum::<f64>() / spheres.len().max(1) as f64;
         let phases = crate::phases::lower_phases(
@@ -668,6 +655,19 @@ impl Scene {
     /// An error about `table.key` of this scene, with the key's line where found.
     pub fn error_at(&self, table: &str, key: &str, message: impl Into<String>) -> SceneError {
         self.invalid(table, key, message)
+    }
+}
+
+/// The steps of a scene without phases (`[simulation] steps`, at most `MAX_STEPS`); 0 with
+/// phases, which give their own durations. `Err` is the message about `simulation.steps`.
+fn plain_steps(steps: Option<u64>, has_phases: bool) -> Result<u64, String> {
+    match (steps, has_phases) {
+        (Some(s), false) => crate::phases::step_rule(s as f64, || "steps".into()).map(|()| s),
+        (None, false) => Err("missing: give [simulation] steps, or [[phase]] tables".into()),
+        (Some(_), true) => {
+            Err("not used with [[phase]] tables: give a phase with kind = \"run\" and steps instead".into())
+        }
+        (None, true) => Ok(0),
     }
 }
 
