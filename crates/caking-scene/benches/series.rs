@@ -2,6 +2,9 @@
 //! experiment runner, with a `series.csv` row every step (10 000 rows, appended through
 //! [`SeriesFile`]) and with one row at the end; the ratio of the two is the cost of the rows.
 
+// criterion's macros generate undocumented functions.
+#![allow(missing_docs)]
+
 use std::path::Path;
 
 use caking_engine::Dynamics;
