@@ -25,6 +25,16 @@ use crate::plot::{Curve, LabelledPoint, PlotSpec};
 use crate::report::Report;
 use crate::table::Table;
 
+/// Where criterion writes its estimates: `criterion/` in cargo's target folder
+/// (`CARGO_TARGET_DIR` where set, else `target/` of the workspace `root`).
+pub fn criterion_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .map(|t| if t.is_absolute() { t } else { root.join(t) })
+        .unwrap_or_else(|| root.join("target"))
+        .join("criterion")
+}
+
 /// The workspace root (the folder above `validation/`).
 pub fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -295,7 +305,7 @@ fn accuracy_section(root: &Path, out: &Path, options: &ValidateOptions, report: 
     let (stats, long) = accuracy::compare_laws(&points);
     long.write_csv(&out.join("accuracy/errors.csv"))?;
     run_law_bench(root, options)?;
-    let times = accuracy::criterion_estimates(&root.join("target/criterion"));
+    let times = accuracy::criterion_estimates(&criterion_dir(root));
     let mut md = String::from(
         "| law | median abs. error | max abs. error | worst point (V*, theta, s/R) | no bridge where exact has one | ns / evaluation |\n|---|---|---|---|---|---|\n",
     );
@@ -404,7 +414,7 @@ fn prepared_table(
     report: &mut Report,
 ) -> String {
     let prepared = accuracy::compare_prepared(points);
-    let criterion = root.join("target/criterion");
+    let criterion = criterion_dir(root);
     let per_step =
         |kind: LawKind| accuracy::criterion_per_element(&criterion, &format!("bridge_loop/{}", kind.name()));
     let mut prepared_md = String::from(
