@@ -87,6 +87,7 @@ pub const LIGGGHTS_MIN_BOND_VOLUME: f64 = 1e-23;
 /// `gap` s [m], `volume` V [m^3], `contact_angle` theta [rad], `surface_tension` [N/m].
 /// At s = 0 (where YADE applies no capillary force) the s -> 0+ limit of the exponential
 /// term is used: 0 when f4 < 0 (the fit's range), so F = 2 pi R gamma exp(f1).
+#[inline]
 pub fn willett_numeric_force(
     radius: f64,
     gap: f64,
@@ -153,6 +154,7 @@ pub fn willett_numeric_in_range(volume_ratio: f64, scaled_gap: f64, contact_angl
 /// `Willett_analytic_f` [N]: `F = 2 pi R gamma cos theta / (1 + 2.1 S + 10 S^2)`,
 /// `S = (s/2) / sqrt(V/R)`. Inputs as [`willett_numeric_force`]. At s = 0:
 /// 2 pi R gamma cos theta.
+#[inline]
 pub fn willett_analytic_force(
     radius: f64,
     gap: f64,
@@ -215,6 +217,7 @@ pub fn weigert(
 }
 
 /// Weigert & Ripperger (1999) force [N], as YADE's `Weigert_f` (see [`weigert`]).
+#[inline]
 pub fn weigert_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> f64 {
     weigert(radius, gap, volume, contact_angle, surface_tension).force
 }
@@ -247,6 +250,7 @@ fn rabinovich_terms(radius: f64, h: f64, volume: f64) -> (f64, f64) {
 /// At s = 0 this returns the s -> 0+ limit, alpha -> (2V/(pi R^3))^(1/4), so the force is
 /// continuous at contact. YADE's own s = 0 branch sets alpha = 0 (giving 2 pi R gamma cos
 /// theta), but YADE never applies it: its capillary force acts only for s > 0.
+#[inline]
 pub fn rabinovich_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> f64 {
     let r = radius;
     let (ratio, alpha) = rabinovich_terms(r, gap, volume);
@@ -258,6 +262,7 @@ pub fn rabinovich_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, 
 /// Lambert et al. (2008) force [N] (their eq. 65, the first term of Rabinovich), as YADE's
 /// `Lambert_f`: `F = 2 pi R gamma cos theta / (1 + s/(2 d_sp))`; 2 pi R gamma cos theta at
 /// s = 0. Inputs as [`willett_numeric_force`].
+#[inline]
 pub fn lambert_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> f64 {
     let (ratio, _) = rabinovich_terms(radius, gap, volume);
     (2.0 * PI * radius * surface_tension * contact_angle.cos()) / (1.0 + ratio)
@@ -267,6 +272,7 @@ pub fn lambert_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, sur
 /// `F = pi gamma R (c + exp(a s/R + b))`, `V* = V/R^3`, `a = -1.1 V*^-0.53`,
 /// `b = (-0.148 ln V* - 0.96) theta^2 - 0.0082 ln V* + 0.48`, `c = 0.0018 ln V* + 0.078`.
 /// Inputs as [`willett_numeric_force`].
+#[inline]
 pub fn soulie_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> f64 {
     let r = radius;
     let v_star = volume / (r * r * r);
@@ -282,6 +288,7 @@ pub fn soulie_force(radius: f64, gap: f64, volume: f64, contact_angle: f64, surf
 /// V* = V/R2^3. `gap` s [m] >= 0 (overlap: pass 0, LIGGGHTS's constant overlap value),
 /// `volume` V [m^3] the bond volume, `contact_angle` [rad] the effective angle,
 /// `surface_tension` [N/m].
+#[inline]
 pub fn easo_force(
     radius1: f64,
     radius2: f64,
@@ -304,6 +311,7 @@ pub fn easo_force(
 /// (Rabinovich with R_eff = R1 R2 / (R1 + R2); see module docs). At s = 0 it returns
 /// LIGGGHTS's touching value 2 pi R_eff gamma cos theta (its overlap branch at zero
 /// overlap); for s > 0 the separated branch. Other inputs as [`easo_force`].
+#[inline]
 pub fn washino_force(
     radius1: f64,
     radius2: f64,
@@ -345,6 +353,7 @@ pub fn washino_force(
 /// LIGGGHTS `washino/capillary/viscous` capillary force [N] while the spheres overlap by
 /// `overlap` >= 0 [m] (`dist = -overlap`): `F = 2 pi R_eff gamma cos theta (1 - dist
 /// sqrt(pi R_eff / (2 V)))`, growing with the overlap. Other inputs as [`easo_force`].
+#[inline]
 pub fn washino_force_overlap(
     radius1: f64,
     radius2: f64,
@@ -514,17 +523,41 @@ pub(crate) fn prepared_force(
     rupture_gap: f64,
 ) -> Option<f64> {
     let input = BridgeInput { gap, ..*input };
-    let (min_volume, force): (f64, fn(&BridgeInput) -> (f64, Option<f64>, Option<f64>)) = match kind {
-        ClosedKind::WillettNumeric => (WillettNumeric::MIN_VOLUME, WillettNumeric::FORCE),
-        ClosedKind::WillettAnalytic => (WillettAnalytic::MIN_VOLUME, WillettAnalytic::FORCE),
-        ClosedKind::Rabinovich => (Rabinovich::MIN_VOLUME, Rabinovich::FORCE),
-        ClosedKind::Lambert => (Lambert::MIN_VOLUME, Lambert::FORCE),
-        ClosedKind::Soulie => (Soulie::MIN_VOLUME, Soulie::FORCE),
-        ClosedKind::Weigert => (Weigert::MIN_VOLUME, Weigert::FORCE),
-        ClosedKind::Easo => (Easo::MIN_VOLUME, Easo::FORCE),
-        ClosedKind::Washino => (Washino::MIN_VOLUME, Washino::FORCE),
-    };
-    match closed_form_checked(&input, Ok(rupture_gap), min_volume, || force(&input)) {
+    // Each arm calls its law's formula directly, so that it inlines into the engine's loop.
+    match kind {
+        ClosedKind::WillettNumeric => prepared_checked(
+            &input,
+            rupture_gap,
+            WillettNumeric::MIN_VOLUME,
+            WillettNumeric::FORCE,
+        ),
+        ClosedKind::WillettAnalytic => prepared_checked(
+            &input,
+            rupture_gap,
+            WillettAnalytic::MIN_VOLUME,
+            WillettAnalytic::FORCE,
+        ),
+        ClosedKind::Rabinovich => {
+            prepared_checked(&input, rupture_gap, Rabinovich::MIN_VOLUME, Rabinovich::FORCE)
+        }
+        ClosedKind::Lambert => prepared_checked(&input, rupture_gap, Lambert::MIN_VOLUME, Lambert::FORCE),
+        ClosedKind::Soulie => prepared_checked(&input, rupture_gap, Soulie::MIN_VOLUME, Soulie::FORCE),
+        ClosedKind::Weigert => prepared_checked(&input, rupture_gap, Weigert::MIN_VOLUME, Weigert::FORCE),
+        ClosedKind::Easo => prepared_checked(&input, rupture_gap, Easo::MIN_VOLUME, Easo::FORCE),
+        ClosedKind::Washino => prepared_checked(&input, rupture_gap, Washino::MIN_VOLUME, Washino::FORCE),
+    }
+}
+
+/// [`closed_form_checked`] as a prepared force: `None` past rupture, 0 where the law has no
+/// bridge for another reason.
+#[inline(always)]
+fn prepared_checked(
+    input: &BridgeInput,
+    rupture_gap: f64,
+    min_volume: f64,
+    force: fn(&BridgeInput) -> (f64, Option<f64>, Option<f64>),
+) -> Option<f64> {
+    match closed_form_checked(input, Ok(rupture_gap), min_volume, || force(input)) {
         Ok(BridgeOutcome::Bridge(f)) => Some(f.force),
         Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture)) => None,
         _ => Some(0.0),

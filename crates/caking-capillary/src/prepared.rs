@@ -419,10 +419,17 @@ impl Form {
                 if gap <= 0.0 {
                     Some(*force)
                 } else {
-                    inner.force(gap, rupture_gap)
+                    inner.force_out_of_line(gap, rupture_gap)
                 }
             }
         }
+    }
+
+    /// [`Form::force`] as a call: the contact-rule wrapper's inner form (validation's peer
+    /// rules), so that `force` is not recursive and inlines into the engine's loop.
+    #[inline(never)]
+    fn force_out_of_line(&self, gap: f64, rupture_gap: f64) -> Option<f64> {
+        self.force(gap, rupture_gap)
     }
 }
 

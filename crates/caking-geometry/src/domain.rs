@@ -116,7 +116,7 @@ impl Domain {
     }
 
     /// Edge lengths [m].
-    #[inline]
+    #[inline(always)]
     pub fn lengths(&self) -> Vec3 {
         self.max - self.min
     }
@@ -134,7 +134,9 @@ impl Domain {
     /// [-L/2, L/2] is returned unchanged. The result is exact (no rounding): `d - L` and
     /// `d + L` are exact for |d| in (L/2, 1.5 L], the fast path every separation of
     /// positions inside the box takes; farther separations go through `%`, also exact.
-    #[inline]
+    // Always inlined: called per pair per step in the engine's loops, across a crate
+    // boundary.
+    #[inline(always)]
     pub fn min_image(&self, mut d: Vec3) -> Vec3 {
         let l = self.lengths();
         if self.boundary[0].is_periodic() {
