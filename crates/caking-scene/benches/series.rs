@@ -1,6 +1,8 @@
-//! What the series costs: `scenes/pair-collision.toml` run for 10 000 steps through the
-//! experiment runner, with a `series.csv` row every step (10 000 rows, appended through
-//! [`SeriesFile`]) and with one row at the end; the ratio of the two is the cost of the rows.
+//! What the series costs: a shipped scene run for 10 000 steps through the experiment
+//! runner, with a `series.csv` row every step (10 000 rows, appended through [`SeriesFile`])
+//! and with one row at the end; the ratio of the two is the cost of the rows. Two scenes:
+//! `scenes/pair-collision.toml` (2 spheres, where a step costs less than a row) and
+//! `scenes/dry-rev.toml` (a 1 000-sphere REV).
 
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
@@ -21,11 +23,11 @@ impl Observer for SeriesOnly {
     }
 }
 
-fn scene(csv_every: u64) -> caking_scene::Scene {
-    let path = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/pair-collision.toml"
-    ));
+fn scene(name: &str, csv_every: u64) -> caking_scene::Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes")
+        .join(name);
+    let path = path.as_path();
     let text = std::fs::read_to_string(path).expect("the shipped scene");
     let mut f = caking_scene::parse(path, &text).expect("parses");
     f.simulation.steps = Some(10_000);
@@ -37,21 +39,26 @@ fn series(c: &mut Criterion) {
     let dir = std::env::temp_dir().join(format!("caking-bench-series-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("a temporary folder");
     let file = dir.join("series.csv");
-    let mut g = c.benchmark_group("pair_collision_10000_steps");
-    g.sample_size(20);
-    for (name, every) in [("rows_every_step", 1), ("one_row", 10_000)] {
-        let scene = scene(every);
-        g.bench_function(name, |b| {
-            b.iter(|| {
-                let mut obs = SeriesOnly(SeriesFile::create(&file, 0).expect("writable"));
-                let mut x = Experiment::new(&scene, None).expect("builds");
-                x.run(&mut obs).expect("runs");
-                obs.0.flush().expect("flushed");
-                obs.0.rows()
-            })
-        });
+    for (group, scene_file, samples) in [
+        ("pair_collision_10000_steps", "pair-collision.toml", 20),
+        ("dry_rev_10000_steps", "dry-rev.toml", 10),
+    ] {
+        let mut g = c.benchmark_group(group);
+        g.sample_size(samples);
+        for (name, every) in [("rows_every_step", 1), ("one_row", 10_000)] {
+            let scene = scene(scene_file, every);
+            g.bench_function(name, |b| {
+                b.iter(|| {
+                    let mut obs = SeriesOnly(SeriesFile::create(&file, 0).expect("writable"));
+                    let mut x = Experiment::new(&scene, None).expect("builds");
+                    x.run(&mut obs).expect("runs");
+                    obs.0.flush().expect("flushed");
+                    obs.0.rows()
+                })
+            });
+        }
+        g.finish();
     }
-    g.finish();
     let _ = std::fs::remove_dir_all(&dir);
 }
 
