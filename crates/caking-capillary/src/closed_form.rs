@@ -436,8 +436,7 @@ fn closed_form_checked(
     let (f, filling_angle, suction) = force();
     // A bridge's force is positive and bounded: zero, negative, non-finite or past the
     // bound is the formula outside its domain, never a bridge.
-    let bound = MAX_FORCE_OVER_2PI_R_GAMMA * 2.0 * PI * input.effective_radius() * input.surface_tension;
-    if !(f > 0.0 && f <= bound) {
+    if !(f > 0.0 && f <= force_bound(input)) {
         return Ok(BridgeOutcome::NoBridge(NoBridgeReason::OutsideLawDomain));
     }
     Ok(BridgeOutcome::Bridge(BridgeForce {
@@ -445,6 +444,13 @@ fn closed_form_checked(
         filling_angle,
         suction,
     }))
+}
+
+/// The largest force [N] of a closed-form bridge with the fixed inputs of `input`:
+/// [`MAX_FORCE_OVER_2PI_R_GAMMA`] 2 pi R gamma, R the effective radius.
+#[inline(always)]
+fn force_bound(input: &BridgeInput) -> f64 {
+    MAX_FORCE_OVER_2PI_R_GAMMA * 2.0 * PI * input.effective_radius() * input.surface_tension
 }
 
 /// Largest force of a closed-form bridge over 2 pi R gamma (R the effective radius): twice
@@ -492,18 +498,23 @@ macro_rules! closed_form_law {
             }
 
             fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
-                closed_form_outcome(input, Self::RUPTURE(input), $min_volume, || Self::FORCE(input))
+                closed_form_outcome(input, Self::RUPTURE(input), Self::MIN_VOLUME, || Self::FORCE(input))
             }
 
             fn prepare(&self, spec: &BridgeSpec) -> Result<Prepared, CapillaryError> {
                 let input = spec.at(0.0);
                 input.validate()?;
                 let rupture = Self::RUPTURE(&input)?;
+                // No liquid (evaluate's first answer): zero force until rupture, decided once.
+                if input.volume == 0.0 || input.volume < Self::MIN_VOLUME {
+                    return Ok(Prepared::new(rupture, Form::Zero));
+                }
                 Ok(Prepared::new(
                     rupture,
                     Form::Closed {
                         kind: ClosedKind::$name,
                         input,
+                        bound: force_bound(&input),
                     },
                 ))
             }
@@ -519,49 +530,39 @@ macro_rules! closed_form_law {
 pub(crate) fn prepared_force(
     kind: ClosedKind,
     input: &BridgeInput,
+    bound: f64,
     gap: f64,
     rupture_gap: f64,
 ) -> Option<f64> {
     let input = BridgeInput { gap, ..*input };
     // Each arm calls its law's formula directly, so that it inlines into the engine's loop.
     match kind {
-        ClosedKind::WillettNumeric => prepared_checked(
-            &input,
-            rupture_gap,
-            WillettNumeric::MIN_VOLUME,
-            WillettNumeric::FORCE,
-        ),
-        ClosedKind::WillettAnalytic => prepared_checked(
-            &input,
-            rupture_gap,
-            WillettAnalytic::MIN_VOLUME,
-            WillettAnalytic::FORCE,
-        ),
-        ClosedKind::Rabinovich => {
-            prepared_checked(&input, rupture_gap, Rabinovich::MIN_VOLUME, Rabinovich::FORCE)
-        }
-        ClosedKind::Lambert => prepared_checked(&input, rupture_gap, Lambert::MIN_VOLUME, Lambert::FORCE),
-        ClosedKind::Soulie => prepared_checked(&input, rupture_gap, Soulie::MIN_VOLUME, Soulie::FORCE),
-        ClosedKind::Weigert => prepared_checked(&input, rupture_gap, Weigert::MIN_VOLUME, Weigert::FORCE),
-        ClosedKind::Easo => prepared_checked(&input, rupture_gap, Easo::MIN_VOLUME, Easo::FORCE),
-        ClosedKind::Washino => prepared_checked(&input, rupture_gap, Washino::MIN_VOLUME, Washino::FORCE),
+        ClosedKind::WillettNumeric => prepared_checked(&input, rupture_gap, bound, WillettNumeric::FORCE),
+        ClosedKind::WillettAnalytic => prepared_checked(&input, rupture_gap, bound, WillettAnalytic::FORCE),
+        ClosedKind::Rabinovich => prepared_checked(&input, rupture_gap, bound, Rabinovich::FORCE),
+        ClosedKind::Lambert => prepared_checked(&input, rupture_gap, bound, Lambert::FORCE),
+        ClosedKind::Soulie => prepared_checked(&input, rupture_gap, bound, Soulie::FORCE),
+        ClosedKind::Weigert => prepared_checked(&input, rupture_gap, bound, Weigert::FORCE),
+        ClosedKind::Easo => prepared_checked(&input, rupture_gap, bound, Easo::FORCE),
+        ClosedKind::Washino => prepared_checked(&input, rupture_gap, bound, Washino::FORCE),
     }
 }
 
-/// [`closed_form_checked`] as a prepared force: `None` past rupture, 0 where the law has no
-/// bridge for another reason.
+/// The per-step part of [`closed_form_checked`] for a prepared bridge (its volume checked
+/// and its force bound computed when it was prepared): `None` from the rupture gap on, the
+/// formula's force where it is a bridge's, 0 where the formula leaves its domain.
 #[inline(always)]
 fn prepared_checked(
     input: &BridgeInput,
     rupture_gap: f64,
-    min_volume: f64,
+    bound: f64,
     force: fn(&BridgeInput) -> (f64, Option<f64>, Option<f64>),
 ) -> Option<f64> {
-    match closed_form_checked(input, Ok(rupture_gap), min_volume, || force(input)) {
-        Ok(BridgeOutcome::Bridge(f)) => Some(f.force),
-        Ok(BridgeOutcome::NoBridge(NoBridgeReason::BeyondRupture)) => None,
-        _ => Some(0.0),
+    if input.gap >= rupture_gap || rupture_gap.is_nan() {
+        return None;
     }
+    let f = force(input).0;
+    Some(if f > 0.0 && f <= bound { f } else { 0.0 })
 }
 
 /// A YADE ViscElCap law: YADE's rupture rule, no minimum volume.

@@ -338,8 +338,14 @@ pub(crate) enum Form {
     /// No liquid below the law's minimum volume, or no gap with a bridge: zero force until
     /// rupture.
     Zero,
-    /// A closed form, evaluated with the law's own formula at the gap.
-    Closed { kind: ClosedKind, input: BridgeInput },
+    /// A closed form, evaluated with the law's own formula at the gap; `bound` [N] is the
+    /// largest force of a bridge with these fixed inputs
+    /// ([`crate::closed_form::MAX_FORCE_OVER_2PI_R_GAMMA`] 2 pi R gamma), computed once.
+    Closed {
+        kind: ClosedKind,
+        input: BridgeInput,
+        bound: f64,
+    },
     /// The tabulated law's 1-D slice (see [`crate::tabulated::TableSlice`]).
     Table(crate::tabulated::TableSlice),
     /// An interpolant of the force on [s_lo, s_c]; zero force below s_lo.
@@ -410,8 +416,8 @@ impl Form {
     fn force(&self, gap: f64, rupture_gap: f64) -> Option<f64> {
         match self {
             Form::Zero => Some(0.0),
-            Form::Closed { kind, input } => {
-                crate::closed_form::prepared_force(*kind, input, gap, rupture_gap)
+            Form::Closed { kind, input, bound } => {
+                crate::closed_form::prepared_force(*kind, input, *bound, gap, rupture_gap)
             }
             Form::Table(t) => t.force(gap),
             Form::Interpolated(i) => Some(if gap < i.lower() { 0.0 } else { i.value(gap) }),
