@@ -26,6 +26,7 @@ pub use caking_geometry::{domain, vec3};
 
 mod bridges;
 pub mod capillary;
+pub mod census;
 pub mod checkpoint;
 pub mod contact;
 pub mod dynamics;

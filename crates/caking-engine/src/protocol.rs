@@ -14,6 +14,7 @@ use crate::error::{require_positive, EngineError};
 use crate::particles::Motion;
 use crate::sim::Simulation;
 
+pub use crate::census::{census, PlaneCensus, RumpfFactors};
 pub use crate::tensile::{
     measure, tensile, tensile_observed, Layers, Pull, Role, StressSample, TensileCurve, TensileOptions,
 };

@@ -26,6 +26,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::capillary::Wetting;
+use crate::census::{census, PlaneCensus};
 use crate::contact::ContactLaw;
 use crate::error::{require_positive, EngineError};
 use crate::particles::Motion;
@@ -244,6 +245,9 @@ pub struct TensileCurve {
     pub radius: f64,
     /// Steps run.
     pub steps: u64,
+    /// The failure-plane census at the peak ([`crate::census`]).
+    #[serde(default)]
+    pub peak_census: Option<PlaneCensus>,
 }
 
 impl TensileCurve {
@@ -283,10 +287,7 @@ pub fn measure<C: ContactLaw, W: Wetting>(
     // top layer and on the bottom layer from outside.
     let (mut cross, mut cross_cap, mut top, mut bottom) = (0.0, 0.0, 0.0, 0.0);
     let mut add = |i: usize, j: usize, f_on_i: f64, capillary: bool| {
-        let (zi, zj) = (p.position[i].z, p.position[j].z);
-        if (zi < z_mid) != (zj < z_mid) {
-            // Force on the lower particle, z component.
-            let f_lower = if zi < zj { f_on_i } else { -f_on_i };
+        if let Some(f_lower) = lower_z_force(&p.position, z_mid, i, j, f_on_i) {
             cross += f_lower;
             if capillary {
                 cross_cap += f_lower;
@@ -332,6 +333,15 @@ pub fn measure<C: ContactLaw, W: Wetting>(
         mean_bridge_force: mean_bridge_force(sim),
         kinetic_energy: p.kinetic_energy(),
     }
+}
+
+/// For a pair i-j crossing the plane z = `plane_z` (one centre below, one at or above it),
+/// the z-force on the lower particle given the z-force `f_on_i` [N] on i; `None` for a pair
+/// on one side.
+#[inline]
+pub(crate) fn lower_z_force(position: &[Vec3], plane_z: f64, i: usize, j: usize, f_on_i: f64) -> Option<f64> {
+    let (zi, zj) = (position[i].z, position[j].z);
+    ((zi < plane_z) != (zj < plane_z)).then_some(if zi < zj { f_on_i } else { -f_on_i })
 }
 
 pub(crate) fn mean_radius<C: ContactLaw, W: Wetting>(sim: &Simulation<C, W>) -> f64 {
@@ -413,6 +423,10 @@ pub struct Pull {
     pub start_step: u64,
     /// Top-layer velocity [m/s].
     pub velocity: f64,
+    /// The failure-plane census at the peak so far (absent in checkpoints written before
+    /// it existed; taken again at the next peak).
+    #[serde(default)]
+    pub peak_census: Option<PlaneCensus>,
 }
 
 impl Pull {
@@ -441,6 +455,7 @@ impl Pull {
         let mut first = measure(sim, layers, 0.0, true);
         first.time = 0.0;
         Ok(Pull {
+            peak_census: Some(census(sim, layers, 0.0)),
             strength: first.cross_section,
             samples: vec![first],
             peak: 0,
@@ -475,6 +490,7 @@ impl Pull {
             self.strength = s.cross_section;
             self.peak = self.samples.len() - 1;
             self.below_since = None;
+            self.peak_census = Some(census(sim, layers, d));
         }
         if d >= options.max_displacement_ratio * r {
             return Ok(true);
@@ -503,6 +519,7 @@ impl Pull {
             velocity: self.velocity,
             radius: mean_radius(sim),
             steps: sim.step - self.start_step,
+            peak_census: self.peak_census,
         }
     }
 }

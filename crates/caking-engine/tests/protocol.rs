@@ -12,8 +12,8 @@ use std::f64::consts::PI;
 use caking_capillary::toroidal::Toroidal;
 use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome};
 use caking_engine::protocol::{
-    distribute_humidity, distribute_liquid, equilibrate, measure, tensile, EquilibrateOptions, Layers,
-    TensileOptions,
+    census, distribute_humidity, distribute_liquid, equilibrate, measure, tensile, EquilibrateOptions,
+    Layers, TensileOptions,
 };
 use caking_engine::{
     CapillaryParams, CapillaryStage, Composed, Coulomb, Domain, Formation, LinearSpringDashpot, Particles,
@@ -149,20 +149,25 @@ fn distribute_liquid_rejects_bad_input() {
 }
 
 /// Two square layers of `side x side` spheres (spacing 3R: no bridge inside a layer, gap R >
-/// 0.3 R), the top one at gap `s` above the bottom one: one bridge per column.
+/// 0.3 R), the top one at gap `s` above the bottom one: one vertical bridge per column.
 fn layer_pair(side: usize, s: f64, volume: f64) -> (Rev, Layers) {
+    layer_pair_shifted(side, s, volume, 0.0)
+}
+
+/// As [`layer_pair`] with the top layer moved by `shift` [m] along x (at most R / 2, so
+/// that a sphere still bridges only the one below it) and lowered so that each column's gap
+/// stays `s`: the bridges lean, cos theta = h / (2R + s) to the vertical, h the layers'
+/// distance.
+fn layer_pair_shifted(side: usize, s: f64, volume: f64, shift: f64) -> (Rev, Layers) {
     let a = 3.0 * R;
     let l = side as f64 * a;
-    let h = 2.0 * R + s;
+    let h = ((2.0 * R + s).powi(2) - shift * shift).sqrt();
     let mut spheres = Vec::new();
-    for (k, z) in [2.0 * R, 2.0 * R + h].into_iter().enumerate() {
+    for (dx, z) in [(0.0, 2.0 * R), (shift, 2.0 * R + h)] {
         for ix in 0..side {
             for iy in 0..side {
-                // Shift the top layer a little in x: the bridges are then slightly inclined
-                // only if the shift is non-zero; keep them vertical (shift 0) so F_z = F.
-                let _ = k;
                 spheres.push(Sphere::at_rest(
-                    Vec3::new((ix as f64 + 0.5) * a, (iy as f64 + 0.5) * a, z),
+                    Vec3::new((ix as f64 + 0.5) * a + dx, (iy as f64 + 0.5) * a, z),
                     R,
                     RHO,
                 ));
@@ -187,6 +192,23 @@ fn layer_pair(side: usize, s: f64, volume: f64) -> (Rev, Layers) {
     (sim, layers)
 }
 
+/// The toroidal (boundary) force between two spheres of radius R at gap `s` with liquid
+/// `volume` (the law is tested against the seed in caking-capillary).
+fn toroidal_force(s: f64, volume: f64) -> f64 {
+    let input = BridgeInput {
+        radius1: R,
+        radius2: R,
+        gap: s,
+        volume,
+        contact_angle: 0.0,
+        surface_tension: GAMMA,
+    };
+    match Toroidal::boundary().evaluate(&input).unwrap() {
+        BridgeOutcome::Bridge(b) => b.force,
+        other => panic!("no bridge: {other:?}"),
+    }
+}
+
 #[test]
 fn layer_pair_cross_section_equals_reactions_and_hand_stress() {
     let (side, s, v) = (4, 0.05 * R, 1e-3 * R * R * R);
@@ -197,20 +219,7 @@ fn layer_pair_cross_section_equals_reactions_and_hand_stress() {
     // Both layers are kinematic and at rest: running changes nothing.
     sim.run(10).unwrap();
     let m = measure(&sim, &layers, 0.0, true);
-    let f = match Toroidal::boundary()
-        .evaluate(&BridgeInput {
-            radius1: R,
-            radius2: R,
-            gap: s,
-            volume: v,
-            contact_angle: 0.0,
-            surface_tension: GAMMA,
-        })
-        .unwrap()
-    {
-        BridgeOutcome::Bridge(b) => b.force,
-        other => panic!("no bridge: {other:?}"),
-    };
+    let f = toroidal_force(s, v);
     let n = (side * side) as f64;
     let area = sim.domain.lengths().x * sim.domain.lengths().y;
     let expected = n * f / area;
@@ -326,6 +335,16 @@ fn rev_tensile_rises_peaks_and_softens() {
     // at 0.4 R. A rise and a softening of a fifth of the peak are well inside that.
     assert!(curve.rises_peaks_softens(0.2, 0.2), "{:?}", curve.peak_sample());
     let pk = curve.peak_sample();
+    // The census at the peak sees the peak's cross-section stress (the same forces summed
+    // in another order: rounding only).
+    let c = curve.peak_census.expect("a census at the peak");
+    let sigma = (c.crossing_pull + c.contact_push) / c.area;
+    assert!(
+        (sigma / curve.strength - 1.0).abs() < 1e-9,
+        "{c:?} vs {}",
+        curve.strength
+    );
+    assert_eq!(c.bridges, pk.bridges);
     // Quasi-static: the slab's inertia is small (measured within 1 % at 0.05 m/s); 10 %
     // leaves room for the faster pull here.
     let tol = 0.1 * pk.cross_section;
@@ -433,4 +452,78 @@ fn humidity_bridges_sit_at_the_kelvin_suction_and_wide_gaps_stay_dry() {
         let e = distribute_humidity(&mut sim, bad, &water, 0.3).unwrap_err();
         assert!(e.to_string().contains("humidity"), "{e}");
     }
+}
+
+/// The failure-plane census of a layer pair whose answer is known: `side^2` columns, each
+/// one bridge (force F at gap s, leaning by cos theta) and, when the spheres overlap, one
+/// linear contact pushing with K overlap (both layers at rest: no dashpot, no friction).
+fn check_census(side: usize, s: f64, shift: f64) {
+    let v = 1e-3 * R * R * R;
+    let (mut sim, layers) = layer_pair_shifted(side, s, v, shift);
+    sim.run(10).unwrap();
+    let c = census(&sim, &layers, 0.0);
+    let n = side * side;
+    let f = toroidal_force(s.max(0.0), v);
+    let cos = ((2.0 * R + s).powi(2) - shift * shift).sqrt() / (2.0 * R + s);
+    let push = if s < 0.0 { -100.0 * -s * cos } else { 0.0 };
+    assert_eq!((c.particles, c.bridges, c.bridges_crossing), (2 * n, n, n));
+    assert_eq!(c.bridges_open, if s > 0.0 { n } else { 0 });
+    assert_eq!(c.contacts_crossing, if s < 0.0 { n } else { 0 });
+    // Sums of n equal terms: a few ulps each.
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * b.abs().max(1e-30);
+    // The engine's force is the law's prepared form: within its build bound of the law.
+    let bound = caking_capillary::prepared::BUILD_TOLERANCE;
+    assert!(
+        (c.bridge_force_sum / (n as f64 * f) - 1.0).abs() < bound,
+        "{c:?} F {f}"
+    );
+    assert!(close(c.crossing_force_sum, c.bridge_force_sum));
+    assert!(
+        close(c.crossing_pull, c.crossing_force_sum * cos),
+        "{c:?} cos {cos}"
+    );
+    assert!(close(c.contact_push, n as f64 * push), "{c:?} push {push}");
+    // The census sees the stress the tensile measure sees.
+    let m = measure(&sim, &layers, 0.0, false);
+    assert!(close(
+        (c.crossing_pull + c.contact_push) / c.area,
+        m.cross_section
+    ));
+    // Rumpf's factors by hand: k = 1, eps 0.5, d = 2R; n_R = 1.5 (1 - eps) k / (pi d^2).
+    let d = 2.0 * R;
+    let r = c.decompose(0.5, d).unwrap();
+    let n_rumpf = 1.5 * 0.5 / (PI * d * d);
+    assert!(close(r.count, n as f64 / c.area / n_rumpf));
+    assert!(close(r.force, 1.0));
+    assert!(close(r.orientation, 1.5 * cos));
+    let f_engine = c.bridge_force_sum / n as f64;
+    assert!(close(r.contacts, (f_engine * cos + push) / (f_engine * cos)));
+    assert!(close(r.sigma_rumpf, 0.5 * f_engine / (PI * d * d)));
+    // The product of the factors is the measured ratio.
+    assert!((r.product() / (r.sigma / r.sigma_rumpf) - 1.0).abs() < 1e-13);
+}
+
+#[test]
+fn census_of_vertical_bridges_counts_every_column() {
+    check_census(3, 0.05 * R, 0.0);
+}
+
+#[test]
+fn census_of_leaning_bridges_takes_their_vertical_part() {
+    check_census(3, 0.05 * R, 0.4 * R);
+}
+
+#[test]
+fn census_of_overlapping_columns_counts_the_contacts_push() {
+    check_census(3, -0.01 * R, 0.3 * R);
+}
+
+#[test]
+fn census_without_bridges_has_no_decomposition() {
+    let (mut sim, layers) = layer_pair(2, 0.05 * R, 1e-3 * R * R * R);
+    sim.wetting.restore(Vec::new(), 0.0, 8).unwrap();
+    sim.run(1).unwrap();
+    let c = census(&sim, &layers, 0.0);
+    assert_eq!(c.bridges, 0);
+    assert!(c.decompose(0.5, 2.0 * R).is_none());
 }
