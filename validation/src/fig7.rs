@@ -17,7 +17,7 @@ use anyhow::{Context, Result};
 
 use crate::plot::{line_plot, Curve, PlotSpec};
 use crate::report::{Check, Report};
-use crate::studies::{mean_std, Job, Law, Outcome, RevOutcome, RevSpec};
+use crate::studies::{mean_std, Job, Law, Outcome, Rest, RevOutcome, RevSpec};
 pub use crate::studies::{porosity, radius, run_rev_on, seed_packing};
 use crate::table::{significant, Table};
 
@@ -108,10 +108,12 @@ impl Fig7Config {
             law: Law::Toroidal,
             max_displacement_ratio: self.max_displacement_ratio,
             stop_below_fraction: Some(STOP_BELOW_FRACTION),
+            rest: Rest::FixedLayers,
         }
     }
 
-    /// Every job of the study: each saturation on each packing, then the speed check.
+    /// Every job of the study: each saturation on each packing, then the speed check, then
+    /// each saturation on each packing resting free ([`crate::failure_plane::free_rest_jobs`]).
     pub fn jobs(&self) -> Vec<Job> {
         let mut jobs = Vec::new();
         for &seed in &self.seeds {
@@ -124,6 +126,7 @@ impl Fig7Config {
             self.seeds[0],
             self.check_velocity,
         )));
+        jobs.extend(crate::failure_plane::free_rest_jobs(self));
         jobs
     }
 }
@@ -225,7 +228,8 @@ pub fn figure7_section(
         .map(|o| o.rev().context("figure 7 jobs are tensile runs"))
         .collect::<Result<_>>()?;
     let n_seeds = cfg.seeds.len();
-    let (main, checks) = runs.split_at(n_seeds * MULTIPLES.len());
+    let (main, rest) = runs.split_at(n_seeds * MULTIPLES.len());
+    let (checks, free) = rest.split_at(1);
     let dir = out.join("fig7");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let rows = saturation_rows(main, n_seeds);
@@ -539,5 +543,7 @@ pub fn figure7_section(
         "Seed figure 7: REV tensile strength against saturation, and Rumpf",
         &body,
     );
+    crate::failure_plane::decomposition_section(&dir, report, main, n_seeds)?;
+    crate::failure_plane::rest_section(&dir, report, main, free, n_seeds)?;
     Ok(())
 }

@@ -4,6 +4,7 @@
 
 pub mod accuracy;
 pub mod bridge_figures;
+pub mod failure_plane;
 pub mod fig7;
 pub mod peers;
 pub mod plot;

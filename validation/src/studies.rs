@@ -74,6 +74,19 @@ impl Law {
     }
 }
 
+/// How the REV comes to rest before the pull.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Rest {
+    /// Between its two boundary layers, held fixed while it rests (the seed's REV "placed
+    /// between two walls"; the shipped scene's fix_layers phase): its capillary contraction
+    /// pulls on the layers, so the pull starts in tension.
+    #[default]
+    FixedLayers,
+    /// Free: the REV rests with nothing held and contracts (no fix_layers phase); the
+    /// layers are fixed only when the pull starts, so it starts free of stress.
+    FreeLayers,
+}
+
 /// One REV pulled once: packing, liquid, numerics.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RevSpec {
@@ -94,6 +107,8 @@ pub struct RevSpec {
     /// End earlier once softened below this fraction of the peak for 0.05 R
     /// ([`caking_engine::protocol::TensileOptions::stop_below_fraction`]).
     pub stop_below_fraction: Option<f64>,
+    /// How the REV rests before the pull.
+    pub rest: Rest,
 }
 
 /// Steps the equilibration of the seed's REV takes at dt = 2.5e-9 s (measured on 1 000
@@ -347,6 +362,20 @@ pub fn rev_scene(packing: &Packing, spec: &RevSpec) -> SceneFile {
         t.sample_every = Some(sample_every(spec));
         t.stop_below_fraction = spec.stop_below_fraction;
         t.stop_window_radii = None;
+    }
+    if spec.rest == Rest::FreeLayers {
+        // The fix_layers phase goes; its layers are fixed when the pull starts.
+        let mut thickness = None;
+        f.phases.retain(|p| match p {
+            PhaseTable::FixLayers(l) => {
+                thickness = Some(l.layer_thickness_radii.unwrap_or(2.0));
+                false
+            }
+            _ => true,
+        });
+        if let Some(t) = f.tensile_mut() {
+            t.layer_thickness_radii = thickness;
+        }
     }
     f
 }

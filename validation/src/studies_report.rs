@@ -112,6 +112,7 @@ impl StudyConfig {
             law,
             max_displacement_ratio: crate::fig7::MAX_DISPLACEMENT_RATIO,
             stop_below_fraction: Some(crate::fig7::STOP_BELOW_FRACTION),
+            rest: crate::studies::Rest::FixedLayers,
         }
     }
 

@@ -9,7 +9,7 @@ use caking_validation::fig7::{
     curve_table, figure7_section, radius, run_rev_on, seed_packing, Fig7Config, MULTIPLES, NU_REF,
 };
 use caking_validation::report::Report;
-use caking_validation::studies::{run_jobs, Law, RevSpec};
+use caking_validation::studies::{run_jobs, Law, Rest, RevSpec};
 
 fn spec(particles: usize, seed: u64, saturation: f64) -> RevSpec {
     RevSpec {
@@ -21,6 +21,7 @@ fn spec(particles: usize, seed: u64, saturation: f64) -> RevSpec {
         law: Law::Toroidal,
         max_displacement_ratio: 0.3,
         stop_below_fraction: None,
+        rest: Rest::FixedLayers,
     }
 }
 
@@ -74,7 +75,8 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
         max_displacement_ratio: 0.4,
     };
     let jobs = cfg.jobs();
-    assert_eq!(jobs.len(), 2 * MULTIPLES.len() + 1);
+    // Six saturations on two packings, the speed check, the six again resting free.
+    assert_eq!(jobs.len(), 2 * MULTIPLES.len() + 1 + 2 * MULTIPLES.len());
     let outcomes = run_jobs(&jobs, 2, false).unwrap();
     let dir = std::env::temp_dir().join(format!("caking-fig7-test-{}", std::process::id()));
     let mut report = Report::default();
@@ -101,5 +103,43 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     }
     assert!(std::fs::metadata(dir.join("fig7/strength_by_seed.csv")).is_ok());
     assert!(std::fs::metadata(dir.join("fig7/strength.svg")).is_ok());
+    // The Rumpf decomposition: one row per saturation whose factors multiply to DEM/Rumpf
+    // and whose DEM/Rumpf is the mean of the runs' own ratios of the census stress to Rumpf.
+    let csv = std::fs::read_to_string(dir.join("fig7/rumpf_decomposition.csv")).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next().unwrap(),
+        "saturation,dem_over_rumpf,count,force,orientation,contacts,product,open_share,lost_share,sigma_bridges_pa,sigma_pa,sigma_rumpf_pa"
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), MULTIPLES.len());
+    for (m, row) in rows.iter().enumerate() {
+        let ratio = |k: usize| {
+            let r = outcomes[k].rev().unwrap();
+            r.strength() / r.rumpf_k
+        };
+        let mean = 0.5 * (ratio(m) + ratio(MULTIPLES.len() + m));
+        // The census and the run's Rumpf use the same k and F: rounding only.
+        assert!((row[1] / mean - 1.0).abs() < 1e-9, "{row:?} vs {mean}");
+        assert!(row[2..6].iter().all(|f| f.is_finite() && *f > 0.0), "{row:?}");
+    }
+    // The rest comparison: the free runs' strengths are the free jobs' (after the check).
+    let csv = std::fs::read_to_string(dir.join("fig7/rest.csv")).unwrap();
+    let free0 = outcomes[2 * MULTIPLES.len() + 1].rev().unwrap();
+    assert_eq!(free0.spec.rest, Rest::FreeLayers);
+    let free1 = outcomes[3 * MULTIPLES.len() + 1].rev().unwrap();
+    let first: Vec<f64> = csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let (start, strength) = (first[5], first[6]);
+    let expected = 0.5 * (free0.curve.samples[0].cross_section + free1.curve.samples[0].cross_section);
+    assert!((start - expected).abs() <= 1e-12 * strength.abs(), "{first:?}");
+    assert!((strength / (0.5 * (free0.strength() + free1.strength())) - 1.0).abs() < 1e-12);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -23,7 +23,7 @@ use caking_validation::fig7::NU_REF;
 use caking_validation::report::Report;
 use caking_validation::studies::{
     cheapest_within, critical_step, inertial_number, mean_std, run_energy, run_job, run_jobs, run_rev_on,
-    sample_every, seed_packing, EnergySpec, Job, Law, RevSpec,
+    sample_every, seed_packing, EnergySpec, Job, Law, Rest, RevSpec,
 };
 use caking_validation::studies_report::{studies_section, StudyConfig};
 use rstest::rstest;
@@ -123,6 +123,7 @@ fn spec(particles: usize, seed: u64, law: Law) -> RevSpec {
         law,
         max_displacement_ratio: 0.3,
         stop_below_fraction: None,
+        rest: Rest::FixedLayers,
     }
 }
 
