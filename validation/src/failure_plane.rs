@@ -9,7 +9,7 @@ use caking_engine::census::RumpfFactors;
 
 use crate::fig7::{Fig7Config, MULTIPLES, NU_REF};
 use crate::report::{Check, Report};
-use crate::studies::{mean_std, Job, Rest, RevOutcome};
+use crate::studies::{mean_std, Job, Outcome, Rest, RevOutcome};
 use crate::table::{significant, Table};
 
 /// The figure-7 runs again with the REV resting free ([`Rest::FreeLayers`]): every
@@ -51,6 +51,22 @@ fn mean_at(runs: &[&RevOutcome], seeds: usize, m: usize, value: &dyn Fn(&RevOutc
         .map(|s| value(runs[s * MULTIPLES.len() + m]))
         .sum::<f64>()
         / seeds as f64
+}
+
+/// Both sections of this module from the outcomes of [`Fig7Config::jobs`] (same order: the
+/// six saturations on each packing, the speed check, the same resting free), into `dir`.
+pub fn sections(dir: &Path, report: &mut Report, cfg: &Fig7Config, outcomes: &[Outcome]) -> Result<()> {
+    let runs: Vec<&RevOutcome> = outcomes
+        .iter()
+        .map(|o| o.rev().context("figure 7 jobs are tensile runs"))
+        .collect::<Result<_>>()?;
+    let (seeds, main_runs) = (cfg.seeds.len(), cfg.seeds.len() * MULTIPLES.len());
+    let (main, rest) = runs.split_at(main_runs);
+    let free = rest
+        .get(1..1 + main_runs)
+        .context("figure 7 runs every saturation resting free")?;
+    decomposition_section(dir, report, main, seeds)?;
+    rest_section(dir, report, main, free, seeds)
 }
 
 /// The Rumpf decomposition of figure 7's runs (`main`: seed-major, as

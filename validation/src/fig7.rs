@@ -228,8 +228,7 @@ pub fn figure7_section(
         .map(|o| o.rev().context("figure 7 jobs are tensile runs"))
         .collect::<Result<_>>()?;
     let n_seeds = cfg.seeds.len();
-    let (main, rest) = runs.split_at(n_seeds * MULTIPLES.len());
-    let (checks, free) = rest.split_at(1);
+    let (main, checks) = runs.split_at(n_seeds * MULTIPLES.len());
     let dir = out.join("fig7");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let rows = saturation_rows(main, n_seeds);
@@ -345,7 +344,7 @@ pub fn figure7_section(
         .find(|r| r.spec.saturation == cfg.check_saturation && r.spec.seed == cfg.seeds[0])
         .context("the check saturation is one of the six")?;
     let mut speed_rows: Vec<&RevOutcome> = vec![reference];
-    speed_rows.extend(checks.iter());
+    speed_rows.extend(checks.iter().take(1));
     speed_rows.sort_by(|a, b| a.spec.velocity.total_cmp(&b.spec.velocity));
     let mut speed = Table::new(&["velocity_m_s", "peak_stress_pa", "inertial_number", "wall_time_s"]);
     for run in &speed_rows {
@@ -543,7 +542,5 @@ pub fn figure7_section(
         "Seed figure 7: REV tensile strength against saturation, and Rumpf",
         &body,
     );
-    crate::failure_plane::decomposition_section(&dir, report, main, n_seeds)?;
-    crate::failure_plane::rest_section(&dir, report, main, free, n_seeds)?;
     Ok(())
 }

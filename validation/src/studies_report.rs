@@ -1,7 +1,6 @@
-//! What accuracy costs in time (the accuracy/cost studies): four studies on the seed's REV, each a
-//! table and an SVG plot in the report with the wall time of every run, and the choice of
-//! the figure-7 defaults from them (strength within [`CRITERION`] of the converged value
-//! at the least cost):
+//! What accuracy costs in time (the accuracy/cost studies): four studies on the seed's REV, each a table
+//! and an SVG plot in the report with the wall time of every run, and the choice of the figure-7
+//! defaults from them (strength within [`CRITERION`] of the converged value at the least cost):
 //! - wall speed: from the seed's 1e-4 m/s up to speeds where the strength departs, with
 //!   the inertial number of each (on a small REV, since a run costs 1 / v);
 //! - time step: fractions of the critical step pi sqrt(m*/K); strength, and the energy
@@ -923,9 +922,8 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
     }
     let cost: f64 = unique.iter().map(|j| j.estimated_cost()).sum();
     let longest = unique.iter().map(|j| j.estimated_cost()).fold(0.0, f64::max);
-    // About 1e6 particle-steps per second on one core of this machine when it is quiet
-    // (1 000-particle runs of ~8 000 steps in 7-9 s); three to four times less under a
-    // load of 5-6 (the cost section reports the rate measured).
+    // About 1e6 particle-steps/s per core when quiet (1 000-particle runs of ~8 000 steps in 7-9 s),
+    // three to four times less under a load of 5-6 (the cost section reports the rate measured).
     let rate = 1e6;
     eprintln!(
         "[validate] figure 7{}: {} runs, about {:.2e} particle-steps: ~{:.0} min on {workers} workers \
@@ -991,6 +989,7 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
         * calibration;
     let other_hours = (other_cost / workers as f64).max(other_longest) / measured_rate / 3600.0;
     figure7_section(out, report, &fig7, &outcomes[..f_jobs.len()])?;
+    crate::failure_plane::sections(&out.join("fig7"), report, &fig7, &outcomes[..f_jobs.len()])?;
     if !fig7_only {
         studies_section(out, report, &studies, &outcomes[f_jobs.len()..])?;
     }

@@ -60,6 +60,18 @@ fn strength_rises_with_saturation_and_rumpf_uses_the_runs_statistics() {
     assert!(strengths[1] > strengths[0], "{strengths:?}");
 }
 
+/// A figure-7 CSV with this `header`, one row per saturation, as numbers.
+fn read_table(path: &std::path::Path, header: &str) -> Vec<Vec<f64>> {
+    let csv = std::fs::read_to_string(path).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next().unwrap(), header);
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), MULTIPLES.len());
+    rows
+}
+
 /// The section on 40-particle REVs (two packings): `strength.csv` has exactly the columns
 /// the report promises and one row per saturation holding the mean over the packings; every curve
 /// and the per-packing table are written; the section and its checks are in the report.
@@ -81,16 +93,11 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     let dir = std::env::temp_dir().join(format!("caking-fig7-test-{}", std::process::id()));
     let mut report = Report::default();
     figure7_section(&dir, &mut report, &cfg, &outcomes).unwrap();
-    let csv = std::fs::read_to_string(dir.join("fig7/strength.csv")).unwrap();
-    let mut lines = csv.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        "saturation,peak_stress_pa,rumpf_k_pa,rumpf_eps_pa,coordination,mean_bridge_force_n,wall_time_s"
+    caking_validation::failure_plane::sections(&dir.join("fig7"), &mut report, &cfg, &outcomes).unwrap();
+    let rows = read_table(
+        &dir.join("fig7/strength.csv"),
+        "saturation,peak_stress_pa,rumpf_k_pa,rumpf_eps_pa,coordination,mean_bridge_force_n,wall_time_s",
     );
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
-    assert_eq!(rows.len(), MULTIPLES.len());
     for (m, row) in rows.iter().enumerate() {
         // Saturation m of packing s is job s * 6 + m; the row holds the plain mean.
         let a = outcomes[m].rev().unwrap().strength();
@@ -105,16 +112,10 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     assert!(std::fs::metadata(dir.join("fig7/strength.svg")).is_ok());
     // The Rumpf decomposition: one row per saturation whose factors multiply to DEM/Rumpf
     // and whose DEM/Rumpf is the mean of the runs' own ratios of the census stress to Rumpf.
-    let csv = std::fs::read_to_string(dir.join("fig7/rumpf_decomposition.csv")).unwrap();
-    let mut lines = csv.lines();
-    assert_eq!(
-        lines.next().unwrap(),
-        "saturation,dem_over_rumpf,count,force,orientation,contacts,product,open_share,lost_share,sigma_bridges_pa,sigma_pa,sigma_rumpf_pa"
+    let rows = read_table(
+        &dir.join("fig7/rumpf_decomposition.csv"),
+        "saturation,dem_over_rumpf,count,force,orientation,contacts,product,open_share,lost_share,sigma_bridges_pa,sigma_pa,sigma_rumpf_pa",
     );
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
-        .collect();
-    assert_eq!(rows.len(), MULTIPLES.len());
     for (m, row) in rows.iter().enumerate() {
         let ratio = |k: usize| {
             let r = outcomes[k].rev().unwrap();
@@ -126,17 +127,15 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
         assert!(row[2..6].iter().all(|f| f.is_finite() && *f > 0.0), "{row:?}");
     }
     // The rest comparison: the free runs' strengths are the free jobs' (after the check).
-    let csv = std::fs::read_to_string(dir.join("fig7/rest.csv")).unwrap();
+    let rest = read_table(
+        &dir.join("fig7/rest.csv"),
+        "saturation,fixed_start_pa,fixed_strength_pa,fixed_std_pa,fixed_coordination,\
+         free_start_pa,free_strength_pa,free_std_pa,free_coordination,free_over_fixed",
+    );
     let free0 = outcomes[2 * MULTIPLES.len() + 1].rev().unwrap();
     assert_eq!(free0.spec.rest, Rest::FreeLayers);
     let free1 = outcomes[3 * MULTIPLES.len() + 1].rev().unwrap();
-    let first: Vec<f64> = csv
-        .lines()
-        .nth(1)
-        .unwrap()
-        .split(',')
-        .map(|x| x.parse().unwrap())
-        .collect();
+    let first = &rest[0];
     let (start, strength) = (first[5], first[6]);
     let expected = 0.5 * (free0.curve.samples[0].cross_section + free1.curve.samples[0].cross_section);
     assert!((start - expected).abs() <= 1e-12 * strength.abs(), "{first:?}");
