@@ -36,6 +36,11 @@ pub fn spheres(text: &str) -> Result<usize, String> {
     whole(text, 1, caking_packing::MAX_COUNT as u64).map(|v| v as usize)
 }
 
+/// A number of packings of an error budget: 2 ..= 100.
+pub fn packings(text: &str) -> Result<usize, String> {
+    whole(text, 2, 100).map(|v| v as usize)
+}
+
 /// A number of gap-histogram bins: 1 ..= 100 000.
 pub fn bins(text: &str) -> Result<usize, String> {
     whole(text, 1, 100_000).map(|v| v as usize)

@@ -18,7 +18,8 @@ use crate::CliError;
 pub const MANIFEST: &str = "manifest.json";
 
 /// Files a run writes whatever its scene (snapshots `snapshot_*.vtu` besides).
-const OUTPUTS: [&str; 10] = [
+const OUTPUTS: [&str; 11] = [
+    "budget.json",
     "series.csv",
     "checkpoint.txt",
     "tensile.csv",

@@ -4,11 +4,15 @@
 //! `<out>/scene.toml` (so `caking run <out>/scene.toml` repeats the run) and run through the
 //! same phases as `caking run`: the same settings give the same bits.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::anyhow;
 use caking_atomic::write as write_atomic;
+use caking_scene::budget::{budget_runs, BudgetRun, ErrorBudget};
+use caking_scene::experiment::RunOutcome;
+use caking_scene::file::SceneFile;
+use caking_scene::Scene;
 
 use crate::CliError;
 
@@ -54,12 +58,23 @@ pub struct TensileArgs {
     /// Replace the files of another run in --out (refused otherwise).
     #[arg(long)]
     force: bool,
+    /// Measure the error budget of the strength: after the run, rerun it on other packings,
+    /// at half the time step, at half the speed, with twice the particles and with the exact
+    /// Young-Laplace bridge (each a run folder under --out/budget/), and write the parts to
+    /// budget.json and tensile.json (about 9 times the run's cost with 3 packings).
+    #[arg(long)]
+    budget: bool,
+    /// Packings of the budget's scatter part, the run's own included (2 to 100).
+    #[arg(long, default_value_t = 3, requires = "budget", allow_hyphen_values = true, value_parser = crate::args::packings)]
+    packings: usize,
 }
 
-/// The built-in scene ([`caking_scene::seed::rev_tensile`]) with the options applied, as
-/// the TOML text of `<out>/scene.toml`.
-fn scene_text(args: &TensileArgs) -> Result<String, CliError> {
-    let built_in = |what: &str| CliError::Failure(anyhow!("built-in scene: {what}"));
+fn built_in(what: &str) -> CliError {
+    CliError::Failure(anyhow!("built-in scene: {what}"))
+}
+
+/// The built-in scene ([`caking_scene::seed::rev_tensile`]) with the options applied.
+fn scene_value(args: &TensileArgs) -> Result<SceneFile, CliError> {
     let mut f = caking_scene::seed::rev_tensile();
     f.simulation.threads = Some(args.threads);
     let packing = f
@@ -94,11 +109,44 @@ fn scene_text(args: &TensileArgs) -> Result<String, CliError> {
     if let Some(d) = args.displacement {
         tensile.displacement_radii = d;
     }
+    Ok(f)
+}
+
+/// The TOML text of a run folder's `scene.toml`.
+fn scene_text(f: &SceneFile) -> Result<String, CliError> {
     let body = f.to_toml().map_err(|e| built_in(&e.to_string()))?;
     Ok(format!(
         "# Written by `caking tensile` from scenes/rev-tensile.toml with its options applied;\n# `caking run` on \
          this file repeats the run.\n{body}"
     ))
+}
+
+/// A scene text of `caking tensile`, validated as `out/scene.toml` (nothing is written).
+fn lowered(text: &str, out: &Path) -> Result<Scene, CliError> {
+    let path = out.join("scene.toml");
+    let parsed = caking_scene::parse(&path, text).map_err(|e| crate::usage!("{e}"))?;
+    Scene::lower(&path, text, out, parsed).map_err(|e| crate::usage!("{e}"))
+}
+
+/// Writes `scene` (whose text is `text`) as `out/scene.toml` and runs it into `out`.
+fn run_into(
+    scene: &Scene,
+    text: &str,
+    out: &Path,
+    args: &TensileArgs,
+    quiet: bool,
+) -> Result<RunOutcome, CliError> {
+    std::fs::create_dir_all(out)
+        .map_err(|e| CliError::Failure(anyhow!("creating {}: {e}", out.display())))?;
+    write_atomic(&out.join("scene.toml"), text.as_bytes()).map_err(|e| CliError::Failure(anyhow!(e)))?;
+    let options = crate::run::Execute {
+        threads: None,
+        out,
+        quiet,
+        restart: None,
+        force: args.force,
+    };
+    crate::run::execute(scene, &options)
 }
 
 /// Runs `caking tensile`.
@@ -128,29 +176,28 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
     }
     let t = Instant::now();
     crate::args::check_output_folder("--out", &args.out)?;
-    let text = scene_text(&args)?;
+    let base = scene_value(&args)?;
+    let text = scene_text(&base)?;
+    let budget_runs = if args.budget {
+        budget_runs(&base, args.packings).map_err(|e| crate::usage!("--budget: {e}"))?
+    } else {
+        Vec::new()
+    };
     // Refused before scene.toml is written, so that another run's folder stays as it is.
     crate::folder::refuse_taken(&args.out, args.force)?;
-    // The scene is validated before the folder is made: bad input leaves nothing behind.
-    let path = args.out.join("scene.toml");
-    let parsed = caking_scene::parse(&path, &text).map_err(|e| crate::usage!("{e}"))?;
-    let scene =
-        caking_scene::Scene::lower(&path, &text, &args.out, parsed).map_err(|e| crate::usage!("{e}"))?;
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| CliError::Failure(anyhow!("creating {}: {e}", args.out.display())))?;
-    write_atomic(&path, text.as_bytes()).map_err(|e| CliError::Failure(anyhow!(e)))?;
-    let options = crate::run::Execute {
-        threads: None,
-        out: &args.out,
-        quiet: args.quiet,
-        restart: None,
-        force: args.force,
-    };
-    let outcome = crate::run::execute(&scene, &options)?;
-    let curve = outcome
-        .tensile
-        .map(|t| t.curve)
-        .ok_or_else(|| CliError::Failure(anyhow!("built-in scene: no tensile phase ran")))?;
+    let scene = lowered(&text, &args.out)?;
+    // Every budget run is validated too before anything runs.
+    let mut budget = Vec::new();
+    for run in budget_runs {
+        let out = args.out.join("budget").join(&run.name);
+        crate::folder::refuse_taken(&out, args.force)?;
+        let text = scene_text(&run.scene)?;
+        budget.push((lowered(&text, &out)?, text, out, run));
+    }
+    let outcome = run_into(&scene, &text, &args.out, &args, args.quiet)?;
+    let summary = |o: RunOutcome| o.tensile.ok_or_else(|| built_in("no tensile phase ran"));
+    let tensile = summary(outcome.clone())?;
+    let curve = tensile.curve;
     let pk = curve.peak_sample();
     let liquid = match (args.saturation, args.humidity) {
         (Some(nu), _) => format!("saturation {nu}"),
@@ -169,5 +216,44 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
         curve.steps,
         t.elapsed().as_secs_f64(),
         args.out.join("tensile.csv").display()
-    ))
+    ))?;
+    if args.budget {
+        let budget = measure_budget(&args, &budget, curve.strength)?;
+        crate::args::print(&format!(
+            "error budget: {} ({})\n",
+            budget.line(),
+            args.out.join("budget.json").display()
+        ))?;
+    }
+    Ok(())
+}
+
+/// A budget run ready to go: its scene, text, folder and what it measures.
+type Prepared = (Scene, String, PathBuf, BudgetRun);
+
+/// Runs the budget's runs into their folders (`--out/budget/<name>`), one after the other,
+/// and writes the budget to `budget.json` and into `tensile.json` (as `budget`).
+fn measure_budget(args: &TensileArgs, runs: &[Prepared], strength: f64) -> Result<ErrorBudget, CliError> {
+    let mut strengths = Vec::new();
+    for (k, (scene, text, out, run)) in runs.iter().enumerate() {
+        if !args.quiet {
+            eprintln!("error budget: run {} of {}: {}", k + 1, runs.len(), run.name);
+        }
+        let outcome = run_into(scene, text, out, args, true)?;
+        let tensile = outcome.tensile.ok_or_else(|| built_in("no tensile phase ran"))?;
+        strengths.push((run, tensile.curve.strength));
+    }
+    let budget = ErrorBudget::from_runs(strength, &strengths).map_err(|e| CliError::Failure(anyhow!(e)))?;
+    let text = serde_json::to_string_pretty(&budget).map_err(|e| CliError::Failure(anyhow!(e)))?;
+    write_atomic(&args.out.join("budget.json"), text.as_bytes())
+        .map_err(|e| CliError::Failure(anyhow!(e)))?;
+    let summary_path = args.out.join("tensile.json");
+    let summary = std::fs::read_to_string(&summary_path)
+        .map_err(|e| CliError::Failure(anyhow!("reading {}: {e}", summary_path.display())))?;
+    let mut value: serde_json::Value = serde_json::from_str(&summary)
+        .map_err(|e| CliError::Failure(anyhow!("{}: {e}", summary_path.display())))?;
+    value["budget"] = serde_json::to_value(&budget).map_err(|e| CliError::Failure(anyhow!(e)))?;
+    let text = serde_json::to_string_pretty(&value).map_err(|e| CliError::Failure(anyhow!(e)))?;
+    write_atomic(&summary_path, text.as_bytes()).map_err(|e| CliError::Failure(anyhow!(e)))?;
+    Ok(budget)
 }

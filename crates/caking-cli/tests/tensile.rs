@@ -278,3 +278,125 @@ fn three_phase_scene_runs_and_writes_the_tensile_curve() {
     assert!(rows.last().unwrap()[0] >= 0.1);
     assert!(rows.iter().flatten().all(|v| v.is_finite()));
 }
+
+/// `--budget` on a tiny REV: every part of the error budget is present and finite, and each
+/// comes from the run folder it names: that run's own `tensile.json` holds the part's
+/// strength (bits), its `scene.toml` differs from the base's in the part's setting, and the
+/// relative parts and the standard error are recomputed here from those strengths.
+#[test]
+fn budget_parts_come_from_the_runs_they_name() {
+    let dir = temp_dir("budget");
+    let out = caking(&[
+        "tensile",
+        "--saturation",
+        "0.0256",
+        "--particles",
+        "60",
+        "--velocity",
+        "0.4",
+        "--displacement",
+        "0.15",
+        "--budget",
+        "--packings",
+        "2",
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(stdout.contains("error budget: "), "{stdout}");
+    let read_json = |p: std::path::PathBuf| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display())))
+            .unwrap()
+    };
+    let read_toml = |p: std::path::PathBuf| -> toml::Value {
+        toml::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let budget = read_json(dir.join("budget.json"));
+    let summary = read_json(dir.join("tensile.json"));
+    assert_eq!(summary["budget"], budget, "tensile.json carries the budget");
+    let base = summary["strength_pa"].as_f64().unwrap();
+    assert_eq!(budget["strength_pa"].as_f64().unwrap(), base);
+    let base_scene = read_toml(dir.join("scene.toml"));
+    let strength_of = |run: &str| {
+        read_json(dir.join("budget").join(run).join("tensile.json"))["strength_pa"]
+            .as_f64()
+            .unwrap()
+    };
+    // (part, its run, the setting it changes as a TOML path, the factor on the base's value)
+    let tensile_of = |v: &toml::Value| {
+        v["phase"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|p| p["kind"].as_str() == Some("tensile"))
+            .unwrap()
+            .clone()
+    };
+    let parts: [(&str, &str, &dyn Fn(&toml::Value) -> f64, f64); 3] = [
+        (
+            "time_step",
+            "half-time-step",
+            &|v| v["simulation"]["dt"].as_float().unwrap(),
+            0.5,
+        ),
+        (
+            "speed",
+            "half-speed",
+            &|v| tensile_of(v)["velocity"].as_float().unwrap(),
+            0.5,
+        ),
+        (
+            "size",
+            "double-size",
+            &|v| v["particles"]["packing"]["count"].as_integer().unwrap() as f64,
+            2.0,
+        ),
+    ];
+    for (part, run, setting, factor) in parts {
+        let p = &budget[part];
+        assert_eq!(p["run"], run, "{budget}");
+        let s = p["strength_pa"].as_f64().unwrap();
+        assert!(s.is_finite() && s > 0.0, "{part}: {p}");
+        assert_eq!(s, strength_of(run), "{part}: the run's own strength");
+        assert_eq!(p["relative"].as_f64().unwrap(), s / base - 1.0);
+        let scene = read_toml(dir.join("budget").join(run).join("scene.toml"));
+        assert_eq!(setting(&scene), factor * setting(&base_scene), "{part}");
+    }
+    let law = &budget["law"];
+    assert_eq!(law["strength_pa"].as_f64().unwrap(), strength_of("exact-law"));
+    let law_scene = read_toml(dir.join("budget/exact-law/scene.toml"));
+    assert_eq!(law_scene["capillary"]["law"].as_str(), Some("young-laplace"));
+    let packings = &budget["packings"];
+    let other = strength_of("packing-seed-2");
+    assert_eq!(packings["strengths_pa"], serde_json::json!([base, other]));
+    // Two packings: the standard error of the mean is |a - b| / 2.
+    let se = packings["standard_error_pa"].as_f64().unwrap();
+    assert!(
+        (se - 0.5 * (base - other).abs()).abs() <= 1e-12 * base,
+        "{packings}"
+    );
+    let seed = |v: &toml::Value| v["particles"]["packing"]["seed"].as_integer().unwrap();
+    assert_eq!(
+        seed(&read_toml(dir.join("budget/packing-seed-2/scene.toml"))),
+        seed(&base_scene) + 1
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn packings_need_the_budget_and_a_sane_count() {
+    for (args, needle) in [
+        (&["--packings", "3"][..], "--budget"),
+        (&["--budget", "--packings", "1"][..], "--packings"),
+        (&["--budget", "--packings", "1e3"][..], "1e3"),
+    ] {
+        let mut all = vec!["tensile", "--saturation", "0.01"];
+        all.extend_from_slice(args);
+        let out = caking(&all);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}

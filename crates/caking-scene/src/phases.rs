@@ -198,6 +198,9 @@ fn positive(bad: PhaseError, n: usize, key: &str, v: f64) -> Result<f64, crate::
 /// or overflowing a step counter.
 pub const MAX_STEPS: u64 = 1_000_000_000_000;
 
+/// Steps between the samples of a tensile curve when the scene does not say.
+pub const DEFAULT_SAMPLE_EVERY: u64 = 50;
+
 /// Checks that `steps` (a count, or a duration over the time step) is at most [`MAX_STEPS`].
 pub(crate) fn step_rule(steps: f64, what: impl FnOnce() -> String) -> Result<(), String> {
     if steps <= MAX_STEPS as f64 {
@@ -476,7 +479,7 @@ pub(crate) fn lower_phases(
                     (Some(_), None) => None,
                     (None, given) => Some(layer_thickness(n, given)?),
                 };
-                let sample_every = t.sample_every.unwrap_or(50);
+                let sample_every = t.sample_every.unwrap_or(DEFAULT_SAMPLE_EVERY);
                 if sample_every == 0 {
                     return Err(bad(n, "sample_every", "must be >= 1".into()));
                 }
