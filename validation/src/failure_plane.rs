@@ -13,10 +13,10 @@ use crate::studies::{mean_std, Job, Outcome, Rest, RevOutcome};
 use crate::table::{significant, Table};
 
 /// The figure-7 runs again with the REV resting free ([`Rest::FreeLayers`]): every
-/// saturation on every packing, in the order of [`Fig7Config::jobs`]'s main runs.
+/// saturation on the first [`Fig7Config::free_rest_seeds`] packings, seed-major.
 pub fn free_rest_jobs(cfg: &Fig7Config) -> Vec<Job> {
     let mut jobs = Vec::new();
-    for &seed in &cfg.seeds {
+    for &seed in cfg.seeds.iter().take(cfg.free_rest_seeds) {
         for m in MULTIPLES {
             let mut spec = cfg.spec(m * NU_REF, seed, cfg.velocity);
             spec.rest = Rest::FreeLayers;
@@ -62,11 +62,14 @@ pub fn sections(dir: &Path, report: &mut Report, cfg: &Fig7Config, outcomes: &[O
         .collect::<Result<_>>()?;
     let (seeds, main_runs) = (cfg.seeds.len(), cfg.seeds.len() * MULTIPLES.len());
     let (main, rest) = runs.split_at(main_runs);
+    let free_seeds = cfg.free_rest_seeds.min(seeds);
+    let free_runs = free_seeds * MULTIPLES.len();
     let free = rest
-        .get(1..1 + main_runs)
+        .get(1..1 + free_runs)
         .context("figure 7 runs every saturation resting free")?;
     decomposition_section(dir, report, main, seeds)?;
-    rest_section(dir, report, main, free, seeds)
+    // Seed-major: the first packings' fixed runs come first, each paired with its free run.
+    rest_section(dir, report, &main[..free_runs], free, free_seeds)
 }
 
 /// The Rumpf decomposition of figure 7's runs (`main`: seed-major, as
@@ -190,54 +193,52 @@ pub fn rest_section(
         "saturation",
         "fixed_start_pa",
         "fixed_strength_pa",
-        "fixed_std_pa",
         "fixed_coordination",
         "free_start_pa",
         "free_strength_pa",
-        "free_std_pa",
         "free_coordination",
         "free_over_fixed",
     ]);
     let mut md = String::from(
-        "| saturation [%] | fixed: start [Pa] | fixed: strength [Pa] | fixed: k at peak | free: start [Pa] | free: strength [Pa] | free: k at peak | free / fixed | std between packings (fixed, free) |\n|---|---|---|---|---|---|---|---|---|\n",
+        "| saturation [%] | fixed: start [Pa] | fixed: strength [Pa] | fixed: k at peak | free: start [Pa] | free: strength [Pa] | free: k at peak | free / fixed (mean, range over packings) |\n|---|---|---|---|---|---|---|---|\n",
     );
-    let strengths = |runs: &[&RevOutcome], m: usize| -> Vec<f64> {
-        (0..seeds)
-            .map(|s| runs[s * MULTIPLES.len() + m].strength())
-            .collect()
-    };
     let start = |r: &RevOutcome| r.curve.samples[0].cross_section;
     let k = |r: &RevOutcome| r.curve.peak_sample().coordination;
+    let strength = |r: &RevOutcome| r.strength();
     let mut ratios = Vec::new();
     for m in 0..MULTIPLES.len() {
-        let (fx, fx_sd) = mean_std(&strengths(fixed, m));
-        let (fr, fr_sd) = mean_std(&strengths(free, m));
+        let paired: Vec<f64> = (0..seeds)
+            .map(|s| free[s * MULTIPLES.len() + m].strength() / fixed[s * MULTIPLES.len() + m].strength())
+            .collect();
+        let (lo, hi) = paired
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &r| {
+                (a.min(r), b.max(r))
+            });
         let row = [
             fixed[m].spec.saturation,
             mean_at(fixed, seeds, m, &start),
-            fx,
-            fx_sd,
+            mean_at(fixed, seeds, m, &strength),
             mean_at(fixed, seeds, m, &k),
             mean_at(free, seeds, m, &start),
-            fr,
-            fr_sd,
+            mean_at(free, seeds, m, &strength),
             mean_at(free, seeds, m, &k),
-            fr / fx,
+            mean_std(&paired).0,
         ];
         md.push_str(&format!(
-            "| {:.2} | {} | {} | {:.2} | {} | {} | {:.2} | {:.3} | {:.1} %, {:.1} % |\n",
+            "| {:.2} | {} | {} | {:.2} | {} | {} | {:.2} | {:.3} ({:.3}-{:.3}) |\n",
             100.0 * row[0],
             significant(row[1], 4),
             significant(row[2], 4),
-            row[4],
+            row[3],
+            significant(row[4], 4),
             significant(row[5], 4),
-            significant(row[6], 4),
-            row[8],
-            row[9],
-            100.0 * fx_sd / fx,
-            100.0 * fr_sd / fr,
+            row[6],
+            row[7],
+            lo,
+            hi,
         ));
-        ratios.push(row[9]);
+        ratios.push(row[7]);
         table.push(row.to_vec());
     }
     table.write_csv(&dir.join("rest.csv"))?;
@@ -246,16 +247,9 @@ pub fn rest_section(
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &r| {
             (a.min(r), b.max(r))
         });
-    let free_starts: Vec<f64> = (0..MULTIPLES.len())
-        .map(|m| mean_at(free, seeds, m, &start))
-        .collect();
-    let free_strengths: Vec<f64> = (0..MULTIPLES.len())
-        .map(|m| mean_std(&strengths(free, m)).0)
-        .collect();
-    let worst_start = free_starts
+    let worst_start = free
         .iter()
-        .zip(&free_strengths)
-        .map(|(s, p)| (s / p).abs())
+        .map(|r| (start(r) / r.strength()).abs())
         .fold(0.0, f64::max);
     // A free body at rest carries no net force across any plane but its inertia, which the
     // rest's criterion (KE < 1e-6 N_b F R) keeps far below 5 % of the strength.
@@ -270,7 +264,7 @@ pub fn rest_section(
             "`fixed`: the REV rests between its two boundary layers, held while it rests (the seed's REV \"placed between two walls\"; \
 the shipped scene and figure 7). Its capillary contraction pulls on the layers, so the pull starts in tension. \
 `free`: the same REV rests with nothing held (no fix_layers phase) and the layers are fixed only when the pull starts. \
-Same packings ({seeds} per saturation), liquid, law and pull. Free over fixed strength: {lo:.3} to {hi:.3}.\n\n{md}\nSeries: `fig7/rest.csv`.\n"
+Same packings ({seeds} per saturation, each free run paired with its fixed one), liquid, law and pull. Free over fixed strength: {lo:.3} to {hi:.3} (means over the packings).\n\n{md}\nSeries: `fig7/rest.csv`.\n"
         ),
     );
     Ok(())

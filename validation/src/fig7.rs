@@ -34,11 +34,14 @@ pub const SEEDS: [u64; 5] = [20261214, 20261215, 20261216, 20261217, 20261218];
 pub const DEFAULT_VELOCITY: f64 = 0.1;
 /// The default time step [s] (0.041 of the critical step); see [`crate::studies_report`].
 pub const DEFAULT_DT: f64 = 2.5e-9;
-/// The default REV size: the smallest whose mean strength is within 2 % of the largest
-/// size's (1 000 particles are 8.5 % stronger than 5 000); see [`crate::studies_report`].
+/// The smallest REV size whose mean strength is within 2 % of the largest size's (1 000
+/// particles are 8.5 % stronger than 5 000); see [`crate::studies_report`]. Figure 7 runs
+/// the seed's [`SEED_PARTICLES`], which the prepared bridges made affordable.
 pub const DEFAULT_PARTICLES: usize = 2500;
-/// Packings per saturation by default (a third runs at the size study's saturation).
-pub const DEFAULT_SEEDS: usize = 2;
+/// The seed's REV: 10 000 spheres.
+pub const SEED_PARTICLES: usize = 10_000;
+/// Packings per saturation by default.
+pub const DEFAULT_SEEDS: usize = 3;
 /// End of every pull, displacement over R [-].
 pub const MAX_DISPLACEMENT_RATIO: f64 = 0.6;
 /// Every pull ends once the stress has stayed below this fraction of its peak for 0.05 R
@@ -63,21 +66,25 @@ pub struct Fig7Config {
     pub check_saturation: f64,
     /// End of each pull, displacement over R.
     pub max_displacement_ratio: f64,
+    /// Packings (the first of `seeds`) run again resting free, each compared with its own
+    /// run between fixed layers ([`crate::failure_plane`]).
+    pub free_rest_seeds: usize,
 }
 
 impl Fig7Config {
-    /// The study of `cargo xtask validate`: [`DEFAULT_PARTICLES`] particles at
+    /// The study of `cargo xtask validate`: the seed's [`SEED_PARTICLES`] at
     /// [`DEFAULT_VELOCITY`] and [`DEFAULT_DT`], [`DEFAULT_SEEDS`] packings, checked against
-    /// half the speed.
+    /// half the speed; the first packing also resting free.
     pub fn quick() -> Self {
         Fig7Config {
-            particles: DEFAULT_PARTICLES,
+            particles: SEED_PARTICLES,
             velocity: DEFAULT_VELOCITY,
             dt: DEFAULT_DT,
             seeds: SEEDS[..DEFAULT_SEEDS].to_vec(),
             check_velocity: 0.5 * DEFAULT_VELOCITY,
             check_saturation: 4.0 * NU_REF,
             max_displacement_ratio: MAX_DISPLACEMENT_RATIO,
+            free_rest_seeds: 1,
         }
     }
 
@@ -94,6 +101,7 @@ impl Fig7Config {
             check_velocity: 1e-4,
             check_saturation: 4.0 * NU_REF,
             max_displacement_ratio: MAX_DISPLACEMENT_RATIO,
+            free_rest_seeds: 1,
         }
     }
 

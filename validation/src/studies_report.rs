@@ -811,8 +811,8 @@ pub fn studies_section(
             .map(|r| format!("{} at {}", pct(r.2 / largest.2 - 1.0), r.0))
             .collect();
         md.push_str(&format!(
-            "- **Size {DEFAULT_PARTICLES} particles, {} packings per saturation.** The cheapest size whose mean \
-             strength is within 2 % of the mean at {} particles is {}. The default's mean differs by {} \
+            "- **Size {DEFAULT_PARTICLES} particles at least; figure 7 runs the seed's REV, {} packings per saturation.** The cheapest size whose mean \
+             strength is within 2 % of the mean at {} particles is {}. The {DEFAULT_PARTICLES}-particle mean differs by {} \
              (standard errors {:.1} % and {:.1} % of the two means){}. One packing scatters by {:.1} % (std) \
              at {} particles and {:.1} % at {}, so one packing per saturation does not resolve the smaller \
              gains of figure 7; {} packings per saturation is what the budget holds. A {}-particle run costs \
@@ -842,8 +842,8 @@ pub fn studies_section(
             + (d.2 / largest.2 - 1.0);
         md.push_str(&format!(
             "- **Together.** Each setting is within 2 % on its own. If the three departures simply added \
-             (speed {}, time step {} from the extrapolation, size {}), the default figure-7 strength would \
-             lie {} from the converged value; the size and seed terms are themselves uncertain by their \
+             (speed {}, time step {} from the extrapolation, size {}), the strength of a {DEFAULT_PARTICLES}-particle REV \
+             would lie {} from the converged value; the size and seed terms are themselves uncertain by their \
              standard errors (about 1-2 %). Halving the step (next row of the time-step table) shrinks the time-step term but \
              doubles the cost of every run, which the 15-minute budget does not hold.\n",
             default_speed.map_or("-".into(), |r| pct(r.strength() / s0 - 1.0)),

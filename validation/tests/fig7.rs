@@ -85,6 +85,7 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
         check_velocity: 0.1,
         check_saturation: 4.0 * NU_REF,
         max_displacement_ratio: 0.4,
+        free_rest_seeds: 2,
     };
     let jobs = cfg.jobs();
     // Six saturations on two packings, the speed check, the six again resting free.
@@ -129,14 +130,14 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     // The rest comparison: the free runs' strengths are the free jobs' (after the check).
     let rest = read_table(
         &dir.join("fig7/rest.csv"),
-        "saturation,fixed_start_pa,fixed_strength_pa,fixed_std_pa,fixed_coordination,\
-         free_start_pa,free_strength_pa,free_std_pa,free_coordination,free_over_fixed",
+        "saturation,fixed_start_pa,fixed_strength_pa,fixed_coordination,\
+         free_start_pa,free_strength_pa,free_coordination,free_over_fixed",
     );
     let free0 = outcomes[2 * MULTIPLES.len() + 1].rev().unwrap();
     assert_eq!(free0.spec.rest, Rest::FreeLayers);
     let free1 = outcomes[3 * MULTIPLES.len() + 1].rev().unwrap();
     let first = &rest[0];
-    let (start, strength) = (first[5], first[6]);
+    let (start, strength) = (first[4], first[5]);
     let expected = 0.5 * (free0.curve.samples[0].cross_section + free1.curve.samples[0].cross_section);
     assert!((start - expected).abs() <= 1e-12 * strength.abs(), "{first:?}");
     assert!((strength / (0.5 * (free0.strength() + free1.strength())) - 1.0).abs() < 1e-12);
