@@ -221,6 +221,40 @@ pub fn saturation_rows(runs: &[&RevOutcome], seeds: usize) -> Vec<SaturationRow>
         .collect()
 }
 
+/// `strength.csv`: per saturation the mean over the packings of the strength, Rumpf, k, F
+/// and the wall time, then the packing count with the sample standard deviation between
+/// packings and the standard error of the mean (std / sqrt(packings); 0 with one packing).
+fn strength_table(rows: &[SaturationRow]) -> Table {
+    let mut strength = Table::new(&[
+        "saturation",
+        "peak_stress_pa",
+        "rumpf_k_pa",
+        "rumpf_eps_pa",
+        "coordination",
+        "mean_bridge_force_n",
+        "wall_time_s",
+        "packings",
+        "std_pa",
+        "standard_error_pa",
+    ]);
+    for r in rows {
+        let n = r.strengths.len() as f64;
+        strength.push(vec![
+            r.saturation,
+            r.mean,
+            r.rumpf_k,
+            r.rumpf_eps,
+            r.coordination,
+            r.force,
+            r.wall_time_s,
+            n,
+            r.std,
+            r.std / n.sqrt(),
+        ]);
+    }
+    strength
+}
+
 /// Figure 7 with Rumpf from the outcomes of [`Fig7Config::jobs`] (same order): writes
 /// `out/fig7/strength.csv` (means over the packings), `strength_by_seed.csv`, one curve
 /// CSV per saturation and packing, `speed.csv`, the plots, and adds the checks and the
@@ -241,26 +275,7 @@ pub fn figure7_section(
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let rows = saturation_rows(main, n_seeds);
 
-    let mut strength = Table::new(&[
-        "saturation",
-        "peak_stress_pa",
-        "rumpf_k_pa",
-        "rumpf_eps_pa",
-        "coordination",
-        "mean_bridge_force_n",
-        "wall_time_s",
-    ]);
-    for r in &rows {
-        strength.push(vec![
-            r.saturation,
-            r.mean,
-            r.rumpf_k,
-            r.rumpf_eps,
-            r.coordination,
-            r.force,
-            r.wall_time_s,
-        ]);
-    }
+    let strength = strength_table(&rows);
     strength.write_csv(&dir.join("strength.csv"))?;
     let mut by_seed = Table::new(&[
         "seed",

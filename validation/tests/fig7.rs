@@ -97,7 +97,8 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     caking_validation::failure_plane::sections(&dir.join("fig7"), &mut report, &cfg, &outcomes).unwrap();
     let rows = read_table(
         &dir.join("fig7/strength.csv"),
-        "saturation,peak_stress_pa,rumpf_k_pa,rumpf_eps_pa,coordination,mean_bridge_force_n,wall_time_s",
+        "saturation,peak_stress_pa,rumpf_k_pa,rumpf_eps_pa,coordination,mean_bridge_force_n,wall_time_s,\
+         packings,std_pa,standard_error_pa",
     );
     for (m, row) in rows.iter().enumerate() {
         // Saturation m of packing s is job s * 6 + m; the row holds the plain mean.
@@ -106,6 +107,13 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
         assert_eq!(row[0], MULTIPLES[m] * NU_REF);
         // Mean of two numbers, printed by the CSV writer with full precision: rounding only.
         assert!((row[1] / (0.5 * (a + b)) - 1.0).abs() < 1e-12, "{row:?} {a} {b}");
+        // Two packings: std = |a - b| / sqrt(2), standard error = |a - b| / 2.
+        assert_eq!(row[7], 2.0);
+        assert!(
+            (row[8] - (a - b).abs() / 2f64.sqrt()).abs() <= 1e-9 * row[1],
+            "{row:?}"
+        );
+        assert!((row[9] - 0.5 * (a - b).abs()).abs() <= 1e-9 * row[1], "{row:?}");
         assert!(std::fs::metadata(dir.join(format!("fig7/curve_nu_{:.4}.csv", row[0]))).is_ok());
         assert!(std::fs::metadata(dir.join(format!("fig7/curve_nu_{:.4}_seed_6.csv", row[0]))).is_ok());
     }
