@@ -43,6 +43,11 @@ pub struct TensileArgs {
     /// Displacement of the top layer at which the test ends, over R (default: the scene's, 1.0).
     #[arg(long, allow_hyphen_values = true)]
     displacement: Option<f64>,
+    /// Bridge law (the names of `caking bridge --model`). Default: the exact Young-Laplace
+    /// bridge, the most accurate law, which costs what a closed form does per step since
+    /// bridges are prepared (the seed's figure 7 uses `toroidal`, the scene's law).
+    #[arg(long, default_value = DEFAULT_LAW)]
+    law: String,
     /// Seed of the packing (default: the scene's, 1).
     #[arg(long, allow_hyphen_values = true, value_parser = crate::args::seed)]
     seed: Option<u64>,
@@ -69,6 +74,9 @@ pub struct TensileArgs {
     packings: usize,
 }
 
+/// The law of `caking tensile` when `--law` is not given: the exact bridge (see `--law`).
+pub const DEFAULT_LAW: &str = caking_scene::budget::EXACT_LAW;
+
 fn built_in(what: &str) -> CliError {
     CliError::Failure(anyhow!("built-in scene: {what}"))
 }
@@ -91,6 +99,14 @@ fn scene_value(args: &TensileArgs) -> Result<SceneFile, CliError> {
         }
         packing.seed = s;
     }
+    let law: caking_capillary::LawKind = args
+        .law
+        .parse()
+        .map_err(|e| crate::usage!("--law {}: {e}", args.law))?;
+    f.capillary
+        .as_mut()
+        .ok_or_else(|| built_in("no [capillary] table"))?
+        .law = law.name().to_string();
     let liquid = f
         .distribute_liquid_mut()
         .ok_or_else(|| built_in("no distribute_liquid phase"))?;

@@ -90,9 +90,10 @@ fn small_rev_gives_a_strength_and_a_curve() {
         svg.starts_with("<svg") && svg.contains("polyline") && svg.contains("peak "),
         "{svg}"
     );
-    assert!(std::fs::read_to_string(dir.join("scene.toml"))
-        .unwrap()
-        .contains("saturation = 0.0256"));
+    let scene = std::fs::read_to_string(dir.join("scene.toml")).unwrap();
+    assert!(scene.contains("saturation = 0.0256"));
+    // Without --law, the exact bridge.
+    assert!(scene.contains("law = \"young-laplace\""), "{scene}");
     let csv = std::fs::read_to_string(dir.join("tensile.csv")).unwrap();
     let mut lines = csv.lines();
     assert!(lines
@@ -130,6 +131,8 @@ fn shortcut_and_shipped_scene_give_the_same_curve() {
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let shortcut = caking(&[
         "tensile",
+        "--law",
+        "toroidal",
         "--saturation",
         "0.0128",
         "--particles",
@@ -299,6 +302,9 @@ fn budget_parts_come_from_the_runs_they_name() {
         "--budget",
         "--packings",
         "2",
+        // The seed's law, so that the budget has its law part (the exact law has none).
+        "--law",
+        "toroidal",
         "--out",
         dir.to_str().unwrap(),
         "--quiet",
