@@ -26,7 +26,7 @@ pub const MAX_FN_LINES: usize = 150;
 /// The allow-list of today's offenders, relative to the repository root.
 const ALLOW_LIST: &str = "xtask/tidy-allow.toml";
 /// The folders whose `.rs` files are checked, relative to the repository root.
-const SOURCE_ROOTS: [&str; 3] = ["crates", "validation", "xtask"];
+const SOURCE_ROOTS: [&str; 4] = ["crates", "python", "validation", "xtask"];
 
 /// The engine and the crates built on it.
 const ABOVE_ENGINE: &[&str] = &[

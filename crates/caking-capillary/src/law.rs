@@ -115,6 +115,19 @@ pub enum NoBridgeReason {
     OutsideLawDomain,
 }
 
+impl NoBridgeReason {
+    /// The reason's name as `caking bridge` prints it and the Python package returns it
+    /// (`no-liquid`, `beyond-rupture`, `outside-condensation-window`, `outside-law-domain`).
+    pub fn name(self) -> &'static str {
+        match self {
+            NoBridgeReason::NoLiquid => "no-liquid",
+            NoBridgeReason::BeyondRupture => "beyond-rupture",
+            NoBridgeReason::OutsideCondensationWindow => "outside-condensation-window",
+            NoBridgeReason::OutsideLawDomain => "outside-law-domain",
+        }
+    }
+}
+
 /// What a law answers for one bridge.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum BridgeOutcome {

@@ -113,15 +113,6 @@ pub struct BridgeReport {
     pub rupture_gap: Option<f64>,
 }
 
-fn reason_name(reason: NoBridgeReason) -> &'static str {
-    match reason {
-        NoBridgeReason::NoLiquid => "no-liquid",
-        NoBridgeReason::BeyondRupture => "beyond-rupture",
-        NoBridgeReason::OutsideCondensationWindow => "outside-condensation-window",
-        NoBridgeReason::OutsideLawDomain => "outside-law-domain",
-    }
-}
-
 fn particle_volume(radius: f64) -> f64 {
     4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)
 }
@@ -168,7 +159,7 @@ fn evaluate(law: &AnyLaw, input: &BridgeInput) -> Result<BridgeReport, CliError>
         .map_err(|e| usage!("{}: {e}", law.name()))?;
     let (exists, reason, force, filling_angle, suction) = match outcome {
         BridgeOutcome::Bridge(b) => (true, None, b.force, b.filling_angle, b.suction),
-        BridgeOutcome::NoBridge(r) => (false, Some(reason_name(r)), 0.0, None, None),
+        BridgeOutcome::NoBridge(r) => (false, Some(r.name()), 0.0, None, None),
     };
     if !force.is_finite() {
         return Err(CliError::Failure(anyhow::anyhow!(

@@ -2,7 +2,7 @@
 //! the CLI) that choose the stage types at run time. One virtual call per step or per
 //! query; the pair loops inside stay monomorphic.
 
-use crate::capillary::{Bridge, Wetting};
+use crate::capillary::{Bridge, BridgeEval, Wetting};
 use crate::checkpoint::HistoryIo;
 use crate::contact::ContactLaw;
 use crate::error::EngineError;
@@ -27,6 +27,9 @@ pub trait Dynamics: Send {
     fn particles(&self) -> &Particles;
     /// Live bridges.
     fn bridges(&self) -> &[Bridge];
+    /// What the capillary stage computed for each live bridge at the last step (force,
+    /// gap), in the order of [`Dynamics::bridges`].
+    fn bridge_evaluations(&self) -> &[BridgeEval];
     /// Capillary force on each particle [N] ([`Simulation::capillary_forces`]; zero without
     /// a capillary stage).
     fn capillary_forces(&self) -> Vec<Vec3>;
@@ -70,6 +73,9 @@ where
     }
     fn bridges(&self) -> &[Bridge] {
         self.wetting.bridges()
+    }
+    fn bridge_evaluations(&self) -> &[BridgeEval] {
+        self.wetting.evaluations()
     }
     fn capillary_forces(&self) -> Vec<Vec3> {
         Simulation::capillary_forces(self)

@@ -214,6 +214,13 @@ pub fn parse(path: &Path, text: &str) -> Result<file::SceneFile, SceneError> {
     })
 }
 
+/// A scene given as a value of another form (a Python dict, JSON) written as TOML text, to
+/// be read by [`parse`] and [`Scene::lower`] like a file, so it meets the same checks and
+/// messages (their lines are lines of this text).
+pub fn toml_text<T: serde::Serialize + ?Sized>(value: &T) -> Result<String, String> {
+    toml::to_string(value).map_err(|e| e.to_string())
+}
+
 /// Loads, parses, validates and lowers the scene at `path`.
 pub fn load(path: &Path) -> Result<Scene, SceneError> {
     let text = std::fs::read_to_string(path).map_err(|e| SceneError::Read {
