@@ -95,6 +95,13 @@ pub fn from_py(value: &Bound<'_, PyAny>, key: &str) -> PyResult<Value> {
         }
         return Ok(Value::Array(items));
     }
+    // Numbers of other types (numpy's integers and floats): by `__index__`, then `__float__`.
+    if let Ok(i) = value.extract::<i64>() {
+        return Ok(Value::from(i));
+    }
+    if let Ok(f) = value.extract::<f64>() {
+        return from_py(PyFloat::new(value.py(), f).as_any(), key);
+    }
     Err(bad(format!(
         "{} of type {} has no TOML form (use bool, int, float, str, list or dict)",
         shown_py(value),

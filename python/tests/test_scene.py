@@ -141,10 +141,25 @@ def test_dict_errors_name_the_key():
     d["contact"]["stiffness"] = None
     with pytest.raises(ValueError, match=r"contact\.stiffness: None"):
         caking.Scene.from_dict(d)
+    d = tomllib.loads(rev_text())
+    d["contact"]["stiffness"] = {1, 2}
+    with pytest.raises(ValueError, match=r"contact\.stiffness: \{1, 2\} of type set has no TOML form"):
+        caking.Scene.from_dict(d)
     with pytest.raises(caking.SceneError, match="<dict>"):
         caking.Scene.from_dict({"simulation": {"dt": 1e-9}})
     with pytest.raises(caking.SceneError, match="cannot read"):
         caking.Scene.from_file("no-such-scene.toml")
+
+
+def test_numpy_numbers_in_a_dict_are_numbers():
+    d = tomllib.loads(rev_text())
+    d["particles"]["packing"]["count"] = np.int64(SMALL_REV)
+    d["particles"]["packing"]["radius"] = np.float32(2.0e-6)
+    scene = caking.Scene.from_dict(d)
+    assert scene.particles == SMALL_REV
+    packing = tomllib.loads(scene.text)["particles"]["packing"]
+    assert packing["count"] == SMALL_REV
+    assert packing["radius"] == float(np.float32(2.0e-6))
 
 
 def test_callbacks_see_every_sample_and_row():
@@ -192,6 +207,30 @@ def test_ctrl_c_stops_a_run(repo):
     timer.join()
     # 1e8 steps take minutes; the stop came at the next check after the signal.
     assert time.monotonic() - start < 30
+
+
+def test_the_gil_is_released_while_the_engine_steps():
+    scene = caking.Scene.from_toml(rev_text())
+    done = threading.Event()
+    count = [0]
+
+    def spin():
+        while not done.is_set():
+            count[0] += 1
+
+    worker = threading.Thread(target=spin)
+    worker.start()
+    try:
+        start = time.monotonic()
+        scene.run()
+        seconds = time.monotonic() - start
+    finally:
+        done.set()
+        worker.join()
+    # Holding the GIL through the run would leave the thread no turn (no bytecode runs on
+    # this thread meanwhile); released, it counts freely: at least 1e5 a second.
+    assert seconds > 0.1
+    assert count[0] > 1e5 * seconds
 
 
 def test_bad_run_arguments():

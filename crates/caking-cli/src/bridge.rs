@@ -7,7 +7,7 @@
 use std::io::Write;
 
 use caking_capillary::law::AnyLaw;
-use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome, LawKind, NoBridgeReason};
+use caking_capillary::{BridgeInput, BridgeLaw, BridgeOutcome, LawKind};
 use caking_packing::RADIUS_RANGE;
 use serde::Serialize;
 
