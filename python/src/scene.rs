@@ -61,6 +61,10 @@ impl Calls {
         make: impl FnOnce(Python<'_>) -> PyResult<Py<PyAny>>,
     ) -> bool {
         let Some(f) = which(self) else { return true };
+        if self.error.borrow().is_some() {
+            // A callback raised: no more calls; the run stops at its next check.
+            return false;
+        }
         let result = Python::attach(|py| f.call1(py, (make(py)?,)).map(drop));
         match result {
             Ok(()) => true,

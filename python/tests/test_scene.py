@@ -189,6 +189,16 @@ def test_an_exception_in_a_callback_stops_the_run_and_is_raised():
         caking.Scene.from_toml(rev_text()).run(on_sample=stop_at_third)
     assert len(calls) == 3
 
+    first = []
+
+    def stop_at_first(sample):
+        first.append(sample)
+        raise Enough("first sample")
+
+    with pytest.raises(Enough, match="first sample"):
+        caking.Scene.from_toml(rev_text()).run(on_sample=stop_at_first)
+    assert len(first) == 1  # no call after the one that raised
+
     def bad_row(row):
         raise Enough("row")
 
