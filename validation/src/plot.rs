@@ -3,6 +3,7 @@
 use std::path::Path;
 
 use anyhow::{anyhow, Context, Result};
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 /// One curve of a line plot.
@@ -73,6 +74,12 @@ fn bounds(values: impl Iterator<Item = f64>, log: bool) -> Result<(f64, f64)> {
     }
 }
 
+/// Dash and gap lengths of a dashed curve [px].
+const DASH: i32 = 6;
+const GAP: i32 = 4;
+/// Length of a legend swatch [px]: three dashes with their two gaps.
+const SWATCH: i32 = 3 * DASH + 2 * GAP;
+
 macro_rules! draw_lines {
     ($root:expr, $spec:expr, $curves:expr, $xr:expr, $yr:expr) => {{
         let mut chart = ChartBuilder::on($root)
@@ -105,18 +112,22 @@ macro_rules! draw_lines {
                 filled: false,
                 stroke_width: 2,
             };
+            // The legend swatch is drawn as the curve is: a dashed curve gets a dashed swatch
+            // (three dashes of the curve's 6 px dash and 4 px gap), in the curve's width.
             if curve.dashed {
                 chart
-                    .draw_series(DashedLineSeries::new(pts, 6, 4, style))
+                    .draw_series(DashedLineSeries::new(pts, DASH, GAP, style))
                     .map_err(|e| anyhow!("{e}"))?
                     .label(curve.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+                    .legend(move |(x, y)| {
+                        DashedPathElement::new(vec![(x, y), (x + SWATCH, y)], DASH, GAP, style)
+                    });
             } else {
                 chart
                     .draw_series(LineSeries::new(pts, style))
                     .map_err(|e| anyhow!("{e}"))?
                     .label(curve.label.as_str())
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c));
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + SWATCH, y)], style));
             }
         }
         chart

@@ -41,3 +41,63 @@ fn seed_statements_on_figures_2_to_4_hold() {
         assert!(check.passed, "{}: {}", check.name, check.detail);
     }
 }
+
+/// The horizontal strokes in the first palette colour of a plot of one vertical curve: the
+/// curve's own dashes are vertical, so these are its legend swatch. (x from, x to) in px.
+fn swatch_strokes(dashed: bool) -> Vec<(i64, i64)> {
+    use caking_validation::plot::{line_plot, Curve, PlotSpec};
+    let path = std::env::temp_dir().join(format!("caking-legend-{dashed}-{}.svg", std::process::id()));
+    let curve = Curve {
+        label: "curve".into(),
+        points: vec![(0.0, 0.0), (0.0, 1.0)],
+        dashed,
+        colour: 0,
+    };
+    let spec = PlotSpec {
+        title: "legend",
+        x_label: "x",
+        y_label: "y",
+        x_log: false,
+        y_log: false,
+    };
+    line_plot(&path, &spec, &[curve]).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    std::fs::remove_file(&path).unwrap();
+    let mut strokes = Vec::new();
+    for element in svg
+        .split('<')
+        .filter(|e| e.starts_with("polyline") && e.contains("#1F77B4"))
+    {
+        let points = element
+            .split("points=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap();
+        let xy: Vec<(i64, i64)> = points
+            .split_whitespace()
+            .map(|p| {
+                let (x, y) = p.split_once(',').unwrap();
+                (x.parse().unwrap(), y.parse().unwrap())
+            })
+            .collect();
+        if xy.len() >= 2 && xy.iter().all(|p| p.1 == xy[0].1) {
+            strokes.push((xy[0].0, xy[xy.len() - 1].0));
+        }
+    }
+    strokes
+}
+
+/// A dashed curve's legend swatch is dashed like the curve (6 px dashes, 4 px gaps), a solid
+/// curve's is one stroke, so "toroidal V* = 0.01" and "exact V* = 0.01" (one colour) differ
+/// in the legend of figure 3.
+#[test]
+fn legend_swatch_is_dashed_for_a_dashed_curve() {
+    let solid = swatch_strokes(false);
+    assert_eq!(solid.len(), 1, "{solid:?}");
+    assert_eq!(solid[0].1 - solid[0].0, 26, "{solid:?}");
+    let dashed = swatch_strokes(true);
+    let x0 = solid[0].0;
+    assert_eq!(dashed, vec![(x0, x0 + 6), (x0 + 10, x0 + 16), (x0 + 20, x0 + 26)]);
+}
