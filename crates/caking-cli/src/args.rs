@@ -71,7 +71,7 @@ pub fn print(text: &str) -> Result<(), CliError> {
 }
 
 /// The files `caking run` and `caking tensile` may write into their output folder.
-pub const FOLDER_OUTPUTS: [&str; 10] = [
+pub const FOLDER_OUTPUTS: [&str; 16] = [
     "scene.toml",
     "series.csv",
     "checkpoint.txt",
@@ -79,6 +79,12 @@ pub const FOLDER_OUTPUTS: [&str; 10] = [
     "peak.vtu",
     "failure.vtu",
     "end.vtu",
+    "start_bridges.vtu",
+    "peak_bridges.vtu",
+    "failure_bridges.vtu",
+    "end_bridges.vtu",
+    "particles.pvd",
+    "bridges.pvd",
     "tensile.csv",
     "tensile.svg",
     "tensile.json",
@@ -86,7 +92,7 @@ pub const FOLDER_OUTPUTS: [&str; 10] = [
 
 /// Checks, before any work, that the output folder given by `flag` is a folder or missing
 /// and that none of its output names is taken by a directory, link or device (VTK series
-/// `snapshot_*.vtu` are checked as they are written).
+/// `snapshot_*.vtu` and their bridge files are checked as they are written).
 pub fn check_output_folder(flag: &str, dir: &std::path::Path) -> Result<(), CliError> {
     if let Ok(m) = std::fs::symlink_metadata(dir) {
         if !m.is_dir() && !std::fs::metadata(dir).is_ok_and(|m| m.is_dir()) {

@@ -18,7 +18,7 @@ use crate::CliError;
 pub const MANIFEST: &str = "manifest.json";
 
 /// Files a run writes whatever its scene (snapshots `snapshot_*.vtu` besides).
-const OUTPUTS: [&str; 10] = [
+const OUTPUTS: [&str; 16] = [
     "series.csv",
     "checkpoint.txt",
     "tensile.csv",
@@ -28,6 +28,12 @@ const OUTPUTS: [&str; 10] = [
     "peak.vtu",
     "failure.vtu",
     "end.vtu",
+    "start_bridges.vtu",
+    "peak_bridges.vtu",
+    "failure_bridges.vtu",
+    "end_bridges.vtu",
+    crate::snapshots::PARTICLES_PVD,
+    crate::snapshots::BRIDGES_PVD,
     MANIFEST,
 ];
 
@@ -82,7 +88,7 @@ pub struct RunFolder {
 }
 
 fn is_output(name: &str) -> bool {
-    OUTPUTS.contains(&name) || (name.starts_with("snapshot_") && name.ends_with(".vtu"))
+    OUTPUTS.contains(&name) || crate::snapshots::is_snapshot_file(name)
 }
 
 /// Output files of a run already in `dir`.

@@ -7,6 +7,7 @@ mod folder;
 mod pack;
 mod phases;
 mod run;
+mod snapshots;
 mod tensile;
 
 use std::io::Write as _;

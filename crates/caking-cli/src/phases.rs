@@ -1,6 +1,6 @@
 //! The CLI's observer of a scene run ([`caking_scene::experiment::Observer`]): progress
 //! bars and phase reports on stderr, and the run folder's files: `series.csv` (appended),
-//! VTK snapshots, `checkpoint.txt`, the tensile curve (`tensile.csv`, `tensile.svg`,
+//! VTK snapshots with their `.pvd` collections ([`crate::snapshots`]), `checkpoint.txt`, the tensile curve (`tensile.csv`, `tensile.svg`,
 //! `tensile.json`) and `manifest.json`.
 
 use std::path::Path;
@@ -8,12 +8,13 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
 use caking_atomic::write as write_atomic;
-use caking_engine::Dynamics;
+use caking_engine::{Dynamics, VtkSnapshot};
 use caking_scene::experiment::{Observer, RunState, Snapshot, TensileResult};
 use caking_scene::phases::Phase;
 use caking_scene::series::SeriesFile;
 
 use crate::folder::{RunFolder, Status};
+use crate::snapshots::Collection;
 
 /// Writes a run's files and shows its progress.
 pub struct Files {
@@ -21,10 +22,12 @@ pub struct Files {
     quiet: bool,
     series: SeriesFile,
     bar: indicatif::ProgressBar,
+    /// The snapshots written and their collections.
+    collection: Collection,
     /// The latest peak snapshot, not yet written.
-    peak: Option<String>,
+    peak: Option<VtkSnapshot>,
     /// The failure snapshot after that peak: `Some(None)` once a new peak voided it.
-    failure: Option<Option<String>>,
+    failure: Option<Option<VtkSnapshot>>,
     stop: Arc<AtomicBool>,
     /// Title of the tensile plot.
     pub title: String,
@@ -47,8 +50,10 @@ impl Files {
     /// The observer writing into `folder`; `series` is the series file (new, or reopened
     /// for a resumed run).
     pub fn new(folder: RunFolder, series: SeriesFile, quiet: bool, stop: Arc<AtomicBool>) -> Self {
+        let collection = Collection::open(&folder.dir);
         let mut f = Files {
             folder,
+            collection,
             quiet,
             series,
             bar: bar(quiet, "{bar:40} {percent:>3}% {elapsed} eta {eta} {msg}"),
@@ -71,20 +76,28 @@ impl Files {
         Ok(())
     }
 
+    /// Writes the snapshot `name` (its two files) and the collections.
+    fn write_snapshot(&mut self, name: &str, snapshot: &VtkSnapshot) -> Result<(), String> {
+        let dir = self.folder.dir.clone();
+        for n in self.collection.write(&dir, name, snapshot)? {
+            self.folder.add(&n);
+        }
+        Ok(())
+    }
+
     /// Writes the peak and failure snapshots held in memory (a voided failure snapshot is
     /// removed, so that none of an earlier state survives).
     fn flush_snapshots(&mut self) -> Result<(), String> {
         if let Some(v) = self.peak.take() {
-            self.write("peak.vtu", v.as_bytes())?;
+            self.write_snapshot("peak.vtu", &v)?;
         }
         match self.failure.take() {
-            Some(Some(v)) => self.write("failure.vtu", v.as_bytes())?,
+            Some(Some(v)) => self.write_snapshot("failure.vtu", &v)?,
             Some(None) => {
-                let p = self.dir().join("failure.vtu");
-                if p.exists() {
-                    std::fs::remove_file(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+                let dir = self.folder.dir.clone();
+                for n in self.collection.remove(&dir, "failure.vtu")? {
+                    self.folder.remove(&n);
                 }
-                self.folder.remove("failure.vtu");
             }
             None => {}
         }
@@ -143,18 +156,18 @@ impl Observer for Files {
 
     fn snapshot(&mut self, which: Snapshot, sim: &dyn Dynamics) -> Result<(), String> {
         match which {
-            Snapshot::Step(step) => self.write(&format!("snapshot_{step:09}.vtu"), sim.vtu().as_bytes()),
-            Snapshot::Start => self.write("start.vtu", sim.vtu().as_bytes()),
-            Snapshot::End => self.write("end.vtu", sim.vtu().as_bytes()),
+            Snapshot::Step(step) => self.write_snapshot(&format!("snapshot_{step:09}.vtu"), &sim.vtk()),
+            Snapshot::Start => self.write_snapshot("start.vtu", &sim.vtk()),
+            Snapshot::End => self.write_snapshot("end.vtu", &sim.vtk()),
             Snapshot::Peak => {
-                self.peak = Some(sim.vtu());
+                self.peak = Some(sim.vtk());
                 if self.failure.is_some() || self.dir().join("failure.vtu").exists() {
                     self.failure = Some(None);
                 }
                 Ok(())
             }
             Snapshot::Failure => {
-                self.failure = Some(Some(sim.vtu()));
+                self.failure = Some(Some(sim.vtk()));
                 Ok(())
             }
         }

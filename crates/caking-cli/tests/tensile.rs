@@ -6,6 +6,7 @@ use std::path::PathBuf;
 use std::process::{Command, Output};
 
 mod common;
+use common::header;
 
 fn caking(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_caking"))
@@ -74,10 +75,14 @@ fn small_rev_gives_a_strength_and_a_curve() {
     // with its own k and F lands within a factor 10 of that, and is positive.
     assert!(strength > 2e3 && strength < 6e5, "{strength}");
     // The state before the pull, at the peak and at the end, particles and bridge network.
-    for name in ["start.vtu", "peak.vtu", "end.vtu"] {
-        let vtu = std::fs::read_to_string(dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!(vtu.contains("<VTKFile type=\"UnstructuredGrid\"") && vtu.contains("bridge_force"));
-        assert!(!vtu.contains("NaN") && !vtu.contains("inf"), "{name}");
+    // (binary VTK; `.ci/vtk` reads every value back with VTK itself).
+    let pvd = std::fs::read_to_string(dir.join("particles.pvd")).unwrap();
+    for name in ["start", "peak", "end"] {
+        let vtu = header(&dir.join(format!("{name}.vtu")));
+        assert!(vtu.contains("<VTKFile type=\"UnstructuredGrid\"") && vtu.contains("Name=\"coordination\""));
+        let bridges = header(&dir.join(format!("{name}_bridges.vtu")));
+        assert!(bridges.contains("Name=\"force\"") && bridges.contains("Name=\"gap\""));
+        assert!(pvd.contains(&format!("file=\"{name}.vtu\"")), "{pvd}");
     }
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("tensile.json")).unwrap()).unwrap();
@@ -234,8 +239,9 @@ fn failure_snapshot_is_written_once_the_stress_falls_below_the_fraction() {
         stderr.contains("failure (stress below 0.999 of the peak) at"),
         "{stderr}"
     );
-    let vtu = std::fs::read_to_string(dir.join("out/failure.vtu")).unwrap();
-    assert!(vtu.contains("bridge_force"));
+    assert!(header(&dir.join("out/failure_bridges.vtu")).contains("Name=\"force\""));
+    let pvd = std::fs::read_to_string(dir.join("out/bridges.pvd")).unwrap();
+    assert!(pvd.contains("file=\"failure_bridges.vtu\""), "{pvd}");
 }
 
 #[test]

@@ -10,6 +10,7 @@ use crate::observe::Observables;
 use crate::particles::Particles;
 use crate::sim::{Simulation, TimeStepCheck, Wall};
 use crate::vec3::Vec3;
+use crate::vtk::VtkSnapshot;
 
 /// What a caller can do with a simulation whose types it does not know.
 pub trait Dynamics: Send {
@@ -21,8 +22,10 @@ pub trait Dynamics: Send {
     fn time_step_check(&self) -> TimeStepCheck;
     /// Measurements of the current state.
     fn observe(&self) -> Observables;
-    /// VTK snapshot text.
-    fn vtu(&self) -> String;
+    /// The binary VTK snapshot of the current state ([`crate::vtk`]).
+    fn vtk(&self) -> VtkSnapshot;
+    /// Simulated time [s].
+    fn time(&self) -> f64;
     /// Particle state.
     fn particles(&self) -> &Particles;
     /// Live bridges.
@@ -62,8 +65,11 @@ where
     fn observe(&self) -> Observables {
         Simulation::observe(self)
     }
-    fn vtu(&self) -> String {
-        Simulation::vtu(self)
+    fn vtk(&self) -> VtkSnapshot {
+        Simulation::vtk(self)
+    }
+    fn time(&self) -> f64 {
+        self.time
     }
     fn particles(&self) -> &Particles {
         &self.particles

@@ -10,7 +10,8 @@
 //! shared with the packing crate), [`particles`]
 //! (state), [`neighbours`] (cell list, Verlet list), [`contact`] (seed eq. 5, Hertz, van der
 //! Waals), [`capillary`] (seed eq. 6), [`sim`] (the step, walls, servo walls, damping,
-//! energy account), [`observe`] (measurements, CSV rows, VTK),
+//! energy account), [`observe`] (measurements, CSV rows), [`vtk`] (binary VTK
+//! snapshots and the `.pvd` collection for ParaView),
 //! [`suction`] (bridges at constant suction: humidity via Kelvin), [`checkpoint`]
 //! (versioned checkpoint and restart), [`dynamics`] (an object-safe view
 //! for run-time callers), [`exec`] (deterministic parallelism), [`protocol`] (the seed's REV
@@ -38,6 +39,7 @@ pub mod protocol;
 pub mod sim;
 pub mod suction;
 pub mod tensile;
+pub mod vtk;
 
 pub use capillary::{CapillaryParams, CapillaryStage, Formation, NoCapillary, VolumeRule, Wetting};
 pub use contact::{Composed, ContactLaw, Coulomb, Hertz, LinearSpringDashpot, Off, VanDerWaals, WithVdw};
@@ -48,3 +50,4 @@ pub use particles::{Motion, Particles, Sphere};
 pub use sim::{NumericalDamping, Servo, Settings, Simulation, TimeStepCheck, Wall};
 pub use suction::{ConstantSuctionStage, SuctionParams};
 pub use vec3::Vec3;
+pub use vtk::VtkSnapshot;

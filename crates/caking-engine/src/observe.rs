@@ -1,5 +1,6 @@
-//! Measurements of a simulation state, and the text of the files they go to (CSV series, VTK
-//! snapshots); callers write that text with the one atomic writer, `caking_atomic::write`.
+//! Measurements of a simulation state, and the text of the CSV series they go to; callers
+//! write that text with the one atomic writer, `caking_atomic::write` (VTK snapshots:
+//! [`crate::vtk`]).
 
 use std::fmt::Write as _;
 
@@ -109,95 +110,6 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 a.initial + a.work_capillary + a.work_gravity - p.kinetic_energy() - elastic
             }),
         }
-    }
-
-    /// A VTK XML UnstructuredGrid (.vtu, ASCII) of the particles (points with radius,
-    /// velocity, id) and of the bridge network (lines, with force and volume), for
-    /// ParaView. Bridges crossing a periodic boundary are drawn to the nearest image of
-    /// the second particle, so they may end outside the box.
-    pub fn vtu(&self) -> String {
-        let p = &self.particles;
-        let n = p.len();
-        let bridges = self.wetting.bridges();
-        let evals = self.wetting.evaluations();
-        let mut points: Vec<Vec3> = p.position.clone();
-        let mut lines = Vec::with_capacity(bridges.len());
-        for b in bridges {
-            let (i, j) = (b.i as usize, b.j as usize);
-            let raw = p.position[j] - p.position[i];
-            let d = self.domain.min_image(raw);
-            if d != raw {
-                points.push(p.position[i] + d);
-                lines.push((i, points.len() - 1));
-            } else {
-                lines.push((i, j));
-            }
-        }
-        let np = points.len();
-        let nc = n + lines.len();
-        let mut s = String::with_capacity(200 * np);
-        s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n<UnstructuredGrid>\n");
-        let _ = writeln!(s, "<Piece NumberOfPoints=\"{np}\" NumberOfCells=\"{nc}\">");
-        s.push_str("<PointData Scalars=\"radius\" Vectors=\"velocity\">\n<DataArray type=\"Float64\" Name=\"radius\" format=\"ascii\">\n");
-        for k in 0..np {
-            let r = if k < n { p.radius[k] } else { 0.0 };
-            let _ = writeln!(s, "{r:e}");
-        }
-        s.push_str("</DataArray>\n<DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n");
-        for k in 0..np {
-            let v = if k < n { p.velocity[k] } else { Vec3::ZERO };
-            let _ = writeln!(s, "{:e} {:e} {:e}", v.x, v.y, v.z);
-        }
-        s.push_str("</DataArray>\n<DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n");
-        for k in 0..np {
-            let id = if k < n { k as i64 } else { -1 };
-            let _ = writeln!(s, "{id}");
-        }
-        s.push_str("</DataArray>\n</PointData>\n<CellData>\n<DataArray type=\"Float64\" Name=\"bridge_force\" format=\"ascii\">\n");
-        for k in 0..nc {
-            let f = if k < n {
-                0.0
-            } else {
-                evals.get(k - n).map_or(0.0, |e| e.magnitude)
-            };
-            let _ = writeln!(s, "{f:e}");
-        }
-        s.push_str("</DataArray>\n<DataArray type=\"Float64\" Name=\"bridge_volume\" format=\"ascii\">\n");
-        for k in 0..nc {
-            let v = if k < n { 0.0 } else { bridges[k - n].volume };
-            let _ = writeln!(s, "{v:e}");
-        }
-        s.push_str("</DataArray>\n</CellData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n");
-        for x in &points {
-            let _ = writeln!(s, "{:e} {:e} {:e}", x.x, x.y, x.z);
-        }
-        s.push_str("</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n");
-        for k in 0..n {
-            let _ = writeln!(s, "{k}");
-        }
-        for (a, b) in &lines {
-            let _ = writeln!(s, "{a} {b}");
-        }
-        s.push_str("</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n");
-        let mut off = 0;
-        for _ in 0..n {
-            off += 1;
-            let _ = writeln!(s, "{off}");
-        }
-        for _ in &lines {
-            off += 2;
-            let _ = writeln!(s, "{off}");
-        }
-        // VTK cell types: 1 = vertex, 3 = line.
-        s.push_str("</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n");
-        for _ in 0..n {
-            s.push_str("1\n");
-        }
-        for _ in &lines {
-            s.push_str("3\n");
-        }
-        s.push_str("</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
-        s
     }
 }
 

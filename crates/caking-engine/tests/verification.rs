@@ -829,9 +829,9 @@ fn love_weber_stress_of_a_compressed_pair() {
 }
 
 /// The VTK snapshot declares as many points and cells as it writes: particles as vertices,
-/// bridges as lines.
+/// bridges as lines between two points each; the appended block ends the file.
 #[test]
-fn vtu_snapshot_counts_match() {
+fn vtk_snapshot_counts_match() {
     let law = LinearLaw {
         f0: 1e-5,
         rupture: 0.2 * R,
@@ -849,16 +849,12 @@ fn vtu_snapshot_counts_match() {
         settings(1e-6),
     )
     .unwrap();
-    let v = sim.vtu();
-    assert!(
-        v.contains("<Piece NumberOfPoints=\"3\" NumberOfCells=\"5\">"),
-        "{v}"
-    );
-    // Cell types: three vertices (1) and two lines (3).
-    let types = v.split("Name=\"types\" format=\"ascii\">\n").nth(1).unwrap();
-    let types: Vec<&str> = types.lines().take(5).collect();
-    assert_eq!(types, ["1", "1", "1", "3", "3"]);
-    assert!(v.trim_end().ends_with("</VTKFile>"));
+    let v = sim.vtk();
+    let text = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    let (particles, bridges) = (text(&v.particles), text(&v.bridges));
+    assert!(particles.contains("<Piece NumberOfPoints=\"3\" NumberOfCells=\"3\">"));
+    assert!(bridges.contains("<Piece NumberOfPoints=\"4\" NumberOfCells=\"2\">"));
+    assert!(v.bridges.ends_with(b"</AppendedData>\n</VTKFile>\n"));
 }
 
 /// Pull-off with a real law (Willett's numeric fit, as YADE computes it): the engine's

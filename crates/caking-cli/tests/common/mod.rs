@@ -22,3 +22,14 @@ pub fn tiny_scene_text(displacement_radii: &str) -> String {
         &format!("displacement_radii = {displacement_radii}"),
     )
 }
+
+/// The XML header of a binary VTK file (the text before its appended data).
+#[allow(dead_code)]
+pub fn header(path: &std::path::Path) -> String {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let end = bytes
+        .windows(13)
+        .position(|w| w == b"<AppendedData")
+        .unwrap_or(bytes.len());
+    String::from_utf8_lossy(&bytes[..end]).into_owned()
+}
