@@ -13,6 +13,7 @@
 
 mod cases;
 mod convert;
+mod peer_files;
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -240,6 +241,13 @@ fn run_in(dir: &Path, argv: &[&str], log: &str) -> Result<()> {
     Ok(())
 }
 
+/// The LIGGGHTS command line for `input`: unbuffered output, the log in `log.txt`.
+fn liggghts_argv<'a>(program: &'a str, input: &'a str) -> [&'a str; 10] {
+    [
+        "stdbuf", "-o0", "-e0", program, "-in", input, "-log", "log.txt", "-echo", "none",
+    ]
+}
+
 /// Fills, runs and converts one case; writes inputs and CSV under `out_root`.
 fn run_case(root: &Path, data_root: &Path, out_root: &Path, case: &Case) -> Result<Entry> {
     let tool_dir = case.tool.dir();
@@ -258,9 +266,9 @@ fn run_case(root: &Path, data_root: &Path, out_root: &Path, case: &Case) -> Resu
         std::fs::remove_dir_all(&work)?;
     }
     std::fs::create_dir_all(&work)?;
-
     let program = case.tool.program();
     let (inputs, command, csv_name, csv): (Vec<(String, String)>, String, &str, String) = match case.kind {
+        Kind::PeerFiles => return peer_files::run(case, &template, &template_rel, &work, &out_dir),
         Kind::YadePairs | Kind::YadeCollision | Kind::YadePull => {
             let params = cases::yade_params(case);
             let text = cases::fill(&template, &[("PARAMS", serde_json::to_string(&params)?)])?;
@@ -325,7 +333,7 @@ fn run_case(root: &Path, data_root: &Path, out_root: &Path, case: &Case) -> Resu
                 } else {
                     let data_name = format!("packing_{seed}.data");
                     let data = packing
-                        .to_liggghts_string(cases::rev::DENSITY)
+                        .to_liggghts_string(cases::rev::DENSITY, caking_packing::io::Units::Cgs)
                         .map_err(|e| anyhow::anyhow!("{e}"))?;
                     let text = cases::liggghts_rev_input(&template, &packing, &data_name)?;
                     (data_name, data, format!("input_{seed}.in"), text)
@@ -338,22 +346,7 @@ fn run_case(root: &Path, data_root: &Path, out_root: &Path, case: &Case) -> Resu
                     run_in(&sub, &[program, "-n", "-j1", "-x", &input_name], "log.txt")?;
                     std::fs::read_to_string(sub.join("raw.csv"))?
                 } else {
-                    run_in(
-                        &sub,
-                        &[
-                            "stdbuf",
-                            "-o0",
-                            "-e0",
-                            program,
-                            "-in",
-                            &input_name,
-                            "-log",
-                            "log.txt",
-                            "-echo",
-                            "none",
-                        ],
-                        "screen.txt",
-                    )?;
+                    run_in(&sub, &liggghts_argv(program, &input_name), "screen.txt")?;
                     std::fs::read_to_string(sub.join("stress.txt"))?
                 };
                 println!("   seed {seed}: {:.1} s", t.elapsed().as_secs_f64());

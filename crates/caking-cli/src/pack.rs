@@ -21,6 +21,15 @@ pub enum Format {
     Json,
 }
 
+/// Unit system of the LIGGGHTS export.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum LiggghtsUnits {
+    /// Centimetres, grams, seconds.
+    Cgs,
+    /// Metres, kilograms, seconds.
+    Si,
+}
+
 /// Arguments of `caking pack`.
 #[derive(Debug, clap::Args)]
 #[command(
@@ -58,13 +67,18 @@ pub struct PackArgs {
     /// Axes bounded by walls, e.g. `z`; the others are periodic.
     #[arg(long, allow_hyphen_values = true)]
     walls: Option<String>,
-    /// Also write a LIGGGHTS read_data file (units cgs, atom_style granular).
+    /// Also write a LIGGGHTS read_data file (atom_style granular, in --liggghts-units).
     #[arg(long)]
     liggghts: Option<PathBuf>,
+    /// Units of the LIGGGHTS file, as its input script's `units` command: cgs (cm, g/cm^3)
+    /// or si (m, kg/m^3).
+    #[arg(long, value_enum, default_value_t = LiggghtsUnits::Cgs)]
+    liggghts_units: LiggghtsUnits,
     /// Particle density for the LIGGGHTS file [kg/m^3].
     #[arg(long, default_value_t = 1500.0, allow_hyphen_values = true)]
     density: f64,
-    /// Also write a YADE text file (x y z r per line, SI) for ymport.text.
+    /// Also write a YADE text file (x y z r per line, SI) for ymport.text; a periodic box
+    /// adds its cell as a Python line (`# yade: O.periodic = True; O.cell.setBox(...)`).
     #[arg(long)]
     yade: Option<PathBuf>,
     /// Output format of the statistics.
@@ -171,7 +185,13 @@ pub fn main(args: PackArgs) -> Result<(), CliError> {
     packing.write_csv(&args.out).map_err(classify)?;
     let mut written = vec![(args.out.clone(), "packing (CSV)")];
     if let Some(path) = &args.liggghts {
-        packing.write_liggghts(path, args.density).map_err(classify)?;
+        let units = match args.liggghts_units {
+            LiggghtsUnits::Cgs => caking_packing::io::Units::Cgs,
+            LiggghtsUnits::Si => caking_packing::io::Units::Si,
+        };
+        packing
+            .write_liggghts(path, args.density, units)
+            .map_err(classify)?;
         written.push((path.clone(), "LIGGGHTS read_data (cgs)"));
     }
     if let Some(path) = &args.yade {

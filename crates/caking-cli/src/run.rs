@@ -114,6 +114,9 @@ pub fn check_main(args: CheckArgs) -> Result<(), CliError> {
         p.len() - kinematic,
         kinematic
     );
+    if let Some(file) = &scene.particle_file {
+        let _ = writeln!(out, "particle file: {file}");
+    }
     let _ = writeln!(out, "candidate pairs: {}", sim.candidate_pairs());
     let o = sim.observe();
     let _ = writeln!(out, "contacts: {}", o.contacts);

@@ -1,5 +1,7 @@
 //! Packing files: the CSV that scenes load (reader and writer), and exports for LIGGGHTS
-//! (`read_data`, cgs units) and YADE (`ymport.text`). Every file is written atomically.
+//! (`read_data`, SI or cgs units) and YADE (`ymport.text`, with the periodic cell as a Python
+//! line); the peers' own files are read by [`crate::peer_io`]. Every file is written
+//! atomically.
 //!
 //! The CSV file, lengths in metres:
 //!
@@ -22,11 +24,15 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+pub use crate::peer_io::Units;
 use crate::{Boundary, Domain, Packing, PackingError, Vec3};
 
 /// Largest difference allowed between a file's stated porosity and the one its box and
 /// radii give (writers that round to four decimals still pass).
 pub const POROSITY_CHECK: f64 = 1e-4;
+
+/// The prefix of the YADE export's Python line (the periodic cell); YADE runs what follows.
+pub const YADE_CELL_PREFIX: &str = "# yade: ";
 
 /// Default particle density for the LIGGGHTS export: the seed's 1500 kg/m^3.
 pub const DEFAULT_DENSITY: f64 = 1500.0;
@@ -74,12 +80,14 @@ impl Packing {
         parse_csv(text, path.as_ref())
     }
 
-    /// The LIGGGHTS `read_data` text: `units cgs`, `atom_style granular`, one atom type.
+    /// The LIGGGHTS `read_data` text in `units` (the input script's `units si` or
+    /// `units cgs`): `atom_style granular`, one atom type.
     ///
-    /// Lengths in cm (`x 100`), density in g/cm^3 (`kg/m^3 / 1000`); columns
-    /// `atom-ID atom-type diameter density x y z` (LIGGGHTS-PUBLIC `atom_vec_sphere`,
-    /// read by `read_data` with `atom_style granular`). `density` is in kg/m^3.
-    pub fn to_liggghts_string(&self, density: f64) -> Result<String, PackingError> {
+    /// Columns `atom-ID atom-type diameter density x y z` (LIGGGHTS-PUBLIC `atom_vec_sphere`,
+    /// read by `read_data` with `atom_style granular`); in cgs lengths are in cm and the
+    /// density in g/cm^3, in SI in m and kg/m^3. `density` is in kg/m^3. The title line
+    /// states the units and the periodic axes (`read_data` ignores it).
+    pub fn to_liggghts_string(&self, density: f64, units: Units) -> Result<String, PackingError> {
         if !(density.is_finite() && density > 0.0) {
             return Err(PackingError::invalid(
                 "density",
@@ -87,15 +95,16 @@ impl Packing {
                 "must be finite and positive (kg/m^3)",
             ));
         }
-        const CM: f64 = 100.0;
-        let rho = density / 1000.0;
+        let l = 1.0 / units.length();
+        let rho = density / units.density();
         let d = self.domain();
         let p = d.periodic();
         let mut s = String::with_capacity(80 * (self.len() + 12));
         let _ = writeln!(
             s,
-            "LIGGGHTS data file from caking-packing: units cgs, atom_style granular, {} spheres, porosity {}, \
+            "LIGGGHTS data file from caking-packing: units {}, atom_style granular, {} spheres, porosity {}, \
              periodic {} {} {}",
+            units.name(),
             self.len(),
             self.porosity(),
             p[0],
@@ -106,7 +115,7 @@ impl Packing {
         let _ = writeln!(s, "{} atoms", self.len());
         s.push_str("1 atom types\n\n");
         for (k, name) in ["x", "y", "z"].iter().enumerate() {
-            let _ = writeln!(s, "{:e} {:e} {name}lo {name}hi", d.min[k] * CM, d.max[k] * CM);
+            let _ = writeln!(s, "{:e} {:e} {name}lo {name}hi", d.min[k] * l, d.max[k] * l);
         }
         s.push_str("\nAtoms\n\n");
         for (i, (c, r)) in self.centres().iter().zip(self.radii()).enumerate() {
@@ -114,36 +123,53 @@ impl Packing {
                 s,
                 "{} 1 {:e} {:e} {:e} {:e} {:e}",
                 i + 1,
-                2.0 * r * CM,
+                2.0 * r * l,
                 rho,
-                c[0] * CM,
-                c[1] * CM,
-                c[2] * CM
+                c[0] * l,
+                c[1] * l,
+                c[2] * l
             );
         }
         Ok(s)
     }
 
     /// Writes the LIGGGHTS `read_data` file atomically; `density` in kg/m^3.
-    pub fn write_liggghts(&self, path: impl AsRef<Path>, density: f64) -> Result<(), PackingError> {
-        write_atomically(path.as_ref(), self.to_liggghts_string(density)?.as_bytes())
+    pub fn write_liggghts(
+        &self,
+        path: impl AsRef<Path>,
+        density: f64,
+        units: Units,
+    ) -> Result<(), PackingError> {
+        write_atomically(path.as_ref(), self.to_liggghts_string(density, units)?.as_bytes())
     }
 
     /// The YADE text for `ymport.text(file)` (`x y z r` per line, SI units).
     ///
     /// The first line `#format x_y_z_r` names the format as YADE's `export.text` does; the
-    /// second, a comment, records the box. There are no blank lines (`ymport.textExt` reads
-    /// the first token of every line).
+    /// second, a comment, records the box. A box periodic on every axis adds the line
+    /// `# yade: O.periodic = True; O.cell.setBox(Lx, Ly, Lz)`: after its `# yade: ` prefix, the
+    /// Python that gives YADE the same periodic cell (YADE's cell starts at the origin; the
+    /// spheres are wrapped into it, which changes no pair). YADE's cell is periodic on all
+    /// three axes or none, so a box periodic on some axes only gets no such line. There are
+    /// no blank lines (`ymport.textExt` reads the first token of every line).
     pub fn to_yade_string(&self) -> String {
         let d = self.domain();
         let p = d.periodic();
-        let mut s = String::with_capacity(64 * (self.len() + 2));
+        let mut s = String::with_capacity(64 * (self.len() + 3));
         s.push_str("#format x_y_z_r\n");
         let _ = writeln!(
             s,
             "# caking-packing, SI units: box_min = {:e} {:e} {:e}, box_max = {:e} {:e} {:e}, periodic = {} {} {}",
             d.min[0], d.min[1], d.min[2], d.max[0], d.max[1], d.max[2], p[0], p[1], p[2]
         );
+        if p == [true; 3] {
+            let l = d.max - d.min;
+            let _ = writeln!(
+                s,
+                "{YADE_CELL_PREFIX}O.periodic = True; O.cell.setBox({:e}, {:e}, {:e})",
+                l[0], l[1], l[2]
+            );
+        }
         for (c, r) in self.centres().iter().zip(self.radii()) {
             let _ = writeln!(s, "{:e} {:e} {:e} {:e}", c[0], c[1], c[2], r);
         }

@@ -70,8 +70,10 @@
 //! # Files
 //!
 //! [`Packing::write_csv`] and [`Packing::read_csv`] (see [`io`] for the format),
-//! [`Packing::write_liggghts`] (cgs, `atom_style granular`) and [`Packing::write_yade`]
-//! (`ymport.text`). All writers are atomic (`caking_atomic::write`).
+//! [`Packing::write_liggghts`] (SI or cgs, `atom_style granular`) and [`Packing::write_yade`]
+//! (`ymport.text`, with the periodic cell as a Python line). The peers' own files (LIGGGHTS
+//! `read_data` and `dump custom`, YADE text) are read by [`peer_io`]. All writers are atomic
+//! (`caking_atomic::write`).
 
 // Loops over the three axes index several arrays at once; `for k in 0..3` says that best.
 #![allow(clippy::needless_range_loop)]
@@ -82,6 +84,7 @@ mod generate;
 pub mod io;
 pub mod order;
 mod packing;
+pub mod peer_io;
 mod psd;
 pub mod stats;
 

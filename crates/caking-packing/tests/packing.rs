@@ -503,7 +503,9 @@ fn good_csv_parses() {
 #[test]
 fn liggghts_export_is_cgs_granular() {
     let p = Packing::from_csv_str(GOOD, "good.csv").unwrap();
-    let text = p.to_liggghts_string(1500.0).unwrap();
+    let text = p
+        .to_liggghts_string(1500.0, caking_packing::io::Units::Cgs)
+        .unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines.contains(&"1 atoms"));
     assert!(lines.contains(&"1 atom types"));
@@ -518,7 +520,9 @@ fn liggghts_export_is_cgs_granular() {
     for (got, want) in row.iter().zip([1.0, 1.0, 2e-4, 1.5, 5e-4, 5e-4, 5e-4]) {
         assert!((got - want).abs() <= 1e-15 * want, "{got} vs {want}");
     }
-    assert!(p.to_liggghts_string(-1.0).is_err());
+    assert!(p
+        .to_liggghts_string(-1.0, caking_packing::io::Units::Cgs)
+        .is_err());
 }
 
 #[test]

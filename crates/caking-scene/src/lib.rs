@@ -6,7 +6,8 @@
 //! key), [`Scene::build`] makes the one exhaustive choice of concrete engine types and
 //! returns a [`caking_engine::Dynamics`].
 //!
-//! Particles come inline (`spheres`), from a packing CSV (`file`), from a jittered lattice
+//! Particles come inline (`spheres`), from a particle file (`file`: caking's packing CSV, or
+//! with `format` a LIGGGHTS data or dump file or a YADE text file), from a jittered lattice
 //! (`[particles.lattice]`) or from a random packing that caking-packing generates at load
 //! time (`[particles.packing]`). A scene runs `[simulation] steps`, or its `[[phase]]` tables
 //! in order ([`phases`]: distribute_liquid, fix_layers, equilibrate, tensile, run).
@@ -20,6 +21,7 @@ mod lower;
 pub mod phases;
 pub mod seed;
 pub mod series;
+mod sources;
 
 use std::path::{Path, PathBuf};
 

@@ -64,6 +64,8 @@ pub struct Scene {
     text: String,
     /// Spheres.
     pub spheres: Vec<Sphere>,
+    /// The particle file and how it was read (format, units), where the spheres come from one.
+    pub particle_file: Option<String>,
     /// Box.
     pub domain: Domain,
     /// Engine settings.
@@ -91,7 +93,7 @@ pub struct Scene {
 }
 
 /// Box corners and periodicity a particle source may define.
-type FileBox = (Option<[f64; 3]>, Option<[f64; 3]>, Option<[bool; 3]>);
+pub(crate) type FileBox = (Option<[f64; 3]>, Option<[f64; 3]>, Option<[bool; 3]>);
 
 fn v3(a: [f64; 3]) -> Vec3 {
     Vec3::from_array(a)
@@ -128,7 +130,8 @@ impl Scene {
                     .into(),
             ));
         }
-        let mut file_box: FileBox = (None, None, None);
+        crate::sources::check_keys(path, text, &f.particles)?;
+        let (mut file_box, mut particle_file): (FileBox, _) = ((None, None, None), None);
         let spheres: Vec<Sphere> = if let Some(list) = &f.particles.spheres {
             crate::groups::check_inline_spheres(path, text, list)?;
             list.iter()
@@ -138,15 +141,9 @@ impl Scene {
                 })
                 .collect()
         } else if let Some(name) = &f.particles.file {
-            let p = dir.join(name);
-            let pf = caking_packing::io::read_csv_table(&p)
-                .map_err(|e| bad("particles", "file", e.to_string()))?;
-            file_box = (pf.box_min.map(|b| b.0), pf.box_max.map(|b| b.0), pf.periodic);
-            pf.centres
-                .iter()
-                .zip(&pf.radii)
-                .map(|(&x, &r)| Sphere::at_rest(v3(x), r, density))
-                .collect()
+            let loaded = crate::sources::load(path, text, &dir.join(name), &f.particles, density)?;
+            (file_box, particle_file) = (loaded.file_box, Some(loaded.description));
+            loaded.spheres
         } else if let Some(pk) = &f.particles.packing {
             let periodic = f.domain.periodic.unwrap_or([true; 3]);
             let packing =
@@ -500,6 +497,7 @@ impl Scene {
             path: path.to_path_buf(),
             text: text.to_string(),
             spheres,
+            particle_file,
             domain,
             settings: Settings {
                 dt: f.simulation.dt,

@@ -73,7 +73,7 @@ pub fn make_packing(scene: &BenchScene, out: &Path) -> Result<PackingFiles> {
     };
     packing.write_csv(&files.csv).map_err(|e| anyhow!("{e}"))?;
     packing
-        .write_liggghts(&files.liggghts, scene.density)
+        .write_liggghts(&files.liggghts, scene.density, caking_packing::io::Units::Cgs)
         .map_err(|e| anyhow!("{e}"))?;
     packing.write_yade(&files.yade).map_err(|e| anyhow!("{e}"))?;
     println!(
@@ -115,6 +115,8 @@ pub fn scene_file(scene: &BenchScene, csv_name: &str, law: &str) -> SceneFile {
         density: scene.density,
         spheres: None,
         file: Some(csv_name.to_string()),
+        format: None,
+        units: None,
         lattice: None,
         packing: None,
     };

@@ -78,6 +78,9 @@ pub enum Kind {
     YadeRev,
     /// LIGGGHTS REV tensile test, one run per packing seed.
     LiggghtsRev,
+    /// A caking packing read by the peer and written back by its own writers
+    /// ([`super::peer_files`]).
+    PeerFiles,
 }
 
 /// One reference case.
@@ -265,6 +268,24 @@ pub mod rev {
 /// All cases, in the order they run.
 pub fn all() -> Vec<Case> {
     vec![
+        Case {
+            tool: Tool::Liggghts,
+            name: "peer_files",
+            template_dir: "peer_files",
+            template: "template.in",
+            description: "LIGGGHTS read_data of a caking-packing packing (300 spheres, periodic) exported in cgs and in SI, written back by LIGGGHTS's write_data and write_dump custom (atoms at 17 digits)",
+            check_tolerance: 0.0,
+            kind: Kind::PeerFiles,
+        },
+        Case {
+            tool: Tool::Yade,
+            name: "peer_files",
+            template_dir: "peer_files",
+            template: "template.py",
+            description: "YADE ymport.text of a caking-packing packing (300 spheres, periodic; the cell from the export's Python line), written back by YADE's export.text (6 digits) with the cell YADE made",
+            check_tolerance: 0.0,
+            kind: Kind::PeerFiles,
+        },
         Case {
             tool: Tool::Yade,
             name: "capillary_pairs",
