@@ -242,16 +242,13 @@ impl Reader {
         if atoms.is_empty() {
             return Err(self.err(n_line, "no atoms"));
         }
-        atoms.sort_by_key(|a| a.id);
-        for (k, a) in atoms.iter().enumerate() {
-            if a.id != k as u64 + 1 {
-                let why = if k > 0 && atoms[k - 1].id == a.id {
-                    "given twice"
-                } else {
-                    "not in 1..N"
-                };
-                return Err(self.err(a.line, format!("atom id {} {why} (N = {n})", a.id)));
-            }
+        if let Some(a) = atoms.iter().find(|a| a.id == 0 || a.id > n) {
+            return Err(self.err(a.line, format!("atom id {} not in 1..{n}", a.id)));
+        }
+        // N ids, each within 1..N and none twice, are 1..N.
+        atoms.sort_by_key(|a| (a.id, a.line));
+        if let Some(w) = atoms.windows(2).find(|w| w[0].id == w[1].id) {
+            return Err(self.err(w[1].line, format!("atom id {} given twice", w[1].id)));
         }
         Ok(atoms)
     }

@@ -532,7 +532,12 @@ fn yade_export_is_x_y_z_r_in_si_without_blank_lines() {
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines[0], "#format x_y_z_r");
     assert!(lines[1].starts_with('#'));
-    assert_eq!(lines[2], "5e-6 5e-6 5e-6 1e-6");
+    // A box periodic on every axis: its cell as the Python YADE runs after the prefix.
+    assert_eq!(
+        lines[2],
+        "# yade: O.periodic = True; O.cell.setBox(1e-5, 1e-5, 1e-5)"
+    );
+    assert_eq!(lines[3], "5e-6 5e-6 5e-6 1e-6");
     assert!(lines.iter().all(|l| !l.trim().is_empty()));
 }
 
