@@ -18,7 +18,7 @@ use crate::CliError;
 pub const MANIFEST: &str = "manifest.json";
 
 /// Files a run writes whatever its scene (snapshots `snapshot_*.vtu` besides).
-const OUTPUTS: [&str; 11] = [
+const OUTPUTS: [&str; 17] = [
     "budget.json",
     "series.csv",
     "checkpoint.txt",
@@ -29,6 +29,12 @@ const OUTPUTS: [&str; 11] = [
     "peak.vtu",
     "failure.vtu",
     "end.vtu",
+    "start_bridges.vtu",
+    "peak_bridges.vtu",
+    "failure_bridges.vtu",
+    "end_bridges.vtu",
+    crate::snapshots::PARTICLES_PVD,
+    crate::snapshots::BRIDGES_PVD,
     MANIFEST,
 ];
 
@@ -83,7 +89,7 @@ pub struct RunFolder {
 }
 
 fn is_output(name: &str) -> bool {
-    OUTPUTS.contains(&name) || (name.starts_with("snapshot_") && name.ends_with(".vtu"))
+    OUTPUTS.contains(&name) || crate::snapshots::is_snapshot_file(name)
 }
 
 /// Output files of a run already in `dir`.

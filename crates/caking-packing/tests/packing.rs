@@ -503,7 +503,9 @@ fn good_csv_parses() {
 #[test]
 fn liggghts_export_is_cgs_granular() {
     let p = Packing::from_csv_str(GOOD, "good.csv").unwrap();
-    let text = p.to_liggghts_string(1500.0).unwrap();
+    let text = p
+        .to_liggghts_string(1500.0, caking_packing::io::Units::Cgs)
+        .unwrap();
     let lines: Vec<&str> = text.lines().collect();
     assert!(lines.contains(&"1 atoms"));
     assert!(lines.contains(&"1 atom types"));
@@ -518,7 +520,9 @@ fn liggghts_export_is_cgs_granular() {
     for (got, want) in row.iter().zip([1.0, 1.0, 2e-4, 1.5, 5e-4, 5e-4, 5e-4]) {
         assert!((got - want).abs() <= 1e-15 * want, "{got} vs {want}");
     }
-    assert!(p.to_liggghts_string(-1.0).is_err());
+    assert!(p
+        .to_liggghts_string(-1.0, caking_packing::io::Units::Cgs)
+        .is_err());
 }
 
 #[test]
@@ -528,7 +532,12 @@ fn yade_export_is_x_y_z_r_in_si_without_blank_lines() {
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines[0], "#format x_y_z_r");
     assert!(lines[1].starts_with('#'));
-    assert_eq!(lines[2], "5e-6 5e-6 5e-6 1e-6");
+    // A box periodic on every axis: its cell as the Python YADE runs after the prefix.
+    assert_eq!(
+        lines[2],
+        "# yade: O.periodic = True; O.cell.setBox(1e-5, 1e-5, 1e-5)"
+    );
+    assert_eq!(lines[3], "5e-6 5e-6 5e-6 1e-6");
     assert!(lines.iter().all(|l| !l.trim().is_empty()));
 }
 
