@@ -13,6 +13,7 @@
 //!
 //! Shipped examples live in the repository's `scenes/` folder.
 
+pub mod campaign;
 pub mod experiment;
 pub mod file;
 mod groups;
