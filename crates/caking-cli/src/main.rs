@@ -2,6 +2,7 @@
 
 mod args;
 mod bridge;
+mod campaign;
 mod curve;
 mod folder;
 mod pack;
@@ -34,6 +35,8 @@ enum Command {
     Check(run::CheckArgs),
     /// Tensile test of a capillary-bonded REV at a saturation (the seed's figure 7).
     Tensile(tensile::TensileArgs),
+    /// Campaigns of many runs: check, run (locally or on Slurm), status, collect.
+    Campaign(campaign::CampaignArgs),
 }
 
 /// How a subcommand failed: bad input (exit code 2) or a failure while working (exit 1).
@@ -68,6 +71,7 @@ fn main() -> ExitCode {
         Command::Run(args) => run::run_main(args),
         Command::Check(args) => run::check_main(args),
         Command::Tensile(args) => tensile::main(args),
+        Command::Campaign(args) => campaign::main(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

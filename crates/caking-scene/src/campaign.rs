@@ -191,6 +191,27 @@ impl Run {
     }
 }
 
+/// The tensile summary's fields as `tensile.json` names them
+/// ([`crate::experiment::TensileSummary`], in its order).
+pub const SUMMARY_FIELDS: [&str; 16] = [
+    "strength_pa",
+    "peak_displacement_ratio",
+    "coordination_at_peak",
+    "mean_bridge_force_at_peak_n",
+    "bridges_at_peak",
+    "start_stress_pa",
+    "end_stress_pa",
+    "end_displacement_ratio",
+    "failure_fraction",
+    "failure_displacement_ratio",
+    "velocity_m_per_s",
+    "area_m2",
+    "mean_radius_m",
+    "particles",
+    "steps",
+    "wall_time_s",
+];
+
 /// SHA-256 of `text`, hex.
 pub fn sha256_hex(text: &str) -> String {
     Sha256::digest(text.as_bytes())
@@ -282,7 +303,20 @@ impl Campaign {
         Ok(c)
     }
 
-    /// `mean_over`, `plot_x` name sweep keys; zipped sweeps have one length; the number
+    /// The summary fields to gather: `fields`, or every field but the wall time (which
+    /// differs from run to run, so that two executors' tables can be compared bit for bit).
+    pub fn gathered_fields(&self) -> Vec<&str> {
+        match &self.fields {
+            Some(f) => f.iter().map(String::as_str).collect(),
+            None => SUMMARY_FIELDS
+                .iter()
+                .copied()
+                .filter(|f| *f != "wall_time_s")
+                .collect(),
+        }
+    }
+
+    /// `mean_over`, `plot_x` name sweep keys; `fields` name summary fields; zipped sweeps have one length; the number
     /// of runs is bounded.
     fn check_names(&self) -> Result<(), CampaignError> {
         let line = |k: &str| crate::locate_key(&self.text, "campaign", k);
@@ -295,6 +329,21 @@ impl Campaign {
                     format!("`{k}` is not a swept key"),
                 ));
             }
+        }
+        if let Some(f) = self
+            .fields
+            .iter()
+            .flatten()
+            .find(|f| !SUMMARY_FIELDS.contains(&f.as_str()))
+        {
+            return Err(self.invalid(
+                line("fields"),
+                "campaign.fields",
+                format!(
+                    "`{f}` is not a field of the tensile summary ({})",
+                    SUMMARY_FIELDS.join(", ")
+                ),
+            ));
         }
         if let Some(k) = self.plot_x.as_deref().filter(|k| !swept(k)) {
             return Err(self.invalid(

@@ -49,10 +49,12 @@ impl KeyPath {
                         }
                     }
                 }
-                _ => return Err(format!(
+                _ => {
+                    return Err(format!(
                     "`{part}` is not a key: keys are names of letters, digits, `_` and `-`, joined by `.`, \
                          with `[n]` or `[kind]` after an array of tables (`phase[4].velocity`)"
-                )),
+                ))
+                }
             };
             steps.push(step);
         }

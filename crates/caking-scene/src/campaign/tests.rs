@@ -114,6 +114,7 @@ fn bad_campaigns_are_refused_naming_the_key_as_typed() {
         ),
         ("[campaign]\nbase = \"seed\"\nmean_over = [\"x\"]\n".into(), "campaign.mean_over: `x` is not a swept key"),
         ("[campaign]\nbase = \"nowhere.toml\"\n".into(), "c.toml:2: campaign.base: \"nowhere.toml\": cannot read"),
+        ("[campaign]\nbase = \"seed\"\nfields = [\"strength\"]\n".into(), "campaign.fields: `strength` is not a field"),
         ("[campaign]\nbsae = \"seed\"\n".into(), "unknown field `bsae`"),
     ];
     for (text, says) in cases {
@@ -136,4 +137,33 @@ fn the_cost_estimate_counts_the_pull_and_the_rest() {
         "{}",
         particle_steps(&scene)
     );
+}
+
+/// The list of summary fields is the summary's own (every serialised key, no other).
+#[test]
+fn the_summary_fields_are_the_summary_s_keys() {
+    let s = crate::experiment::TensileSummary {
+        strength_pa: 1.0,
+        peak_displacement_ratio: 0.0,
+        coordination_at_peak: 0.0,
+        mean_bridge_force_at_peak_n: 0.0,
+        bridges_at_peak: 0,
+        start_stress_pa: 0.0,
+        end_stress_pa: 0.0,
+        end_displacement_ratio: 0.0,
+        failure_fraction: 0.5,
+        failure_displacement_ratio: Some(0.1),
+        velocity_m_per_s: 0.1,
+        area_m2: 1.0,
+        mean_radius_m: 1.0,
+        particles: 1,
+        steps: 1,
+        wall_time_s: 0.0,
+    };
+    let v = Value::try_from(&s).unwrap();
+    let mut keys: Vec<&str> = v.as_table().unwrap().keys().map(String::as_str).collect();
+    let mut want = SUMMARY_FIELDS.to_vec();
+    keys.sort_unstable();
+    want.sort_unstable();
+    assert_eq!(keys, want);
 }
