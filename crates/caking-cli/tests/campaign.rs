@@ -8,6 +8,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::time::{Duration, Instant};
 
+#[allow(dead_code)]
+mod common;
+use common::TINY_CAMPAIGN as TINY;
+
 fn caking() -> Command {
     Command::new(env!("CARGO_BIN_EXE_caking"))
 }
@@ -18,14 +22,6 @@ fn temp_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
-
-/// Four runs of the seed's REV on 60 particles: two saturations x two packings, a checkpoint
-/// every 100 steps.
-const TINY: &str = "[campaign]\nbase = \"seed\"\nmean_over = [\"particles.packing.seed\"]\n\n[set]\n\
-    \"particles.packing.count\" = 60\n\"phase[tensile].velocity\" = 0.3\n\"phase[tensile].displacement_radii\" = 0.1\n\
-    \"output.checkpoint_every\" = 100\n\n\
-    [[sweep]]\nkey = \"phase[distribute_liquid].saturation\"\nvalues = [1, 2]\ntimes = 0.0064\n\n\
-    [[sweep]]\nkey = \"particles.packing.seed\"\nvalues = [3, 4]\n";
 
 fn write_campaign(dir: &Path, text: &str) -> PathBuf {
     let path = dir.join("tiny.toml");

@@ -22,3 +22,12 @@ pub fn tiny_scene_text(displacement_radii: &str) -> String {
         &format!("displacement_radii = {displacement_radii}"),
     )
 }
+
+/// Four runs of the seed's REV on 60 particles: two saturations x two packings, a checkpoint
+/// every 100 steps.
+#[allow(dead_code)] // used by the campaign and Slurm tests only
+pub const TINY_CAMPAIGN: &str = "[campaign]\nbase = \"seed\"\nmean_over = [\"particles.packing.seed\"]\n\n[set]\n\
+    \"particles.packing.count\" = 60\n\"phase[tensile].velocity\" = 0.3\n\"phase[tensile].displacement_radii\" = 0.1\n\
+    \"output.checkpoint_every\" = 100\n\n\
+    [[sweep]]\nkey = \"phase[distribute_liquid].saturation\"\nvalues = [1, 2]\ntimes = 0.0064\n\n\
+    [[sweep]]\nkey = \"particles.packing.seed\"\nvalues = [3, 4]\n";
