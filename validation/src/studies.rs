@@ -686,16 +686,12 @@ pub fn default_workers() -> usize {
 
 /// Mean and sample standard deviation (n - 1; 0 for one value) [same unit].
 pub fn mean_std(values: &[f64]) -> (f64, f64) {
-    let n = values.len() as f64;
     if values.is_empty() {
         return (f64::NAN, f64::NAN);
     }
-    let mean = values.iter().sum::<f64>() / n;
-    if values.len() < 2 {
-        return (mean, 0.0);
-    }
-    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
-    (mean, var.sqrt())
+    // The campaign's points use the same function, so that they are these means to the bit.
+    let (mean, std) = caking_scene::campaign::mean_std(values);
+    (mean, std.unwrap_or(0.0))
 }
 
 /// The cheapest option whose value is within `tolerance` (relative) of `reference`: from

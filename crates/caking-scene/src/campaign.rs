@@ -212,6 +212,19 @@ pub const SUMMARY_FIELDS: [&str; 16] = [
     "wall_time_s",
 ];
 
+/// Mean and sample standard deviation (n - 1) of `values`, summed in order (figure 7's
+/// means over packings in validation and a campaign's points are this one function);
+/// `None` for the deviation of fewer than two values, NaN for the mean of none.
+pub fn mean_std(values: &[f64]) -> (f64, Option<f64>) {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    if values.len() < 2 {
+        return (mean, None);
+    }
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
+    (mean, Some(var.sqrt()))
+}
+
 /// SHA-256 of `text`, hex.
 pub fn sha256_hex(text: &str) -> String {
     Sha256::digest(text.as_bytes())

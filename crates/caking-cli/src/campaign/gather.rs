@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
 use caking_scene::campaign::keys::display;
-use caking_scene::campaign::{Campaign, Run};
+use caking_scene::campaign::{mean_std, Campaign, Run};
 use plotters::prelude::*;
 
 use super::folders::{run_dir, state, State};
@@ -24,19 +24,6 @@ pub struct Collected {
     pub incomplete: Vec<(usize, String, String)>,
     /// The files written.
     pub files: Vec<PathBuf>,
-}
-
-/// Mean and sample standard deviation (n - 1), as validation's studies compute them (the
-/// sum in order, then the squared deviations in order); `None` for the deviation of one
-/// value.
-pub fn mean_std(values: &[f64]) -> (f64, Option<f64>) {
-    let n = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    if values.len() < 2 {
-        return (mean, None);
-    }
-    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0);
-    (mean, Some(var.sqrt()))
 }
 
 /// A JSON number as the table writes it: integers as integers, floats in the shortest form
@@ -321,15 +308,6 @@ fn strength_svg(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Against values worked by hand: 1, 2, 3, 6 have mean 3, sample variance 14 / 3.
-    #[test]
-    fn mean_and_scatter_are_the_sample_statistics() {
-        let (m, s) = mean_std(&[1.0, 2.0, 3.0, 6.0]);
-        assert_eq!(m, 3.0);
-        assert!((s.unwrap() - (14.0f64 / 3.0).sqrt()).abs() < 1e-15);
-        assert_eq!(mean_std(&[2.5]), (2.5, None));
-    }
 
     #[test]
     fn cells_keep_the_bits_of_the_json_numbers() {

@@ -167,3 +167,12 @@ fn the_summary_fields_are_the_summary_s_keys() {
     want.sort_unstable();
     assert_eq!(keys, want);
 }
+
+/// Against values worked by hand: 1, 2, 3, 6 have mean 3, sample variance 14 / 3.
+#[test]
+fn mean_and_scatter_are_the_sample_statistics() {
+    let (m, s) = mean_std(&[1.0, 2.0, 3.0, 6.0]);
+    assert_eq!(m, 3.0);
+    assert!((s.unwrap() - (14.0f64 / 3.0).sqrt()).abs() < 1e-15);
+    assert_eq!(mean_std(&[2.5]), (2.5, None));
+}
