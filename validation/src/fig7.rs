@@ -14,10 +14,11 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use caking_scene::campaign::Campaign;
 
 use crate::plot::{line_plot, Curve, PlotSpec};
 use crate::report::{Check, Report};
-use crate::studies::{mean_std, Job, Law, Outcome, RevOutcome, RevSpec};
+use crate::studies::{mean_std, rev_scene, Job, Law, Outcome, RevOutcome, RevSpec};
 pub use crate::studies::{porosity, radius, run_rev_on, seed_packing};
 use crate::table::{significant, Table};
 
@@ -125,6 +126,103 @@ impl Fig7Config {
             self.check_velocity,
         )));
         jobs
+    }
+}
+
+/// The campaign file of figure 7 (`campaigns/fig7.toml`), built in: `cargo xtask validate`
+/// takes figure 7's settings from it ([`Fig7Config::from_campaign`]).
+pub const FIG7_CAMPAIGN: &str = include_str!("../../campaigns/fig7.toml");
+/// The name its errors carry.
+pub const FIG7_CAMPAIGN_NAME: &str = "campaigns/fig7.toml";
+
+impl Fig7Config {
+    /// Figure 7's settings from its campaign file: the packings (the runs of the first
+    /// saturation), the particle count, the speed, time step and end of the pull. The file
+    /// must keep figure 7's shape: its runs, in order, are the scenes [`rev_scene`] builds for
+    /// [`Fig7Config::jobs`]' tensile runs (the seeds crossed with [`MULTIPLES`] x [`NU_REF`],
+    /// the toroidal law, one thread, the sampling of [`crate::studies::sample_every`], the
+    /// softened end), on generated packings of the seed's spheres; an error names the run
+    /// that differs.
+    pub fn from_campaign(name: &Path, text: &str) -> Result<Self> {
+        let c = Campaign::from_text(name, text)?;
+        let runs = c.expand()?;
+        let n = MULTIPLES.len();
+        anyhow::ensure!(
+            !runs.is_empty() && runs.len() % n == 0,
+            "{}: {} runs, not packings x the {n} saturations of figure 7",
+            name.display(),
+            runs.len()
+        );
+        let mut first = runs[0].scene.clone();
+        let packing = first
+            .particles
+            .packing
+            .clone()
+            .context("figure 7's runs generate their packing")?;
+        let tensile = first
+            .tensile_mut()
+            .context("figure 7's runs have a tensile phase")?
+            .clone();
+        let seeds = runs
+            .iter()
+            .step_by(n)
+            .map(|r| r.scene.particles.packing.as_ref().map_or(0, |p| p.seed))
+            .collect();
+        let cfg = Fig7Config {
+            particles: packing.count,
+            velocity: tensile.velocity,
+            dt: first.simulation.dt,
+            seeds,
+            check_velocity: 0.5 * tensile.velocity,
+            check_saturation: 4.0 * NU_REF,
+            max_displacement_ratio: tensile.displacement_radii,
+        };
+        let any = seed_packing(40, 1)?;
+        let specs = cfg.jobs().into_iter().filter_map(|j| match j {
+            Job::Rev(s) => Some(s),
+            Job::Energy(_) => None,
+        });
+        for (run, spec) in runs.iter().zip(specs) {
+            let p = run
+                .scene
+                .particles
+                .packing
+                .as_ref()
+                .context("figure 7's runs generate their packing")?;
+            let seed_spheres = (
+                p.count,
+                p.seed,
+                p.porosity,
+                p.radius,
+                p.radius_min,
+                p.radius_max,
+                p.median,
+                p.sigma,
+            ) == (
+                spec.particles,
+                spec.seed,
+                porosity(),
+                Some(radius()),
+                None,
+                None,
+                None,
+                None,
+            );
+            let mut want = rev_scene(&any, &spec);
+            want.particles = run.scene.particles.clone();
+            want.domain.min = None;
+            want.domain.max = None;
+            anyhow::ensure!(
+                seed_spheres && run.scene == want,
+                "{}: run {} ({}) is not figure 7's scene for saturation {} on packing {}",
+                name.display(),
+                run.number,
+                run.describe(),
+                spec.saturation,
+                spec.seed
+            );
+        }
+        Ok(cfg)
     }
 }
 

@@ -2,13 +2,17 @@
 //! order, the scenes of `Fig7Config::quick()`'s figure-7 jobs (the settings, value for
 //! value), and a campaign run (its scene through the experiment runner, as `caking run`
 //! runs it) gives the bits of validate's run on the same settings (checked on small REVs:
-//! the 2 500-sphere runs belong to `cargo xtask validate`).
+//! the 2 500-sphere runs belong to `cargo xtask validate`, which reads its quick figure 7
+//! from the file through `Fig7Config::from_campaign`).
 
 use std::path::Path;
 
 use caking_scene::campaign::{Campaign, Run};
 use caking_scene::experiment::{Experiment, Quiet};
-use caking_validation::fig7::{porosity, radius, run_rev_on, seed_packing, Fig7Config, MULTIPLES, NU_REF};
+use caking_validation::fig7::{
+    porosity, radius, run_rev_on, seed_packing, Fig7Config, FIG7_CAMPAIGN, FIG7_CAMPAIGN_NAME, MULTIPLES,
+    NU_REF,
+};
 use caking_validation::studies::{rev_scene, Job, RevSpec};
 
 const FIG7: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../campaigns/fig7.toml");
@@ -53,6 +57,10 @@ fn the_fig7_campaign_holds_the_settings_of_validate_s_figure_7() {
         want.domain = run.scene.domain.clone();
         assert_eq!(run.scene, want, "run {}", run.number);
     }
+    // `cargo xtask validate` reads its quick figure 7 from the built-in copy of the file.
+    assert_eq!(FIG7_CAMPAIGN, std::fs::read_to_string(FIG7).unwrap());
+    let from_file = Fig7Config::from_campaign(Path::new(FIG7_CAMPAIGN_NAME), FIG7_CAMPAIGN).unwrap();
+    assert_eq!(from_file, cfg);
     // The saturations are validate's products, multiple x 0.64 %, to the bit.
     let nu: Vec<f64> = runs[..6]
         .iter()
@@ -108,5 +116,34 @@ fn a_fig7_campaign_run_gives_the_bits_of_validate_s_run() {
             run.number
         );
         assert_eq!(ours, theirs, "run {}", run.number);
+    }
+}
+
+/// A campaign file that is not figure 7's is refused by name, not run as figure 7.
+#[test]
+fn a_changed_fig7_campaign_is_refused_by_validate() {
+    for (from, to, says) in [
+        (
+            "values = [1, 2, 4, 8, 12, 20]",
+            "values = [1, 2, 4, 8, 12, 21]",
+            "run 6",
+        ),
+        (
+            "\"capillary.law\" = \"toroidal\"",
+            "\"capillary.law\" = \"washino\"",
+            "run 1",
+        ),
+        (
+            "values = [1, 2, 4, 8, 12, 20]",
+            "values = [1, 2, 4, 8, 12]",
+            "not packings x the 6 saturations",
+        ),
+    ] {
+        let text = FIG7_CAMPAIGN.replace(from, to);
+        assert_ne!(text, FIG7_CAMPAIGN);
+        let e = Fig7Config::from_campaign(Path::new(FIG7_CAMPAIGN_NAME), &text)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(says) && e.contains(FIG7_CAMPAIGN_NAME), "{to}: {e}");
     }
 }
