@@ -136,6 +136,12 @@ pub const FIG7_CAMPAIGN: &str = include_str!("../../campaigns/fig7.toml");
 pub const FIG7_CAMPAIGN_NAME: &str = "campaigns/fig7.toml";
 
 impl Fig7Config {
+    /// The quick figure 7 of `cargo xtask validate`: [`Fig7Config::from_campaign`] on the
+    /// built-in [`FIG7_CAMPAIGN`] (a test checks that it gives [`Fig7Config::quick`]).
+    pub fn from_fig7_campaign() -> Result<Self> {
+        Self::from_campaign(Path::new(FIG7_CAMPAIGN_NAME), FIG7_CAMPAIGN)
+    }
+
     /// Figure 7's settings from its campaign file: the packings (the runs of the first
     /// saturation), the particle count, the speed, time step and end of the pull. The file
     /// must keep figure 7's shape: its runs, in order, are the scenes [`rev_scene`] builds for

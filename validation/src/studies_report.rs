@@ -18,8 +18,7 @@ use std::time::Instant;
 use anyhow::{Context, Result};
 
 use crate::fig7::{
-    figure7_section, Fig7Config, DEFAULT_DT, DEFAULT_PARTICLES, DEFAULT_VELOCITY, FIG7_CAMPAIGN,
-    FIG7_CAMPAIGN_NAME, NU_REF, SEEDS,
+    figure7_section, Fig7Config, DEFAULT_DT, DEFAULT_PARTICLES, DEFAULT_VELOCITY, NU_REF, SEEDS,
 };
 use crate::plot::{line_plot, Curve, PlotSpec};
 use crate::report::{Check, Report};
@@ -885,12 +884,10 @@ pub fn studies_section(
 pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOptions) -> Result<()> {
     let full = options.full;
     let fig7_only = !options.runs("studies");
-    // The quick figure 7 is the campaign file's (`campaigns/fig7.toml`, whose runs are
-    // checked to be this figure's scenes).
     let mut fig7 = if full {
         Fig7Config::full()
     } else {
-        Fig7Config::from_campaign(Path::new(FIG7_CAMPAIGN_NAME), FIG7_CAMPAIGN)?
+        Fig7Config::from_fig7_campaign()?
     };
     if let Some(n) = options.fig7_particles {
         fig7.particles = n;

@@ -59,7 +59,7 @@ fn the_fig7_campaign_holds_the_settings_of_validate_s_figure_7() {
     }
     // `cargo xtask validate` reads its quick figure 7 from the built-in copy of the file.
     assert_eq!(FIG7_CAMPAIGN, std::fs::read_to_string(FIG7).unwrap());
-    let from_file = Fig7Config::from_campaign(Path::new(FIG7_CAMPAIGN_NAME), FIG7_CAMPAIGN).unwrap();
+    let from_file = Fig7Config::from_fig7_campaign().unwrap();
     assert_eq!(from_file, cfg);
     // The saturations are validate's products, multiple x 0.64 %, to the bit.
     let nu: Vec<f64> = runs[..6]
