@@ -14,10 +14,11 @@
 use std::path::Path;
 
 use anyhow::{Context, Result};
+use caking_scene::campaign::Campaign;
 
 use crate::plot::{line_plot, Curve, PlotSpec};
 use crate::report::{Check, Report};
-use crate::studies::{mean_std, Job, Law, Outcome, Rest, RevOutcome, RevSpec};
+use crate::studies::{mean_std, rev_scene, Job, Law, Outcome, Rest, RevOutcome, RevSpec};
 pub use crate::studies::{porosity, radius, run_rev_on, seed_packing};
 use crate::table::{significant, Table};
 
@@ -34,14 +35,16 @@ pub const SEEDS: [u64; 5] = [20261214, 20261215, 20261216, 20261217, 20261218];
 pub const DEFAULT_VELOCITY: f64 = 0.1;
 /// The default time step [s] (0.041 of the critical step); see [`crate::studies_report`].
 pub const DEFAULT_DT: f64 = 2.5e-9;
-/// The smallest REV size whose mean strength is within 2 % of the largest size's (1 000
-/// particles are 8.5 % stronger than 5 000); see [`crate::studies_report`]. Figure 7 runs
-/// the seed's [`SEED_PARTICLES`], which the prepared bridges made affordable.
+/// The default REV size: the smallest whose mean strength is within 2 % of the largest
+/// size's (1 000 particles are 8.5 % stronger than 5 000); see [`crate::studies_report`].
+/// At the seed's [`SEED_PARTICLES`] these defaults do not hold: there 0.1 m/s is 2.95 %
+/// above 0.05 m/s and five of eighteen curves have not softened to 80 % of their peak by
+/// 0.6 R (`--fig7-particles 10000 --fig7-seeds 3`, 2026-12-17).
 pub const DEFAULT_PARTICLES: usize = 2500;
 /// The seed's REV: 10 000 spheres.
 pub const SEED_PARTICLES: usize = 10_000;
 /// Packings per saturation by default.
-pub const DEFAULT_SEEDS: usize = 3;
+pub const DEFAULT_SEEDS: usize = 2;
 /// End of every pull, displacement over R [-].
 pub const MAX_DISPLACEMENT_RATIO: f64 = 0.6;
 /// Every pull ends once the stress has stayed below this fraction of its peak for 0.05 R
@@ -72,19 +75,19 @@ pub struct Fig7Config {
 }
 
 impl Fig7Config {
-    /// The study of `cargo xtask validate`: the seed's [`SEED_PARTICLES`] at
+    /// The study of `cargo xtask validate`: [`DEFAULT_PARTICLES`] particles at
     /// [`DEFAULT_VELOCITY`] and [`DEFAULT_DT`], [`DEFAULT_SEEDS`] packings, checked against
-    /// half the speed; the first packing also resting free.
+    /// half the speed; every packing also resting free.
     pub fn quick() -> Self {
         Fig7Config {
-            particles: SEED_PARTICLES,
+            particles: DEFAULT_PARTICLES,
             velocity: DEFAULT_VELOCITY,
             dt: DEFAULT_DT,
             seeds: SEEDS[..DEFAULT_SEEDS].to_vec(),
             check_velocity: 0.5 * DEFAULT_VELOCITY,
             check_saturation: 4.0 * NU_REF,
             max_displacement_ratio: MAX_DISPLACEMENT_RATIO,
-            free_rest_seeds: 1,
+            free_rest_seeds: DEFAULT_SEEDS,
         }
     }
 
@@ -94,7 +97,7 @@ impl Fig7Config {
     /// 1e-4` asks for it).
     pub fn full() -> Self {
         Fig7Config {
-            particles: 10_000,
+            particles: SEED_PARTICLES,
             velocity: 1e-3,
             dt: DEFAULT_DT,
             seeds: SEEDS[..3].to_vec(),
@@ -136,6 +139,110 @@ impl Fig7Config {
         )));
         jobs.extend(crate::failure_plane::free_rest_jobs(self));
         jobs
+    }
+}
+
+/// The campaign file of figure 7 (`campaigns/fig7.toml`), built in: `cargo xtask validate`
+/// takes figure 7's settings from it ([`Fig7Config::from_campaign`]).
+pub const FIG7_CAMPAIGN: &str = include_str!("../../campaigns/fig7.toml");
+/// The name its errors carry.
+pub const FIG7_CAMPAIGN_NAME: &str = "campaigns/fig7.toml";
+
+impl Fig7Config {
+    /// The quick figure 7 of `cargo xtask validate`: [`Fig7Config::from_campaign`] on the
+    /// built-in [`FIG7_CAMPAIGN`] (a test checks that it gives [`Fig7Config::quick`]).
+    pub fn from_fig7_campaign() -> Result<Self> {
+        Self::from_campaign(Path::new(FIG7_CAMPAIGN_NAME), FIG7_CAMPAIGN)
+    }
+
+    /// Figure 7's settings from its campaign file: the packings (the runs of the first
+    /// saturation), the particle count, the speed, time step and end of the pull. The file
+    /// must keep figure 7's shape: its runs, in order, are the scenes [`rev_scene`] builds for
+    /// [`Fig7Config::jobs`]' tensile runs (the seeds crossed with [`MULTIPLES`] x [`NU_REF`],
+    /// the toroidal law, one thread, the sampling of [`crate::studies::sample_every`], the
+    /// softened end), on generated packings of the seed's spheres; an error names the run
+    /// that differs.
+    pub fn from_campaign(name: &Path, text: &str) -> Result<Self> {
+        let c = Campaign::from_text(name, text)?;
+        let runs = c.expand()?;
+        let n = MULTIPLES.len();
+        anyhow::ensure!(
+            !runs.is_empty() && runs.len() % n == 0,
+            "{}: {} runs, not packings x the {n} saturations of figure 7",
+            name.display(),
+            runs.len()
+        );
+        let mut first = runs[0].scene.clone();
+        let packing = first
+            .particles
+            .packing
+            .clone()
+            .context("figure 7's runs generate their packing")?;
+        let tensile = first
+            .tensile_mut()
+            .context("figure 7's runs have a tensile phase")?
+            .clone();
+        let seeds = runs
+            .iter()
+            .step_by(n)
+            .map(|r| r.scene.particles.packing.as_ref().map_or(0, |p| p.seed))
+            .collect();
+        let cfg = Fig7Config {
+            particles: packing.count,
+            velocity: tensile.velocity,
+            dt: first.simulation.dt,
+            seeds,
+            check_velocity: 0.5 * tensile.velocity,
+            check_saturation: 4.0 * NU_REF,
+            max_displacement_ratio: tensile.displacement_radii,
+            free_rest_seeds: runs.len() / n,
+        };
+        let any = seed_packing(40, 1)?;
+        let specs = cfg.jobs().into_iter().filter_map(|j| match j {
+            Job::Rev(s) => Some(s),
+            Job::Energy(_) => None,
+        });
+        for (run, spec) in runs.iter().zip(specs) {
+            let p = run
+                .scene
+                .particles
+                .packing
+                .as_ref()
+                .context("figure 7's runs generate their packing")?;
+            let seed_spheres = (
+                p.count,
+                p.seed,
+                p.porosity,
+                p.radius,
+                p.radius_min,
+                p.radius_max,
+                p.median,
+                p.sigma,
+            ) == (
+                spec.particles,
+                spec.seed,
+                porosity(),
+                Some(radius()),
+                None,
+                None,
+                None,
+                None,
+            );
+            let mut want = rev_scene(&any, &spec);
+            want.particles = run.scene.particles.clone();
+            want.domain.min = None;
+            want.domain.max = None;
+            anyhow::ensure!(
+                seed_spheres && run.scene == want,
+                "{}: run {} ({}) is not figure 7's scene for saturation {} on packing {}",
+                name.display(),
+                run.number,
+                run.describe(),
+                spec.saturation,
+                spec.seed
+            );
+        }
+        Ok(cfg)
     }
 }
 

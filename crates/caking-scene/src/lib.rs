@@ -15,6 +15,7 @@
 //! Shipped examples live in the repository's `scenes/` folder.
 
 pub mod budget;
+pub mod campaign;
 pub mod experiment;
 pub mod file;
 mod groups;
