@@ -209,31 +209,20 @@ def test_an_exception_in_a_callback_stops_the_run_and_is_raised():
 def test_ctrl_c_stops_a_run(repo):
     text = (repo / "scenes" / "bridged-pair-pull.toml").read_text().replace("steps = 12000", "steps = 100000000")
     scene = caking.Scene.from_toml(text)
-    running = threading.Event()
-    running.set()
-
-    def press():
-        # Ctrl-C after 0.5 s, pressed again every 0.5 s while the run goes on: one press
-        # stops it when the machine is quiet, but one CI run on a loaded machine saw the
-        # run go on after a single press, which this test does not explain.
-        while running.is_set():
-            time.sleep(0.5)
-            if running.is_set():
-                os.kill(os.getpid(), signal.SIGINT)
-
-    presser = threading.Thread(target=press)
+    # Python's own Ctrl-C handler, as in an interactive session: a process started in the
+    # background by a non-interactive shell (as a CI script may be) inherits SIGINT ignored,
+    # and Python then installs no handler, so no KeyboardInterrupt could come.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
     start = time.monotonic()
-    presser.start()
     try:
+        timer.start()
         with pytest.raises(KeyboardInterrupt):
             scene.run()
+        timer.join()
     finally:
-        # No press may land after the run has stopped.
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-        running.clear()
-        presser.join()
         signal.signal(signal.SIGINT, previous)
-    # 1e8 steps take minutes; the stop came at a check after a press.
+    # 1e8 steps take minutes; the stop came at the next check after the signal.
     assert time.monotonic() - start < 30
 
 
