@@ -211,9 +211,11 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
         budget.push((lowered(&text, &out)?, text, out, run));
     }
     let outcome = run_into(&scene, &text, &args.out, &args, args.quiet)?;
-    let summary = |o: RunOutcome| o.tensile.ok_or_else(|| built_in("no tensile phase ran"));
-    let tensile = summary(outcome.clone())?;
-    let curve = tensile.curve;
+    let curve = outcome
+        .tensile
+        .as_ref()
+        .map(|t| &t.curve)
+        .ok_or_else(|| built_in("no tensile phase ran"))?;
     let pk = curve.peak_sample();
     let liquid = match (args.saturation, args.humidity) {
         (Some(nu), _) => format!("saturation {nu}"),
