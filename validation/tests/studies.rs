@@ -197,15 +197,7 @@ fn energy_by_hand(spec: &EnergySpec) -> (f64, f64, f64, f64, f64, f64, f64, u64)
     let packing = seed_packing(spec.particles, spec.seed).unwrap();
     let mut sim = build_rev(&packing, Toroidal::boundary(), spec.saturation, spec.dt, true);
     distribute_liquid(&mut sim, spec.saturation, cutoff_ratio()).unwrap();
-    let forces = |sim: &Rev<Toroidal>| -> Vec<Vec3> {
-        (0..sim.particles.len())
-            .map(|i| {
-                let mut f = Vec3::ZERO;
-                sim.wetting.add_forces(i, &mut f);
-                f
-            })
-            .collect()
-    };
+    let forces = |sim: &Rev<Toroidal>| -> Vec<Vec3> { sim.capillary_forces() };
     let ruptures0 = sim.wetting.ruptures;
     let o = sim.observe();
     let initial = o.kinetic_energy + o.elastic_energy;

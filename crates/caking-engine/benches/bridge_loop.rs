@@ -46,7 +46,7 @@ fn bench_bridge_loop(c: &mut Criterion) {
         )
         .expect("valid");
         let mut neighbours = NeighbourList::new(stage.range(R), 0.1 * R);
-        neighbours.build(&exec, &domain, &particles.position, &particles.radius);
+        neighbours.build(&exec, &domain, &particles.position, &particles.radius, &[]);
         if let Err(e) = stage.initialise(&domain, &particles, &neighbours) {
             eprintln!("bridge_loop {kind}: no bridges ({e})");
             continue;

@@ -1,53 +1,83 @@
 //! The one bridge store of the capillary stages (fixed volume and constant suction): the
 //! live bridges, the index of each bridge's shared prepared form, this step's evaluations
-//! and the per-particle incidence the force gather walks.
+//! and the link from the neighbour list's candidate pairs to the bridges.
 //!
 //! The store is structure of arrays: the bridge loop reads the pair list and the form
 //! indices (two flat arrays) and writes the evaluations; the bridge records
 //! ([`Bridge`]: volume, rupture gap) are the public view for observers and checkpoints.
 //! Every array is kept sorted by (i, j) and parallel to the others, so the evaluations of
-//! the last step match [`BridgeStore::pairs`] and the gather sums in a fixed order
-//! (determinism).
+//! the last step match [`BridgeStore::pairs`].
+//!
+//! Every bridge is one of the neighbour list's candidate pairs (the list keeps the bridges'
+//! pairs, [`crate::neighbours::NeighbourList::build`]). The store links each candidate
+//! pair to its bridge ([`BridgeStore::link`]), so the force gather walks the candidate
+//! pairs of a particle once and adds each pair's bridge force with its contact force: no
+//! incidence lists of its own to rebuild when a bridge ruptures.
 
 use crate::capillary::{gap_of, Bridge, BridgeEval};
 use crate::domain::Domain;
+use crate::error::EngineError;
 use crate::exec::Exec;
-use crate::neighbours::Adjacency;
+use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
 use crate::vec3::Vec3;
 
 /// Marks a bridge whose prepared form is still to be made (after a restore).
 pub(crate) const UNPREPARED: u32 = u32::MAX;
+/// Marks a candidate pair without a bridge.
+const NO_BRIDGE: u32 = u32::MAX;
+/// Marks a store not linked to any build of the neighbour list.
+const UNLINKED: u64 = u64::MAX;
 
 /// The bridges of a capillary stage (see the module docs).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub(crate) struct BridgeStore {
     records: Vec<Bridge>,
     pairs: Vec<(u32, u32)>,
     form: Vec<u32>,
     eval: Vec<BridgeEval>,
-    adjacency: Adjacency,
+    /// Per bridge, the index of its pair in the linked neighbour list.
+    slot: Vec<u32>,
+    /// Per candidate pair of the linked neighbour list, its bridge or [`NO_BRIDGE`].
+    bridge_at: Vec<u32>,
+    /// The build count ([`NeighbourList::builds`]) the link was made for, or [`UNLINKED`].
+    linked_build: u64,
     /// Liquid of the bridges removed by [`BridgeStore::drop_ruptured`] [m^3].
     pub(crate) released: f64,
     /// Number of bridges removed by [`BridgeStore::drop_ruptured`].
     pub(crate) ruptures: u64,
 }
 
+impl Default for BridgeStore {
+    fn default() -> Self {
+        BridgeStore {
+            records: Vec::new(),
+            pairs: Vec::new(),
+            form: Vec::new(),
+            eval: Vec::new(),
+            slot: Vec::new(),
+            bridge_at: Vec::new(),
+            linked_build: UNLINKED,
+            released: 0.0,
+            ruptures: 0,
+        }
+    }
+}
+
 impl BridgeStore {
-    /// Replaces every bridge by `records` (sorted by (i, j)) with their forms `form`, for
-    /// `n` particles.
-    pub(crate) fn replace(&mut self, records: Vec<Bridge>, form: Vec<u32>, n: usize) {
+    /// Replaces every bridge by `records` (sorted by (i, j)) with their forms `form`.
+    pub(crate) fn replace(&mut self, records: Vec<Bridge>, form: Vec<u32>) {
         debug_assert_eq!(records.len(), form.len());
         self.records = records;
         self.form = form;
-        self.refresh(n);
+        self.refresh();
         self.eval.clear();
         self.eval.resize(self.records.len(), BridgeEval::default());
     }
 
     /// Adds the bridges `new` (with their forms; pairs not yet in the store) and keeps the
     /// order by (i, j).
-    pub(crate) fn insert(&mut self, new: Vec<(Bridge, u32)>, n: usize) {
+    pub(crate) fn insert(&mut self, new: Vec<(Bridge, u32)>) {
         if new.is_empty() {
             return;
         }
@@ -61,7 +91,7 @@ impl BridgeStore {
         let (records, form) = all.into_iter().unzip();
         self.records = records;
         self.form = form;
-        self.refresh(n);
+        self.refresh();
     }
 
     /// Whether the pair (i, j), i < j, has a bridge.
@@ -69,10 +99,52 @@ impl BridgeStore {
         self.pairs.binary_search(&(i, j)).is_ok()
     }
 
-    fn refresh(&mut self, n: usize) {
+    /// The bridges changed: their pairs again, and a new link at the next
+    /// [`BridgeStore::link`].
+    fn refresh(&mut self) {
         self.pairs.clear();
         self.pairs.extend(self.records.iter().map(|b| (b.i, b.j)));
-        self.adjacency.rebuild(n, &self.pairs);
+        self.linked_build = UNLINKED;
+    }
+
+    /// Links the candidate pairs of `neighbours` to the bridges (a merge of the two sorted
+    /// lists), unless the store is already linked to this build. Fails, naming the pair,
+    /// when a bridge is not a candidate pair (the list was built without keeping it).
+    pub(crate) fn link(&mut self, neighbours: &NeighbourList) -> Result<(), EngineError> {
+        if self.linked_build == neighbours.builds {
+            return Ok(());
+        }
+        let candidates = &neighbours.pairs;
+        self.bridge_at.clear();
+        self.bridge_at.resize(candidates.len(), NO_BRIDGE);
+        self.slot.clear();
+        let mut k = 0;
+        for (b, &p) in self.pairs.iter().enumerate() {
+            while k < candidates.len() && candidates[k] < p {
+                k += 1;
+            }
+            if candidates.get(k) != Some(&p) {
+                return Err(EngineError::InvalidSetup(format!(
+                    "bridge ({}, {}) is not among the neighbour list's candidate pairs (the list must keep \
+                     every bridge's pair)",
+                    p.0, p.1
+                )));
+            }
+            self.slot.push(k as u32);
+            self.bridge_at[k] = b as u32;
+        }
+        self.linked_build = neighbours.builds;
+        Ok(())
+    }
+
+    /// The force on i of the bridge of candidate pair `k` of the linked neighbour list, if
+    /// the pair has one (after this step's evaluation and [`BridgeStore::link`]).
+    #[inline(always)]
+    pub(crate) fn pair_force(&self, k: usize) -> Option<Vec3> {
+        match self.bridge_at[k] {
+            NO_BRIDGE => None,
+            b => Some(self.eval[b as usize].force),
+        }
     }
 
     /// The bridge records.
@@ -159,36 +231,51 @@ impl BridgeStore {
     /// Removes the bridges whose evaluation says ruptured (with their forms and
     /// evaluations), keeping the order of the rest, and counts their liquid as released.
     /// The forces of this step come from the evaluations; ruptured ones are zero.
-    pub(crate) fn drop_ruptured(&mut self, n: usize) {
-        let mut w = 0;
-        for k in 0..self.records.len() {
-            if self.eval[k].ruptured {
-                self.released += self.records[k].volume;
-                self.ruptures += 1;
-            } else {
-                self.records[w] = self.records[k];
-                self.form[w] = self.form[k];
-                self.eval[w] = self.eval[k];
-                w += 1;
+    /// The link to the neighbour list stays valid (the candidate pairs did not change): the
+    /// bridges after the first ruptured one move down in runs (block copies), and only
+    /// their entries of the link are renumbered.
+    pub(crate) fn drop_ruptured(&mut self) {
+        let linked = self.linked_build != UNLINKED && self.slot.len() == self.records.len();
+        let n = self.records.len();
+        let Some(first) = self.eval.iter().position(|e| e.ruptured) else {
+            return;
+        };
+        let mut w = first;
+        let mut k = first;
+        while k < n {
+            // k is ruptured: release it, then move the run of kept bridges after it.
+            self.released += self.records[k].volume;
+            self.ruptures += 1;
+            if linked {
+                self.bridge_at[self.slot[k] as usize] = NO_BRIDGE;
             }
+            let start = k + 1;
+            let end = start
+                + self.eval[start..]
+                    .iter()
+                    .position(|e| e.ruptured)
+                    .unwrap_or(n - start);
+            self.records.copy_within(start..end, w);
+            self.pairs.copy_within(start..end, w);
+            self.form.copy_within(start..end, w);
+            self.eval.copy_within(start..end, w);
+            if linked {
+                self.slot.copy_within(start..end, w);
+                for (b, &s) in self.slot[w..w + (end - start)].iter().enumerate() {
+                    self.bridge_at[s as usize] = (w + b) as u32;
+                }
+            }
+            w += end - start;
+            k = end;
         }
         self.records.truncate(w);
+        self.pairs.truncate(w);
         self.form.truncate(w);
         self.eval.truncate(w);
-        self.refresh(n);
-    }
-
-    /// Adds to `force` the bridge forces on particle `p` (each evaluation's force acts on
-    /// the bridge's i, minus it on its j), in the fixed order of the incidence lists.
-    #[inline(always)]
-    pub(crate) fn add_forces(&self, p: usize, force: &mut Vec3) {
-        for &e in self.adjacency.of(p) {
-            let f = self.eval[(e >> 1) as usize].force;
-            if e & 1 == 0 {
-                *force += f;
-            } else {
-                *force -= f;
-            }
+        if linked {
+            self.slot.truncate(w);
+        } else {
+            self.linked_build = UNLINKED;
         }
     }
 }

@@ -144,7 +144,8 @@ pub trait Wetting: Send + Sync {
         particles: &Particles,
         neighbours: &NeighbourList,
     ) -> Result<(), EngineError>;
-    /// Forms on-contact bridges, evaluates forces, removes ruptured bridges.
+    /// Forms on-contact bridges, evaluates forces, removes ruptured bridges, and links the
+    /// candidate pairs of `neighbours` to the bridges (which must all be among them).
     fn compute(
         &mut self,
         exec: &Exec,
@@ -152,8 +153,10 @@ pub trait Wetting: Send + Sync {
         particles: &Particles,
         neighbours: &NeighbourList,
     ) -> Result<(), EngineError>;
-    /// Adds the bridge forces acting on particle `p` to `force`.
-    fn add_forces(&self, p: usize, force: &mut Vec3);
+    /// The force on i of the bridge of candidate pair `k` of the neighbour list the last
+    /// [`Wetting::compute`] was given, if that pair has a bridge: every bridge is a
+    /// candidate pair, so the force gather adds it with the pair's contact force.
+    fn pair_force(&self, k: usize) -> Option<Vec3>;
     /// Live bridges.
     fn bridges(&self) -> &[Bridge];
     /// This step's evaluations, parallel to the bridges of the last compute (before
@@ -186,7 +189,9 @@ impl Wetting for NoCapillary {
         Ok(())
     }
     #[inline(always)]
-    fn add_forces(&self, _: usize, _: &mut Vec3) {}
+    fn pair_force(&self, _: usize) -> Option<Vec3> {
+        None
+    }
     fn bridges(&self) -> &[Bridge] {
         &[]
     }
@@ -299,8 +304,8 @@ impl<L: BridgeLaw> CapillaryStage<L> {
 
     /// Removes every bridge and the count of liquid released so far (before the liquid is
     /// placed again); the rupture count stays.
-    pub(crate) fn remove_all_bridges(&mut self, n: usize) {
-        self.store.replace(Vec::new(), Vec::new(), n);
+    pub(crate) fn remove_all_bridges(&mut self) {
+        self.store.replace(Vec::new(), Vec::new());
         self.store.released = 0.0;
         self.unprepared = false;
     }
@@ -336,7 +341,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
         neighbours: &NeighbourList,
     ) -> Result<(), EngineError> {
         if self.params.volume == VolumeRule::Dry {
-            self.remove_all_bridges(particles.len());
+            self.remove_all_bridges();
             return Ok(());
         }
         let mut pairs = Vec::new();
@@ -375,7 +380,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             records.push(b);
             forms.push(f);
         }
-        self.store.replace(records, forms, particles.len());
+        self.store.replace(records, forms);
         Ok(())
     }
 
@@ -394,7 +399,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
                     new.push(self.make_bridge(particles, i, j, self.volume_per_new_bridge)?);
                 }
             }
-            self.store.insert(new, particles.len());
+            self.store.insert(new);
         }
         if self.unprepared {
             let mut store = std::mem::take(&mut self.store);
@@ -419,15 +424,15 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
         );
         if ruptured {
             let before = self.store.ruptures;
-            self.store.drop_ruptured(particles.len());
+            self.store.drop_ruptured();
             self.ruptures += self.store.ruptures - before;
         }
-        Ok(())
+        self.store.link(neighbours)
     }
 
-    #[inline]
-    fn add_forces(&self, p: usize, force: &mut Vec3) {
-        self.store.add_forces(p, force);
+    #[inline(always)]
+    fn pair_force(&self, k: usize) -> Option<Vec3> {
+        self.store.pair_force(k)
     }
 
     fn bridges(&self) -> &[Bridge] {
@@ -452,7 +457,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
         // The forms are prepared at the next evaluation, where the radii are known.
         let forms = vec![UNPREPARED; bridges.len()];
         self.unprepared = !bridges.is_empty();
-        self.store.replace(bridges, forms, n);
+        self.store.replace(bridges, forms);
         self.store.released = released;
         Ok(())
     }

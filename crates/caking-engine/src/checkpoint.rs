@@ -235,6 +235,7 @@ where
             &self.domain,
             &self.particles.position,
             &self.particles.radius,
+            self.wetting.last_pairs(),
         );
         self.history = carry_over(&pairs, &hist, &self.neighbours.pairs);
         self.pair_force.clear();

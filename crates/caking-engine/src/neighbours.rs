@@ -3,8 +3,11 @@
 //!
 //! A pair (i < j) is listed when |x_j - x_i| < R_i + R_j + range + skin, where `range` is
 //! the largest interaction gap any enabled stage reports (contact: 0; capillary
-//! condensation: its cut-off). The list is sorted by (i, j); a per-particle adjacency
-//! (CSR) lets forces be summed per particle in a fixed order (determinism).
+//! condensation: its cut-off), and every pair a build is asked to keep (the live liquid
+//! bridges, which may stretch beyond that reach before they rupture), so that each bridge
+//! is one of the candidate pairs and its force is summed with the pair's contact force. The
+//! list is sorted by (i, j); a per-particle adjacency (CSR) lets forces be summed per
+//! particle in a fixed order (determinism).
 
 use crate::domain::Domain;
 use crate::exec::Exec;
@@ -119,7 +122,15 @@ impl NeighbourList {
     /// cell's neighbour table is made once per build), sorts them, and writes them in i
     /// order into the buffer of the contiguous chunk of particles it belongs to; the
     /// chunks are concatenated in order, so the list is the same whatever the threads.
-    pub fn build(&mut self, exec: &Exec, domain: &Domain, positions: &[Vec3], radius: &[f64]) {
+    /// The pairs of `keep` (sorted by (i, j), i < j) are listed whatever their distance.
+    pub fn build(
+        &mut self,
+        exec: &Exec,
+        domain: &Domain,
+        positions: &[Vec3],
+        radius: &[f64],
+        keep: &[(u32, u32)],
+    ) {
         let n = positions.len();
         let r_max = radius.iter().copied().fold(0.0, f64::max);
         let extra = self.range + self.skin;
@@ -254,6 +265,7 @@ impl NeighbourList {
         for chunk in &self.chunks {
             self.pairs.extend_from_slice(chunk);
         }
+        union_into(&mut self.pairs, keep);
         self.adjacency.rebuild(n, &self.pairs);
         self.reference.clear();
         self.reference.extend_from_slice(positions);
@@ -265,6 +277,40 @@ impl NeighbourList {
     pub fn previous_pairs(&self) -> &[(u32, u32)] {
         &self.previous
     }
+}
+
+/// Adds to the sorted `pairs` the pairs of the sorted `keep` it lacks, keeping it sorted
+/// (a merge; allocates only when some pair is missing, which is rare: a bridge stretched
+/// beyond the search reach).
+fn union_into(pairs: &mut Vec<(u32, u32)>, keep: &[(u32, u32)]) {
+    let mut k = 0;
+    let missing: Vec<(u32, u32)> = keep
+        .iter()
+        .filter(|&&p| {
+            while k < pairs.len() && pairs[k] < p {
+                k += 1;
+            }
+            pairs.get(k) != Some(&p)
+        })
+        .copied()
+        .collect();
+    if missing.is_empty() {
+        return;
+    }
+    let mut merged = Vec::with_capacity(pairs.len() + missing.len());
+    let (mut a, mut b) = (pairs.iter().peekable(), missing.iter().peekable());
+    while let (Some(&&x), Some(&&y)) = (a.peek(), b.peek()) {
+        if x < y {
+            merged.push(x);
+            a.next();
+        } else {
+            merged.push(y);
+            b.next();
+        }
+    }
+    merged.extend(a);
+    merged.extend(b);
+    *pairs = merged;
 }
 
 /// Reused storage of the cell grid.
@@ -320,4 +366,39 @@ pub fn carry_over<H: Copy + Default>(
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::domain::Boundary;
+
+    #[test]
+    fn union_adds_only_the_missing_pairs_in_order() {
+        let mut pairs = vec![(0, 1), (0, 3), (2, 5)];
+        union_into(&mut pairs, &[(0, 1), (0, 2), (2, 5), (4, 6)]);
+        assert_eq!(pairs, vec![(0, 1), (0, 2), (0, 3), (2, 5), (4, 6)]);
+        let mut same = vec![(0, 1), (1, 2)];
+        union_into(&mut same, &[(1, 2)]);
+        assert_eq!(same, vec![(0, 1), (1, 2)]);
+    }
+
+    #[test]
+    fn a_kept_pair_is_listed_beyond_the_reach() {
+        let domain = Domain::cube(10.0, [Boundary::Open; 3]).unwrap();
+        // Three unit spheres: 0-1 within reach, 0-2 far apart.
+        let x = [
+            Vec3::new(1.0, 1.0, 1.0),
+            Vec3::new(3.1, 1.0, 1.0),
+            Vec3::new(8.0, 8.0, 8.0),
+        ];
+        let r = [1.0; 3];
+        let exec = Exec::new(1).unwrap();
+        let mut list = NeighbourList::new(0.0, 0.2);
+        list.build(&exec, &domain, &x, &r, &[]);
+        assert_eq!(list.pairs, vec![(0, 1)]);
+        list.build(&exec, &domain, &x, &r, &[(0, 2)]);
+        assert_eq!(list.pairs, vec![(0, 1), (0, 2)]);
+        assert_eq!(list.adjacency.of(2), &[3]);
+    }
 }

@@ -70,7 +70,7 @@ pub fn distribute_liquid<C: ContactLaw, L: BridgeLaw>(
     sim.compute_forces()?;
     sim.wetting.params.formation = Formation::Condensation { cutoff_ratio };
     sim.wetting.params.volume = VolumeRule::Saturation(saturation);
-    sim.wetting.remove_all_bridges(sim.particles.len());
+    sim.wetting.remove_all_bridges();
     sim.wetting
         .initialise(&sim.domain, &sim.particles, &sim.neighbours)?;
     let formed = sim.wetting.bridges().len();

@@ -5,7 +5,8 @@
 //! 2. drift x += v dt (wrapped into periodic axes); walls move;
 //! 3. neighbours: rebuild the Verlet list when some particle moved more than skin/2;
 //! 4. forces: gravity, contact (pair loop), capillary (bridge loop), walls, summed per
-//!    particle in a fixed order; numerical damping if enabled;
+//!    particle in a fixed order (over its candidate pairs, each pair's contact force then
+//!    its bridge's); numerical damping if enabled;
 //! 5. half kick v += F/m dt/2.
 //!
 //! The dashpots see the half-step velocity v(t + dt/2), as in LIGGGHTS and YADE. This lags
@@ -310,7 +311,8 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         }
         let exec = Exec::new(settings.threads)?;
         let mut neighbours = NeighbourList::new(range, skin);
-        neighbours.build(&exec, &domain, &particles.position, &particles.radius);
+        // No bridges exist yet: the stage forms them from this list.
+        neighbours.build(&exec, &domain, &particles.position, &particles.radius, &[]);
         let coordination = (2.0 * neighbours.pairs.len() as f64 / particles.len().max(1) as f64).max(1.0);
         let stable = stable_time_step(&contact.modes(0.5 * m_min, 0.5 * r_min), coordination);
         let time_step = TimeStepCheck {
@@ -438,13 +440,21 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         self.energy.as_ref()
     }
 
-    /// Capillary force on each particle [N]: the sum over its bridges, in the order of the
-    /// stage's incidence lists (the order the step adds them in).
+    /// Capillary force on each particle [N]: the sum over its bridges, in the order of its
+    /// candidate pairs (the order the step adds them in).
     pub fn capillary_forces(&self) -> Vec<Vec3> {
         (0..self.particles.len())
             .map(|i| {
                 let mut f = Vec3::ZERO;
-                self.wetting.add_forces(i, &mut f);
+                for &e in self.neighbours.adjacency.of(i) {
+                    if let Some(b) = self.wetting.pair_force((e >> 1) as usize) {
+                        if e & 1 == 0 {
+                            f += b;
+                        } else {
+                            f -= b;
+                        }
+                    }
+                }
                 f
             })
             .collect()
@@ -503,6 +513,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 &self.domain,
                 &self.particles.position,
                 &self.particles.radius,
+                self.wetting.last_pairs(),
             );
             std::mem::swap(&mut self.history, &mut self.history_scratch);
             carry_over_into(
@@ -625,11 +636,21 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             let mut fi = Vec3::ZERO;
             let mut arms = Vec3::ZERO;
             for &e in adjacency.of(i) {
-                let pf = &pair_force[(e >> 1) as usize];
+                let k = (e >> 1) as usize;
+                let pf = &pair_force[k];
+                // The pair's contact force, then its bridge's (every bridge is a candidate
+                // pair; a dry scene has none and compiles this away).
+                let bridge = wetting.pair_force(k);
                 if e & 1 == 0 {
                     fi += pf.force;
+                    if let Some(b) = bridge {
+                        fi += b;
+                    }
                 } else {
                     fi -= pf.force;
+                    if let Some(b) = bridge {
+                        fi -= b;
+                    }
                 }
                 if <C::Arm as TorqueArm>::ON {
                     arms += pf.arm.arm();
@@ -637,7 +658,6 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             }
             // Torque on i: R_i n x F_t for every contact (the same arm for i and j).
             let ti = arms * radius[i];
-            wetting.add_forces(i, &mut fi);
             for wall in walls {
                 let h = (position[i] - wall.point).dot(wall.normal);
                 let overlap = radius[i] - h;

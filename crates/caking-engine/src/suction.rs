@@ -249,7 +249,7 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
                 }
             }
         }
-        self.store.replace(records, forms, particles.len());
+        self.store.replace(records, forms);
         Ok(())
     }
 
@@ -270,7 +270,7 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
                     }
                 }
             }
-            self.store.insert(new, particles.len());
+            self.store.insert(new);
         }
         if self.unprepared {
             let mut store = std::mem::take(&mut self.store);
@@ -295,15 +295,15 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
         );
         if ruptured {
             let before = self.store.ruptures;
-            self.store.drop_ruptured(particles.len());
+            self.store.drop_ruptured();
             self.ruptures += self.store.ruptures - before;
         }
-        Ok(())
+        self.store.link(neighbours)
     }
 
-    #[inline]
-    fn add_forces(&self, p: usize, force: &mut Vec3) {
-        self.store.add_forces(p, force);
+    #[inline(always)]
+    fn pair_force(&self, k: usize) -> Option<Vec3> {
+        self.store.pair_force(k)
     }
 
     fn bridges(&self) -> &[Bridge] {
@@ -323,7 +323,7 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
         check_restored(&bridges, n)?;
         let forms = vec![UNPREPARED; bridges.len()];
         self.unprepared = !bridges.is_empty();
-        self.store.replace(bridges, forms, n);
+        self.store.replace(bridges, forms);
         self.store.released = released;
         Ok(())
     }
