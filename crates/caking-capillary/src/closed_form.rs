@@ -320,34 +320,74 @@ pub fn washino_force(
     contact_angle: f64,
     surface_tension: f64,
 ) -> f64 {
-    let r_eff = radius1 * radius2 / (radius1 + radius2);
-    if gap <= 0.0 {
-        return washino_force_overlap(radius1, radius2, 0.0, volume, contact_angle, surface_tension);
-    }
-    let dist = gap;
-    let prefactor = -1.0 + (1.0 + 2.0 * volume / (PI * r_eff * dist * dist)).sqrt();
-    let (ratio, alpha) = if prefactor.is_finite() {
-        let d_sp_sp = 0.5 * dist * prefactor;
-        (dist / (2.0 * d_sp_sp), (dist / r_eff * prefactor).sqrt())
-    } else {
-        rabinovich_terms(r_eff, dist, volume)
-    };
-    // At theta = 0 (the usual case) cos theta = 1 and sin(alpha + theta) = sin alpha
-    // exactly: skip two of the three trigonometric calls, same bits.
-    let (cos_theta, sin_alpha) = (
-        if contact_angle == 0.0 {
+    WashinoBridge::new(radius1, radius2, volume, contact_angle, surface_tension).force(gap)
+}
+
+/// One bridge of [`washino_force`]: what does not depend on the gap (the effective radius,
+/// the touching value, the prefactors), computed once, so that a prepared bridge pays only
+/// for the gap's part. [`washino_force`] is this, so the bits are the same by construction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WashinoBridge {
+    r_eff: f64,
+    volume: f64,
+    contact_angle: f64,
+    /// 2 V [m^3].
+    two_volume: f64,
+    /// pi R_eff [m].
+    pi_r_eff: f64,
+    /// 2 pi R_eff gamma [N].
+    scale: f64,
+    cos_theta: f64,
+    /// The force at s <= 0 [N].
+    touching: f64,
+}
+
+impl WashinoBridge {
+    /// The bridge of `volume` [m^3] between spheres of `radius1`, `radius2` [m].
+    #[inline]
+    pub fn new(radius1: f64, radius2: f64, volume: f64, contact_angle: f64, surface_tension: f64) -> Self {
+        let r_eff = radius1 * radius2 / (radius1 + radius2);
+        // At theta = 0 (the usual case) cos theta = 1 exactly: skip the call, same bits.
+        let cos_theta = if contact_angle == 0.0 {
             1.0
         } else {
             contact_angle.cos()
-        },
-        alpha.sin(),
-    );
-    let sin_alpha_theta = if contact_angle == 0.0 {
-        sin_alpha
-    } else {
-        (alpha + contact_angle).sin()
-    };
-    2.0 * PI * r_eff * surface_tension * (cos_theta / (1.0 + ratio) + sin_alpha * sin_alpha_theta)
+        };
+        WashinoBridge {
+            r_eff,
+            volume,
+            contact_angle,
+            two_volume: 2.0 * volume,
+            pi_r_eff: PI * r_eff,
+            scale: 2.0 * PI * r_eff * surface_tension,
+            cos_theta,
+            touching: washino_force_overlap(radius1, radius2, 0.0, volume, contact_angle, surface_tension),
+        }
+    }
+
+    /// The force [N] at `gap` s [m] (s <= 0: the touching value).
+    #[inline(always)]
+    pub fn force(&self, gap: f64) -> f64 {
+        if gap <= 0.0 {
+            return self.touching;
+        }
+        let dist = gap;
+        let prefactor = -1.0 + (1.0 + self.two_volume / (self.pi_r_eff * dist * dist)).sqrt();
+        let (ratio, alpha) = if prefactor.is_finite() {
+            let d_sp_sp = 0.5 * dist * prefactor;
+            (dist / (2.0 * d_sp_sp), (dist / self.r_eff * prefactor).sqrt())
+        } else {
+            rabinovich_terms(self.r_eff, dist, self.volume)
+        };
+        // At theta = 0 sin(alpha + theta) = sin alpha exactly: one call, same bits.
+        let sin_alpha = alpha.sin();
+        let sin_alpha_theta = if self.contact_angle == 0.0 {
+            sin_alpha
+        } else {
+            (alpha + self.contact_angle).sin()
+        };
+        self.scale * (self.cos_theta / (1.0 + ratio) + sin_alpha * sin_alpha_theta)
+    }
 }
 
 /// LIGGGHTS `washino/capillary/viscous` capillary force [N] while the spheres overlap by
@@ -511,11 +551,7 @@ macro_rules! closed_form_law {
                 }
                 Ok(Prepared::new(
                     rupture,
-                    Form::Closed {
-                        kind: ClosedKind::$name,
-                        input,
-                        bound: force_bound(&input),
-                    },
+                    Form::closed(ClosedKind::$name, input, force_bound(&input)),
                 ))
             }
         }
@@ -544,8 +580,21 @@ pub(crate) fn prepared_force(
         ClosedKind::Soulie => prepared_checked(&input, rupture_gap, bound, Soulie::FORCE),
         ClosedKind::Weigert => prepared_checked(&input, rupture_gap, bound, Weigert::FORCE),
         ClosedKind::Easo => prepared_checked(&input, rupture_gap, bound, Easo::FORCE),
+        // The engine's washino bridges are prepared as [`WashinoBridge`]s (Form::Washino).
         ClosedKind::Washino => prepared_checked(&input, rupture_gap, bound, Washino::FORCE),
     }
+}
+
+/// The force of a prepared washino bridge [N] at `gap` [m], with the rules of
+/// [`prepared_force`]; the same bits.
+#[inline(always)]
+pub(crate) fn prepared_washino(
+    bridge: &WashinoBridge,
+    bound: f64,
+    gap: f64,
+    rupture_gap: f64,
+) -> Option<f64> {
+    checked(gap, rupture_gap, bound, || bridge.force(gap))
 }
 
 /// The per-step part of [`closed_form_checked`] for a prepared bridge (its volume checked
@@ -558,10 +607,17 @@ fn prepared_checked(
     bound: f64,
     force: fn(&BridgeInput) -> (f64, Option<f64>, Option<f64>),
 ) -> Option<f64> {
-    if input.gap >= rupture_gap || rupture_gap.is_nan() {
+    checked(input.gap, rupture_gap, bound, || force(input).0)
+}
+
+/// `None` from the rupture gap on, else `force()` where it is a bridge's force (positive,
+/// within `bound`), 0 where the formula leaves its domain.
+#[inline(always)]
+fn checked(gap: f64, rupture_gap: f64, bound: f64, force: impl FnOnce() -> f64) -> Option<f64> {
+    if gap >= rupture_gap || rupture_gap.is_nan() {
         return None;
     }
-    let f = force(input).0;
+    let f = force();
     Some(if f > 0.0 && f <= bound { f } else { 0.0 })
 }
 

@@ -101,7 +101,7 @@ const MAX_PIECES: usize = 256;
 /// A smooth function of the gap on [s_lo, s_hi], piecewise Chebyshev in the stretched
 /// coordinate t = sqrt((s_hi - s) / (s_hi - s_lo)) in [0, 1] (t = 0 at s_hi), over
 /// `pieces` equal intervals of t, each of degree [`DEGREE`] in power form of the local
-/// coordinate u in [-1, 1] (Horner's rule). The value is G(t) / (1 + c1 s + c2 s^2).
+/// coordinate u in [-1, 1] (Estrin's scheme). The value is G(t) / (1 + c1 s + c2 s^2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Interpolant {
     lo: f64,
@@ -216,15 +216,23 @@ impl Interpolant {
         1.0 + gap * (self.c1 + self.c2 * gap)
     }
 
-    /// G on piece `p` at local coordinate `u` in [-1, 1].
+    /// G on piece `p` at local coordinate `u` in [-1, 1], by Estrin's scheme (Knuth, TAOCP
+    /// vol. 2, section 4.6.4): pairs of coefficients joined with u, then with u^2, u^4 and
+    /// u^8. Its longest chain of dependent operations is about a third of Horner's rule
+    /// (twelve multiply-adds in a row), so the engine's bridge loop overlaps consecutive
+    /// bridges instead of waiting on each; the build checks its error with this same
+    /// evaluation.
     #[inline(always)]
     fn scaled(&self, p: usize, u: f64) -> f64 {
+        const _: () = assert!(DEGREE == 12, "scaled() is written out for degree 12");
         let c = &self.coefficients[p * (DEGREE + 1)..(p + 1) * (DEGREE + 1)];
-        let mut acc = c[DEGREE];
-        for k in (0..DEGREE).rev() {
-            acc = acc * u + c[k];
-        }
-        acc
+        let u2 = u * u;
+        let u4 = u2 * u2;
+        let u8 = u4 * u4;
+        let q0 = (c[0] + c[1] * u) + (c[2] + c[3] * u) * u2;
+        let q1 = (c[4] + c[5] * u) + (c[6] + c[7] * u) * u2;
+        let q2 = (c[8] + c[9] * u) + (c[10] + c[11] * u) * u2;
+        (q0 + q1 * u4) + (q2 + c[12] * u4) * u8
     }
 
     /// The value at `gap` s [m], for s in [lo, hi] (clamped there).
@@ -346,6 +354,12 @@ pub(crate) enum Form {
         input: BridgeInput,
         bound: f64,
     },
+    /// LIGGGHTS's washino form with its fixed inputs folded into constants (the bench's
+    /// and the peers' law; the same bits as [`Form::Closed`] would give).
+    Washino {
+        bridge: crate::closed_form::WashinoBridge,
+        bound: f64,
+    },
     /// The tabulated law's 1-D slice (see [`crate::tabulated::TableSlice`]).
     Table(crate::tabulated::TableSlice),
     /// An interpolant of the force on [s_lo, s_c]; zero force below s_lo.
@@ -412,12 +426,33 @@ impl Prepared {
 }
 
 impl Form {
+    /// The form of a closed-form law `kind` with fixed inputs `input` and force bound
+    /// `bound` [N].
+    pub(crate) fn closed(kind: ClosedKind, input: BridgeInput, bound: f64) -> Self {
+        match kind {
+            ClosedKind::Washino => Form::Washino {
+                bridge: crate::closed_form::WashinoBridge::new(
+                    input.radius1,
+                    input.radius2,
+                    input.volume,
+                    input.contact_angle,
+                    input.surface_tension,
+                ),
+                bound,
+            },
+            _ => Form::Closed { kind, input, bound },
+        }
+    }
+
     #[inline(always)]
     fn force(&self, gap: f64, rupture_gap: f64) -> Option<f64> {
         match self {
             Form::Zero => Some(0.0),
             Form::Closed { kind, input, bound } => {
                 crate::closed_form::prepared_force(*kind, input, *bound, gap, rupture_gap)
+            }
+            Form::Washino { bridge, bound } => {
+                crate::closed_form::prepared_washino(bridge, *bound, gap, rupture_gap)
             }
             Form::Table(t) => t.force(gap),
             Form::Interpolated(i) => Some(if gap < i.lower() { 0.0 } else { i.value(gap) }),
