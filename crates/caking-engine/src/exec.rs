@@ -50,17 +50,28 @@ impl Exec {
         self.threads
     }
 
-    /// Calls `f(index, &mut item)` for every item of `items`, in parallel when worthwhile.
+    /// Calls `f(index, &mut item)` for every item of `items`, in parallel when worthwhile:
+    /// thread t of T takes the fixed block t n / T .. (t + 1) n / T ([`Exec::blocks`]), so
+    /// that a thread works on the same items in every loop of a step (with work stealing a
+    /// block goes to whichever thread is free, and its cache lines move between cores).
     #[inline]
     pub fn for_each_mut<T: Send, F: Fn(usize, &mut T) + Sync + Send>(&self, items: &mut [T], f: F) {
         match &self.pool {
-            Some(pool) if items.len() >= SERIAL_BELOW => pool.install(|| {
-                items
-                    .par_iter_mut()
-                    .with_min_len(256)
-                    .enumerate()
-                    .for_each(|(i, x)| f(i, x))
-            }),
+            Some(pool) if items.len() >= SERIAL_BELOW => {
+                let blocks = self.blocks(items.len());
+                let mut parts = Vec::with_capacity(self.threads);
+                let mut rest = items;
+                for w in blocks.windows(2) {
+                    let (head, tail) = rest.split_at_mut(w[1] - w[0]);
+                    parts.push(std::sync::Mutex::new((w[0], head)));
+                    rest = tail;
+                }
+                pool.broadcast(|ctx| {
+                    let mut part = parts[ctx.index()].lock().unwrap_or_else(|e| e.into_inner());
+                    let (first, block) = &mut *part;
+                    block.iter_mut().enumerate().for_each(|(k, x)| f(*first + k, x));
+                });
+            }
             _ => items.iter_mut().enumerate().for_each(|(i, x)| f(i, x)),
         }
     }
@@ -75,19 +86,37 @@ impl Exec {
     ) {
         debug_assert_eq!(a.len(), b.len());
         match &self.pool {
-            Some(pool) if a.len() >= SERIAL_BELOW => pool.install(|| {
-                a.par_iter_mut()
-                    .zip(b.par_iter_mut())
-                    .with_min_len(256)
-                    .enumerate()
-                    .for_each(|(i, (x, y))| f(i, x, y))
-            }),
+            Some(pool) if a.len() >= SERIAL_BELOW => {
+                let blocks = self.blocks(a.len());
+                let mut parts = Vec::with_capacity(self.threads);
+                let (mut rest_a, mut rest_b) = (a, b);
+                for w in blocks.windows(2) {
+                    let (head_a, tail_a) = rest_a.split_at_mut(w[1] - w[0]);
+                    let (head_b, tail_b) = rest_b.split_at_mut(w[1] - w[0]);
+                    parts.push(std::sync::Mutex::new((w[0], head_a, head_b)));
+                    (rest_a, rest_b) = (tail_a, tail_b);
+                }
+                pool.broadcast(|ctx| {
+                    let mut part = parts[ctx.index()].lock().unwrap_or_else(|e| e.into_inner());
+                    let (first, block_a, block_b) = &mut *part;
+                    block_a
+                        .iter_mut()
+                        .zip(block_b.iter_mut())
+                        .enumerate()
+                        .for_each(|(k, (x, y))| f(*first + k, x, y));
+                });
+            }
             _ => a
                 .iter_mut()
                 .zip(b.iter_mut())
                 .enumerate()
                 .for_each(|(i, (x, y))| f(i, x, y)),
         }
+    }
+
+    /// The bounds of the fixed blocks of 0..n, one per thread: `threads + 1` offsets.
+    fn blocks(&self, n: usize) -> Vec<usize> {
+        (0..=self.threads).map(|t| t * n / self.threads).collect()
     }
 
     /// Whether `f(i)` holds for some i in 0..n (the answer does not depend on the order).
