@@ -99,6 +99,21 @@ impl NeighbourList {
         }
     }
 
+    /// Whether particle `i`, now at `x`, moved more than skin/2 since the last build (false
+    /// when the list has no reference for it: see [`NeighbourList::has_reference_for`]).
+    #[inline(always)]
+    pub fn moved_far(&self, domain: &Domain, i: usize, x: Vec3) -> bool {
+        match self.reference.get(i) {
+            Some(&r) => domain.min_image(x - r).norm2() > 0.25 * self.skin * self.skin,
+            None => false,
+        }
+    }
+
+    /// Whether the last build had `n` particles (else a rebuild is due).
+    pub fn has_reference_for(&self, n: usize) -> bool {
+        self.reference.len() == n
+    }
+
     /// Whether some particle moved more than skin/2 since the last build.
     pub fn needs_rebuild(&self, exec: &Exec, domain: &Domain, positions: &[Vec3]) -> bool {
         if self.reference.len() != positions.len() {

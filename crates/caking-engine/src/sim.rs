@@ -408,18 +408,25 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         let dt = self.dt;
         self.kick(0.5 * dt);
         let p = &mut self.particles;
-        let (velocity, domain) = (&p.velocity, &self.domain);
+        let (velocity, domain, neighbours) = (&p.velocity, &self.domain, &self.neighbours);
+        // The drift also asks whether the neighbour list needs a rebuild (one pass).
+        let moved_far = std::sync::atomic::AtomicBool::new(false);
         self.exec.for_each_mut(
             &mut p.position,
             #[inline(always)]
-            |i, x| *x = domain.wrap(*x + velocity[i] * dt),
+            |i, x| {
+                *x = domain.wrap(*x + velocity[i] * dt);
+                if neighbours.moved_far(domain, i, *x) {
+                    moved_far.store(true, std::sync::atomic::Ordering::Relaxed);
+                }
+            },
         );
         for w in &mut self.walls {
             w.point += w.velocity * dt;
         }
         self.step += 1;
         self.time += dt;
-        self.compute_forces()?;
+        self.forces(Some(moved_far.into_inner()))?;
         if self.energy.is_some() {
             self.account_work();
         }
@@ -504,10 +511,19 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
 
     /// Recomputes every force and torque of the current state.
     pub fn compute_forces(&mut self) -> Result<(), EngineError> {
-        if self
-            .neighbours
-            .needs_rebuild(&self.exec, &self.domain, &self.particles.position)
-        {
+        self.forces(None)
+    }
+
+    /// [`Simulation::compute_forces`], where `moved_far` says whether the step's drift moved
+    /// some particle far enough for a rebuild (`None`: not known, check).
+    fn forces(&mut self, moved_far: Option<bool>) -> Result<(), EngineError> {
+        let rebuild = match moved_far {
+            Some(moved) => moved || !self.neighbours.has_reference_for(self.particles.len()),
+            None => self
+                .neighbours
+                .needs_rebuild(&self.exec, &self.domain, &self.particles.position),
+        };
+        if rebuild {
             self.neighbours.build(
                 &self.exec,
                 &self.domain,
@@ -585,7 +601,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         // Capillary stage.
         self.wetting
             .compute(&self.exec, &self.domain, &self.particles, &self.neighbours)?;
-        self.gather();
+        let non_finite = self.gather();
         // Wall reactions: summed per wall in particle order (deterministic).
         for (w, wall) in self.walls.iter().enumerate() {
             let mut total = Vec3::ZERO;
@@ -599,12 +615,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             }
             self.wall_force[w] = -total;
         }
-        let (force, position) = (&self.particles.force, &self.particles.position);
-        if self.exec.any(
-            force.len(),
-            #[inline(always)]
-            |i| !(force[i].is_finite() && position[i].is_finite()),
-        ) {
+        if non_finite {
             let ids: Vec<usize> = (0..self.particles.len())
                 .filter(|&i| !(self.particles.force[i].is_finite() && self.particles.position[i].is_finite()))
                 .take(16)
@@ -614,7 +625,9 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         Ok(())
     }
 
-    fn gather(&mut self) {
+    /// Sums every particle's force and torque; returns whether some force or position is
+    /// not finite (the step's blow-up check, in the same pass).
+    fn gather(&mut self) -> bool {
         let pair_force = &self.pair_force;
         let adjacency = &self.neighbours.adjacency;
         let wetting = &self.wetting;
@@ -677,22 +690,35 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             }
             (fi, ti)
         };
+        let non_finite = std::sync::atomic::AtomicBool::new(false);
+        let check = |i: usize, f: Vec3| {
+            if !(f.is_finite() && position[i].is_finite()) {
+                non_finite.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
+        };
         if <C::Arm as TorqueArm>::ON {
             self.exec.for_each_mut2(
                 &mut force,
                 &mut torque,
                 #[inline(always)]
-                |i, f, t| (*f, *t) = total(i),
+                |i, f, t| {
+                    (*f, *t) = total(i);
+                    check(i, *f);
+                },
             );
         } else {
             // No torques exist: the torque array stays zero and is not written.
             self.exec.for_each_mut(
                 &mut force,
                 #[inline(always)]
-                |i, f| *f = total(i).0,
+                |i, f| {
+                    *f = total(i).0;
+                    check(i, *f);
+                },
             );
         }
         self.particles.force = force;
         self.particles.torque = torque;
+        non_finite.into_inner()
     }
 }
