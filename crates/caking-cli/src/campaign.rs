@@ -4,18 +4,18 @@
 //! job array, resumable (complete runs skipped, failed ones reported, incomplete ones
 //! resumed from their checkpoint), gathered into tables and a figure with error bars.
 
-mod folders;
-mod gather;
 mod local;
 mod slurm;
 
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
-use caking_scene::campaign::{particle_steps, Campaign, CampaignError, Run};
+use caking_scene::campaign::folders::{action, prepare, run_dir, state, Action, State};
+use caking_scene::campaign::lock::CampaignLock;
+use caking_scene::campaign::{gather, particle_steps, Campaign, CampaignError, Run};
 
+use crate::run::folder_error;
 use crate::CliError;
-use folders::{action, prepare, run_dir, state, Action, State};
 use local::{Ended, Task};
 
 /// Arguments of `caking campaign`.
@@ -252,7 +252,7 @@ fn plan(
             Action::Skip => skipped += 1,
             Action::Report => reported.push((run.number, st)),
             act => {
-                prepare(&dir, run)?;
+                prepare(&dir, run).map_err(folder_error)?;
                 tasks.push(Task {
                     number: run.number,
                     label: run.describe(),
@@ -283,6 +283,11 @@ fn run(a: &RunArgs) -> Result<(), CliError> {
     std::fs::create_dir_all(&out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
     // Absolute folders: the runs' command lines work from any directory (a Slurm task's).
     let out = std::fs::canonicalize(&out).map_err(|e| anyhow!("{}: {e}", out.display()))?;
+    // One campaign run per folder at a time (held until this function returns).
+    let (_lock, warning) = CampaignLock::take(&out).map_err(folder_error)?;
+    if let Some(w) = warning {
+        eprintln!("warning: {w}");
+    }
     let (tasks, reported, skipped) = plan(&runs, &out, a.retry_failed)?;
     for (n, st) in &reported {
         let run = &runs[n - 1];
@@ -337,7 +342,7 @@ fn run(a: &RunArgs) -> Result<(), CliError> {
             if !a.quiet {
                 eprintln!("{head}");
             }
-            let stop = crate::folder::stop_flag()?;
+            let stop = crate::phases::stop_flag()?;
             let jobs = a
                 .jobs
                 .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
@@ -349,7 +354,7 @@ fn run(a: &RunArgs) -> Result<(), CliError> {
                 &tasks,
                 &ended,
                 &reported,
-                crate::folder::raised(&stop),
+                crate::phases::raised(&stop),
             )
         }
     }
@@ -387,7 +392,7 @@ fn finish_local(
             before.join(", ")
         )));
     }
-    let g = gather::collect(c, runs, out)?;
+    let g = gather::collect(c, runs, out).map_err(folder_error)?;
     let files: Vec<String> = g.files.iter().map(|f| f.display().to_string()).collect();
     crate::args::print(&format!(
         "{line}; all {} complete; gathered into {}\n",
@@ -432,7 +437,7 @@ fn status(a: &FolderArgs) -> Result<(), CliError> {
 fn collect(a: &FolderArgs) -> Result<(), CliError> {
     let out = out_dir(a);
     let (c, runs, _) = open(&a.file, false)?;
-    let g = gather::collect(&c, &runs, &out)?;
+    let g = gather::collect(&c, &runs, &out).map_err(folder_error)?;
     let files: Vec<String> = g.files.iter().map(|f| f.display().to_string()).collect();
     let line = format!(
         "{} of {} run(s) complete; wrote {}",

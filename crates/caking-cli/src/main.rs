@@ -3,12 +3,9 @@
 mod args;
 mod bridge;
 mod campaign;
-mod curve;
-mod folder;
 mod pack;
 mod phases;
 mod run;
-mod snapshots;
 mod tensile;
 
 use std::io::Write as _;

@@ -1,36 +1,24 @@
 //! The CLI's observer of a scene run ([`caking_scene::experiment::Observer`]): progress
-//! bars and phase reports on stderr, and the run folder's files: `series.csv` (appended),
-//! VTK snapshots with their `.pvd` collections ([`crate::snapshots`]), `checkpoint.txt`, the tensile curve (`tensile.csv`, `tensile.svg`,
-//! `tensile.json`) and `manifest.json`.
+//! bars and phase reports on stderr around the library's writer of the run folder's files
+//! ([`caking_scene::folder::Files`]), and the SIGINT/SIGTERM flag that stops a run after a
+//! checkpoint.
 
-use std::path::Path;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use caking_atomic::write as write_atomic;
-use caking_engine::{Dynamics, VtkSnapshot};
+use anyhow::anyhow;
+use caking_engine::Dynamics;
 use caking_scene::experiment::{Observer, RunState, Snapshot, TensileResult};
+use caking_scene::folder::Files;
 use caking_scene::phases::Phase;
-use caking_scene::series::SeriesFile;
 
-use crate::folder::{RunFolder, Status};
-use crate::snapshots::Collection;
+use crate::CliError;
 
-/// Writes a run's files and shows its progress.
-pub struct Files {
-    folder: RunFolder,
+/// Shows a run's progress and has `files` write its files.
+pub struct Shown<'f> {
+    files: &'f mut Files,
     quiet: bool,
-    series: SeriesFile,
     bar: indicatif::ProgressBar,
-    /// The snapshots written and their collections.
-    collection: Collection,
-    /// The latest peak snapshot, not yet written.
-    peak: Option<VtkSnapshot>,
-    /// The failure snapshot after that peak: `Some(None)` once a new peak voided it.
-    failure: Option<Option<VtkSnapshot>>,
-    stop: Arc<AtomicBool>,
-    /// Title of the tensile plot.
-    pub title: String,
 }
 
 fn bar(quiet: bool, template: &str) -> indicatif::ProgressBar {
@@ -46,75 +34,24 @@ fn bar(quiet: bool, template: &str) -> indicatif::ProgressBar {
     b
 }
 
-impl Files {
-    /// The observer writing into `folder`; `series` is the series file (new, or reopened
-    /// for a resumed run).
-    pub fn new(folder: RunFolder, series: SeriesFile, quiet: bool, stop: Arc<AtomicBool>) -> Self {
-        let collection = Collection::open(&folder.dir);
-        let mut f = Files {
-            folder,
-            collection,
+impl<'f> Shown<'f> {
+    /// The observer showing progress (none if `quiet`) around `files`.
+    pub fn new(files: &'f mut Files, quiet: bool) -> Self {
+        Shown {
+            files,
             quiet,
-            series,
             bar: bar(quiet, "{bar:40} {percent:>3}% {elapsed} eta {eta} {msg}"),
-            peak: None,
-            failure: None,
-            stop,
-            title: String::new(),
-        };
-        f.folder.add("series.csv");
-        f
-    }
-
-    fn dir(&self) -> &Path {
-        &self.folder.dir
-    }
-
-    fn write(&mut self, name: &str, bytes: &[u8]) -> Result<(), String> {
-        write_atomic(&self.dir().join(name), bytes).map_err(|e| e.to_string())?;
-        self.folder.add(name);
-        Ok(())
-    }
-
-    /// Writes the snapshot `name` (its two files) and the collections.
-    fn write_snapshot(&mut self, name: &str, snapshot: &VtkSnapshot) -> Result<(), String> {
-        let dir = self.folder.dir.clone();
-        for n in self.collection.write(&dir, name, snapshot)? {
-            self.folder.add(&n);
         }
-        Ok(())
-    }
-
-    /// Writes the peak and failure snapshots held in memory (a voided failure snapshot is
-    /// removed, so that none of an earlier state survives).
-    fn flush_snapshots(&mut self) -> Result<(), String> {
-        if let Some(v) = self.peak.take() {
-            self.write_snapshot("peak.vtu", &v)?;
-        }
-        match self.failure.take() {
-            Some(Some(v)) => self.write_snapshot("failure.vtu", &v)?,
-            Some(None) => {
-                let dir = self.folder.dir.clone();
-                for n in self.collection.remove(&dir, "failure.vtu")? {
-                    self.folder.remove(&n);
-                }
-            }
-            None => {}
-        }
-        Ok(())
-    }
-
-    /// Flushes the series and writes the manifest with `status` at `step`.
-    pub fn close(&mut self, status: Status, step: u64) -> Result<(), crate::CliError> {
-        self.bar.finish_and_clear();
-        let failure = |e: String| crate::CliError::Failure(anyhow::anyhow!(e));
-        self.series.flush().map_err(|e| failure(e.to_string()))?;
-        self.flush_snapshots().map_err(failure)?;
-        self.folder.write(status, step)
     }
 }
 
-impl Observer for Files {
+impl Drop for Shown<'_> {
+    fn drop(&mut self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl Observer for Shown<'_> {
     fn phase_start(&mut self, index: usize, count: usize, phase: &Phase) {
         self.bar.finish_and_clear();
         if !self.quiet {
@@ -151,57 +88,37 @@ impl Observer for Files {
     }
 
     fn series(&mut self, sim: &dyn Dynamics, phase: &str) -> Result<(), String> {
-        self.series.push(&sim.observe(), phase).map_err(|e| e.to_string())
+        self.files.series(sim, phase)
     }
 
     fn snapshot(&mut self, which: Snapshot, sim: &dyn Dynamics) -> Result<(), String> {
-        match which {
-            Snapshot::Step(step) => self.write_snapshot(&format!("snapshot_{step:09}.vtu"), &sim.vtk()),
-            Snapshot::Start => self.write_snapshot("start.vtu", &sim.vtk()),
-            Snapshot::End => self.write_snapshot("end.vtu", &sim.vtk()),
-            Snapshot::Peak => {
-                self.peak = Some(sim.vtk());
-                if self.failure.is_some() || self.dir().join("failure.vtu").exists() {
-                    self.failure = Some(None);
-                }
-                Ok(())
-            }
-            Snapshot::Failure => {
-                self.failure = Some(Some(sim.vtk()));
-                Ok(())
-            }
-        }
+        self.files.snapshot(which, sim)
     }
 
-    fn checkpoint(&mut self, text: &str, _state: &RunState) -> Result<(), String> {
-        // The series first: the checkpoint's row count must be in the file.
-        self.series.flush().map_err(|e| e.to_string())?;
-        self.flush_snapshots()?;
-        self.write("checkpoint.txt", text.as_bytes())?;
-        let step = text
-            .lines()
-            .nth(1)
-            .and_then(|l| l.split_whitespace().nth(1))
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(0);
-        self.folder.write(Status::Running, step).map_err(|e| match e {
-            crate::CliError::Usage(e) | crate::CliError::Failure(e) | crate::CliError::Interrupted(e) => {
-                e.to_string()
-            }
-        })
+    fn checkpoint(&mut self, text: &str, state: &RunState) -> Result<(), String> {
+        self.files.checkpoint(text, state)
     }
 
     fn tensile(&mut self, result: &TensileResult) -> Result<(), String> {
-        self.flush_snapshots()?;
-        let csv = crate::curve::csv_text(&result.curve).map_err(|e| e.to_string())?;
-        self.write("tensile.csv", csv.as_bytes())?;
-        let svg = crate::curve::svg_text(&result.curve, &self.title).map_err(|e| e.to_string())?;
-        self.write("tensile.svg", svg.as_bytes())?;
-        let json = serde_json::to_string_pretty(&result.summary).map_err(|e| e.to_string())?;
-        self.write("tensile.json", json.as_bytes())
+        self.files.tensile(result)
     }
 
     fn stop_requested(&self) -> bool {
-        crate::folder::raised(&self.stop)
+        self.files.stop_requested()
     }
+}
+
+/// A flag raised by SIGINT or SIGTERM (the run then writes a checkpoint and stops).
+pub fn stop_flag() -> Result<Arc<AtomicBool>, CliError> {
+    let flag = Arc::new(AtomicBool::new(false));
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        signal_hook::flag::register(sig, Arc::clone(&flag))
+            .map_err(|e| anyhow!("cannot handle signal {sig}: {e}"))?;
+    }
+    Ok(flag)
+}
+
+/// Whether the flag is raised.
+pub fn raised(flag: &AtomicBool) -> bool {
+    flag.load(Ordering::SeqCst)
 }

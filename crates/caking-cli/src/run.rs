@@ -6,13 +6,11 @@ use std::time::Instant;
 
 use anyhow::anyhow;
 use caking_engine::{Dynamics, Motion};
-use caking_scene::experiment::{Experiment, RunError, RunOutcome};
-use caking_scene::phases::Phase;
-use caking_scene::series::SeriesFile;
+use caking_scene::experiment::{RunError, RunOutcome};
+use caking_scene::folder::FolderError;
 use caking_scene::{Scene, SceneError};
 
-use crate::folder::{RunFolder, Status};
-use crate::phases::Files;
+use crate::phases::Shown;
 use crate::CliError;
 
 /// Arguments of `caking run`.
@@ -63,16 +61,8 @@ fn schedule_line(scene: &Scene, sim: &dyn Dynamics) -> String {
 }
 
 fn warn_dt(sim: &dyn Dynamics) {
-    let c = sim.time_step_check();
-    if c.warning {
-        eprintln!(
-            "warning: dt = {:.3e} s is {:.2} of the critical time step {:.3e} s (more than {}): contacts are \
-             resolved with few steps",
-            c.dt,
-            c.dt / c.critical,
-            c.critical,
-            caking_engine::sim::DT_WARNING_FRACTION
-        );
+    if let Some(w) = caking_scene::folder::dt_warning(sim) {
+        eprintln!("warning: {w}");
     }
 }
 
@@ -211,38 +201,25 @@ pub struct Execute<'a> {
     pub force: bool,
 }
 
-/// Runs `scene` into its run folder through the library's experiment runner, with the
-/// CLI's observer (progress bars, files, manifest); SIGINT and SIGTERM stop it after a
-/// checkpoint.
-pub fn execute(scene: &Scene, o: &Execute) -> Result<RunOutcome, CliError> {
-    if o.threads == Some(0) {
-        return Err(crate::usage!("--threads must be at least 1"));
+/// The command line's error for a run folder's.
+pub fn folder_error(e: FolderError) -> CliError {
+    match e {
+        FolderError::Usage(m) => CliError::Usage(anyhow!(m)),
+        FolderError::Failure(m) => CliError::Failure(anyhow!(m)),
     }
-    let series_path = o.out.join("series.csv");
-    let (mut experiment, folder, series) = match o.restart {
-        None => {
-            let experiment = Experiment::new(scene, o.threads).map_err(run_error)?;
-            let folder = RunFolder::start(o.out, &scene.path, scene.text(), o.force)?;
-            let walls = experiment.sim().walls().len();
-            let series = SeriesFile::create(&series_path, walls).map_err(|e| anyhow!(e))?;
-            (experiment, folder, series)
-        }
-        Some(r) => {
-            let text = std::fs::read_to_string(r)
-                .map_err(|e| crate::usage!("--restart {}: cannot read: {e}", r.display()))?;
-            let experiment = Experiment::resume(scene, o.threads, &text)
-                .map_err(|e| crate::usage!("--restart {}: {e}", r.display()))?;
-            let (folder, has_series) = RunFolder::resume(o.out, &scene.path, scene.text(), o.force)?;
-            let walls = experiment.sim().walls().len();
-            let series = if has_series {
-                SeriesFile::resume(&series_path, walls, experiment.state().series_rows)
-                    .map_err(|e| crate::usage!("--restart {}: {e}", r.display()))?
-            } else {
-                SeriesFile::create(&series_path, walls).map_err(|e| anyhow!(e))?
-            };
-            (experiment, folder, series)
-        }
+}
+
+/// Runs `scene` into its run folder through the library's experiment runner and run-folder
+/// writer, with the CLI's progress bars; SIGINT and SIGTERM stop it after a checkpoint.
+pub fn execute(scene: &Scene, o: &Execute) -> Result<RunOutcome, CliError> {
+    let lib = caking_scene::folder::Execute {
+        threads: o.threads,
+        out: o.out,
+        restart: o.restart,
+        force: o.force,
     };
+    let (mut experiment, mut files) =
+        caking_scene::folder::open(scene, &lib, crate::phases::stop_flag()?).map_err(folder_error)?;
     if !o.quiet {
         println!(
             "schedule: {}",
@@ -250,24 +227,12 @@ pub fn execute(scene: &Scene, o: &Execute) -> Result<RunOutcome, CliError> {
         );
     }
     warn_dt(experiment.sim().as_dynamics());
-    let mut files = Files::new(folder, series, o.quiet, crate::folder::stop_flag()?);
-    if let Some(v) = scene.phases.iter().find_map(|p| match p {
-        Phase::Tensile { options, .. } => Some(options.velocity),
-        _ => None,
-    }) {
-        files.title = format!(
-            "Tensile test: {} particles, {} m/s",
-            experiment.sim().particles().len(),
-            v
-        );
-    }
     let start = Instant::now();
     let first = experiment.sim().step();
-    let result = experiment.run(&mut files);
+    let result = experiment.run(&mut Shown::new(&mut files, o.quiet));
     let step = experiment.sim().step();
-    match result {
+    match files.finish(result, step).map_err(folder_error)? {
         Ok(outcome) => {
-            files.close(Status::Complete, step)?;
             if !o.quiet {
                 let secs = start.elapsed().as_secs_f64();
                 let n = experiment.sim().particles().len() as f64;
@@ -284,7 +249,6 @@ pub fn execute(scene: &Scene, o: &Execute) -> Result<RunOutcome, CliError> {
             Ok(outcome)
         }
         Err(RunError::Stopped { step, phase, kind }) => {
-            files.close(Status::Interrupted, step)?;
             let ck = o.out.join("checkpoint.txt");
             Err(CliError::Interrupted(anyhow!(
                 "interrupted by a signal at step {step} (phase {phase}, {kind}): checkpoint written to {}; resume \
@@ -295,18 +259,6 @@ pub fn execute(scene: &Scene, o: &Execute) -> Result<RunOutcome, CliError> {
                 ck.display()
             )))
         }
-        Err(e) => {
-            // The manifest says the files are not a result; the error is the run's.
-            files.close(Status::Failed, step)?;
-            Err(run_error(e))
-        }
-    }
-}
-
-fn run_error(e: RunError) -> CliError {
-    match e {
-        RunError::Scene(e) => scene_error(e),
-        RunError::Checkpoint(m) => crate::usage!("checkpoint: {m}"),
-        e => CliError::Failure(anyhow!("{e}")),
+        Err(e) => Err(folder_error(caking_scene::folder::run_error(e))),
     }
 }

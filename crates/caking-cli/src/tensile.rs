@@ -200,13 +200,13 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
         Vec::new()
     };
     // Refused before scene.toml is written, so that another run's folder stays as it is.
-    crate::folder::refuse_taken(&args.out, args.force)?;
+    caking_scene::folder::refuse_taken(&args.out, args.force).map_err(crate::run::folder_error)?;
     let scene = lowered(&text, &args.out)?;
     // Every budget run is validated too before anything runs.
     let mut budget = Vec::new();
     for run in budget_runs {
         let out = args.out.join("budget").join(&run.name);
-        crate::folder::refuse_taken(&out, args.force)?;
+        caking_scene::folder::refuse_taken(&out, args.force).map_err(crate::run::folder_error)?;
         let text = scene_text(&run.scene)?;
         budget.push((lowered(&text, &out)?, text, out, run));
     }

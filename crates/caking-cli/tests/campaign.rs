@@ -331,3 +331,44 @@ fn failed_runs_are_reported_and_rerun_only_when_asked() {
     assert_eq!(status, ["complete", "failed", "complete", "failed"]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// While one process holds a campaign folder's lock, `caking campaign run` on that folder
+/// exits 1 naming the folder and the holder, and runs nothing; a lock file left by a
+/// killed holder on this host is taken over with a warning, and the campaign runs.
+#[test]
+fn a_second_campaign_run_on_one_folder_is_refused_and_a_stale_lock_taken_over() {
+    use caking_scene::campaign::lock::{host_name, CampaignLock, LOCK};
+    let dir = temp_dir("lock");
+    let file = write_campaign(&dir, TINY);
+    let out = dir.join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let shown = std::fs::canonicalize(&out).unwrap().display().to_string();
+    let (held, warning) = CampaignLock::take(&out).unwrap();
+    assert_eq!(warning, None);
+    let o = campaign(&["run", "--quiet"], &file, &out);
+    assert_eq!(o.status.code(), Some(1), "{}", text(&o));
+    let holder = format!("pid {} on host {}", std::process::id(), host_name());
+    assert!(
+        text(&o).contains(&shown) && text(&o).contains(&holder),
+        "{}",
+        text(&o)
+    );
+    assert!(!out.join("runs").exists(), "nothing ran while the lock was held");
+    drop(held);
+    // As a killed holder leaves it: its name in the file, no lock held.
+    std::fs::write(out.join(LOCK), format!("pid 4000000\nhost {}\n", host_name())).unwrap();
+    let o = campaign(&["run", "--quiet"], &file, &out);
+    assert!(o.status.success(), "{}", text(&o));
+    let t = text(&o);
+    assert!(
+        t.contains("warning:") && t.contains("stale lock of pid 4000000"),
+        "{t}"
+    );
+    assert_eq!(statuses(&out), vec!["complete"; 4]);
+    assert_eq!(
+        std::fs::read_to_string(out.join(LOCK)).unwrap(),
+        "",
+        "released clean"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -27,7 +27,10 @@
 //! step = 1
 //! ```
 
+pub mod folders;
+pub mod gather;
 pub mod keys;
+pub mod lock;
 
 use std::path::{Path, PathBuf};
 

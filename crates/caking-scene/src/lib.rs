@@ -18,6 +18,7 @@ pub mod budget;
 pub mod campaign;
 pub mod experiment;
 pub mod file;
+pub mod folder;
 mod groups;
 mod lower;
 pub mod phases;

@@ -4,6 +4,7 @@
 //! the campaign from starting more runs; the runs in progress get the signal from the
 //! terminal too, checkpoint and stop, and the next `caking campaign run` resumes them.
 
+use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -11,7 +12,31 @@ use std::sync::Mutex;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::folders::{run_args, Action, LOG};
+use caking_scene::campaign::folders::{Action, LOG, SCENE};
+
+/// The arguments of `caking` that run `action` in `dir` (`threads`: `--threads`).
+pub fn run_args(dir: &Path, action: Action, threads: Option<usize>) -> Vec<OsString> {
+    let mut a: Vec<OsString> = vec![
+        "run".into(),
+        dir.join(SCENE).into(),
+        "--out".into(),
+        dir.into(),
+        "--quiet".into(),
+    ];
+    match action {
+        Action::Resume => {
+            a.push("--restart".into());
+            a.push(dir.join("checkpoint.txt").into());
+        }
+        Action::Start => a.push("--force".into()),
+        Action::Skip | Action::Report => {}
+    }
+    if let Some(t) = threads {
+        a.push("--threads".into());
+        a.push(t.to_string().into());
+    }
+    a
+}
 
 /// One run to do.
 #[derive(Debug, Clone)]
@@ -67,7 +92,7 @@ pub fn run(
     std::thread::scope(|s| {
         for _ in 0..jobs.clamp(1, tasks.len().max(1)) {
             s.spawn(|| loop {
-                if crate::folder::raised(stop) {
+                if crate::phases::raised(stop) {
                     return;
                 }
                 let k = next.fetch_add(1, Ordering::SeqCst);

@@ -10,7 +10,7 @@ use std::process::Command;
 
 use anyhow::anyhow;
 
-use super::folders::run_args;
+use super::local::run_args;
 use super::local::Task;
 use crate::CliError;
 
@@ -135,7 +135,7 @@ pub fn submit(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::campaign::folders::Action;
+    use caking_scene::campaign::folders::Action;
 
     #[test]
     fn the_job_script_has_one_task_per_run_and_refuses_odd_values() {

@@ -1,18 +1,53 @@
-//! The run folder: its manifest (`manifest.json`: the scene's hash, the program version,
-//! the status running/complete/failed/interrupted and the files), the refusal to write a
-//! new run over another run's files unless `--force`, and the SIGINT/SIGTERM flag.
+//! The run folder of `caking run`: its manifest (`manifest.json`: the scene's hash, the
+//! program version, the status running/complete/failed/interrupted and the files), the
+//! refusal to write a new run over another run's files unless `--force`, and the observer
+//! that writes a run's files ([`Files`], [`open`]). The `caking` binary and the Python
+//! package both write run folders through this module, so their files are the same.
+
+pub mod curve;
+mod files;
+pub mod snapshots;
+
+pub use files::{open, run_error, Execute, Files};
 
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
-use anyhow::anyhow;
 use caking_atomic::write as write_atomic;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-use crate::CliError;
+/// Why a run folder cannot be used or written.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum FolderError {
+    /// Bad input: the folder holds another run's files, a checkpoint does not fit (the
+    /// command line's exit code 2).
+    #[error("{0}")]
+    Usage(String),
+    /// A failure while working: a file cannot be written (exit code 1).
+    #[error("{0}")]
+    Failure(String),
+}
+
+/// The warning of a time step above [`caking_engine::sim::DT_WARNING_FRACTION`] of the
+/// critical one (`caking check` and `caking run` print it), or `None`.
+pub fn dt_warning(sim: &dyn caking_engine::Dynamics) -> Option<String> {
+    let c = sim.time_step_check();
+    c.warning.then(|| {
+        format!(
+            "dt = {:.3e} s is {:.2} of the critical time step {:.3e} s (more than {}): contacts are resolved \
+             with few steps",
+            c.dt,
+            c.dt / c.critical,
+            c.critical,
+            caking_engine::sim::DT_WARNING_FRACTION
+        )
+    })
+}
+
+fn failure(e: impl std::fmt::Display) -> FolderError {
+    FolderError::Failure(e.to_string())
+}
 
 /// The manifest's file name.
 pub const MANIFEST: &str = "manifest.json";
@@ -33,8 +68,8 @@ const OUTPUTS: [&str; 17] = [
     "peak_bridges.vtu",
     "failure_bridges.vtu",
     "end_bridges.vtu",
-    crate::snapshots::PARTICLES_PVD,
-    crate::snapshots::BRIDGES_PVD,
+    snapshots::PARTICLES_PVD,
+    snapshots::BRIDGES_PVD,
     MANIFEST,
 ];
 
@@ -89,7 +124,7 @@ pub struct RunFolder {
 }
 
 fn is_output(name: &str) -> bool {
-    OUTPUTS.contains(&name) || crate::snapshots::is_snapshot_file(name)
+    OUTPUTS.contains(&name) || snapshots::is_snapshot_file(name)
 }
 
 /// Output files of a run already in `dir`.
@@ -112,29 +147,29 @@ fn read_manifest(dir: &Path) -> Option<Manifest> {
 }
 
 /// Refuses a folder holding another run's files, unless `force`.
-pub fn refuse_taken(dir: &Path, force: bool) -> Result<(), CliError> {
+pub fn refuse_taken(dir: &Path, force: bool) -> Result<(), FolderError> {
     let old = outputs_in(dir);
     if old.is_empty() || force {
         return Ok(());
     }
-    Err(crate::usage!(
+    Err(FolderError::Usage(format!(
         "--out {}: holds the files of another run ({}): give --force to replace them, or another --out",
         dir.display(),
         old.join(", ")
-    ))
+    )))
 }
 
 impl RunFolder {
     /// Opens `dir` for a new run of the scene `scene` (whose text is `text`): refused where
     /// the folder holds another run's files, unless `force`, which removes them first.
-    pub fn start(dir: &Path, scene: &Path, text: &str, force: bool) -> Result<Self, CliError> {
-        std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
+    pub fn start(dir: &Path, scene: &Path, text: &str, force: bool) -> Result<Self, FolderError> {
+        std::fs::create_dir_all(dir).map_err(|e| failure(format!("cannot create {}: {e}", dir.display())))?;
         refuse_taken(dir, force)?;
         let old = outputs_in(dir);
         {
             for name in &old {
                 std::fs::remove_file(dir.join(name))
-                    .map_err(|e| anyhow!("--force: cannot remove {name}: {e}"))?;
+                    .map_err(|e| failure(format!("--force: cannot remove {name}: {e}")))?;
             }
         }
         let mut f = RunFolder {
@@ -157,8 +192,8 @@ impl RunFolder {
     /// any, must be of the same scene text (else refused unless `force`); a folder with
     /// no manifest starts a new one. Returns whether the folder holds the run's series to
     /// append to.
-    pub fn resume(dir: &Path, scene: &Path, text: &str, force: bool) -> Result<(Self, bool), CliError> {
-        std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
+    pub fn resume(dir: &Path, scene: &Path, text: &str, force: bool) -> Result<(Self, bool), FolderError> {
+        std::fs::create_dir_all(dir).map_err(|e| failure(format!("cannot create {}: {e}", dir.display())))?;
         let hash = sha256_hex(text);
         match read_manifest(dir) {
             Some(m) if m.scene_sha256 == hash => {
@@ -174,18 +209,18 @@ impl RunFolder {
                 f.write(Status::Running, step)?;
                 Ok((f, series))
             }
-            Some(m) if !force => Err(crate::usage!(
+            Some(m) if !force => Err(FolderError::Usage(format!(
                 "--out {}: holds a run of another scene ({}, sha256 {}), not of {}: give --force to replace it",
                 dir.display(),
                 m.scene,
                 &m.scene_sha256[..12.min(m.scene_sha256.len())],
                 scene.display()
-            )),
-            None if !force && !outputs_in(dir).is_empty() => Err(crate::usage!(
+            ))),
+            None if !force && !outputs_in(dir).is_empty() => Err(FolderError::Usage(format!(
                 "--out {}: holds files of a run without a manifest ({}): give --force to replace them",
                 dir.display(),
                 outputs_in(dir).join(", ")
-            )),
+            ))),
             _ => Ok((RunFolder::start(dir, scene, text, true)?, false)),
         }
     }
@@ -201,26 +236,12 @@ impl RunFolder {
     }
 
     /// Writes the manifest with `status` at `step`.
-    pub fn write(&mut self, status: Status, step: u64) -> Result<(), CliError> {
+    pub fn write(&mut self, status: Status, step: u64) -> Result<(), FolderError> {
         self.manifest.status = status;
         self.manifest.step = step;
         self.manifest.files.insert(MANIFEST.to_string());
-        let json = serde_json::to_string_pretty(&self.manifest).map_err(|e| anyhow!("manifest: {e}"))?;
-        write_atomic(&self.dir.join(MANIFEST), json.as_bytes()).map_err(|e| CliError::Failure(anyhow!(e)))
+        let json =
+            serde_json::to_string_pretty(&self.manifest).map_err(|e| failure(format!("manifest: {e}")))?;
+        write_atomic(&self.dir.join(MANIFEST), json.as_bytes()).map_err(failure)
     }
-}
-
-/// A flag raised by SIGINT or SIGTERM (the run then writes a checkpoint and stops).
-pub fn stop_flag() -> Result<Arc<AtomicBool>, CliError> {
-    let flag = Arc::new(AtomicBool::new(false));
-    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
-        signal_hook::flag::register(sig, Arc::clone(&flag))
-            .map_err(|e| anyhow!("cannot handle signal {sig}: {e}"))?;
-    }
-    Ok(flag)
-}
-
-/// Whether the flag is raised.
-pub fn raised(flag: &AtomicBool) -> bool {
-    flag.load(Ordering::SeqCst)
 }

@@ -1,16 +1,12 @@
 //! The run folders of a campaign, `<out>/runs/<id>/` named by the hash of the resolved
-//! scene ([`caking_scene::campaign::Run::id`]): what each one holds, read from its
+//! scene ([`super::Run::id`]): what each one holds, read from its
 //! `manifest.json` (never from a scheduler), and what to do with it: skip a complete run,
 //! report a failed one, resume an incomplete one from its checkpoint, start the rest.
 
-use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
-use anyhow::anyhow;
-use caking_scene::campaign::Run;
-
-use crate::folder::{Manifest, Status, MANIFEST};
-use crate::CliError;
+use super::Run;
+use crate::folder::{FolderError, Manifest, Status, MANIFEST};
 
 /// A run folder's scene file.
 pub const SCENE: &str = "scene.toml";
@@ -101,12 +97,12 @@ pub fn action(state: &State, retry_failed: bool) -> Action {
 
 /// Makes the run folder and writes its `scene.toml` (the run's resolved text, whose
 /// SHA-256 is the run's hash); a folder whose scene file differs is refused.
-pub fn prepare(dir: &Path, run: &Run) -> Result<(), CliError> {
+pub fn prepare(dir: &Path, run: &Run) -> Result<(), FolderError> {
     let path = dir.join(SCENE);
     match std::fs::read_to_string(&path) {
         Ok(text) if text == run.text => return Ok(()),
         Ok(_) => {
-            return Err(CliError::Failure(anyhow!(
+            return Err(FolderError::Failure(format!(
                 "{}: holds another scene than run {} ({}): remove the folder to rerun it",
                 path.display(),
                 run.number,
@@ -115,32 +111,9 @@ pub fn prepare(dir: &Path, run: &Run) -> Result<(), CliError> {
         }
         Err(_) => {}
     }
-    std::fs::create_dir_all(dir).map_err(|e| anyhow!("cannot create {}: {e}", dir.display()))?;
-    caking_atomic::write(&path, run.text.as_bytes()).map_err(|e| CliError::Failure(anyhow!(e)))
-}
-
-/// The arguments of `caking` that run `action` in `dir` (`threads`: `--threads`).
-pub fn run_args(dir: &Path, action: Action, threads: Option<usize>) -> Vec<OsString> {
-    let mut a: Vec<OsString> = vec![
-        "run".into(),
-        dir.join(SCENE).into(),
-        "--out".into(),
-        dir.into(),
-        "--quiet".into(),
-    ];
-    match action {
-        Action::Resume => {
-            a.push("--restart".into());
-            a.push(dir.join("checkpoint.txt").into());
-        }
-        Action::Start => a.push("--force".into()),
-        Action::Skip | Action::Report => {}
-    }
-    if let Some(t) = threads {
-        a.push("--threads".into());
-        a.push(t.to_string().into());
-    }
-    a
+    std::fs::create_dir_all(dir)
+        .map_err(|e| FolderError::Failure(format!("cannot create {}: {e}", dir.display())))?;
+    caking_atomic::write(&path, run.text.as_bytes()).map_err(|e| FolderError::Failure(e.to_string()))
 }
 
 #[cfg(test)]

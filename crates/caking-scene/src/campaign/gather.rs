@@ -7,13 +7,16 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::anyhow;
-use caking_scene::campaign::keys::display;
-use caking_scene::campaign::{mean_std, Campaign, Run};
 use plotters::prelude::*;
 
 use super::folders::{run_dir, state, State};
-use crate::CliError;
+use super::keys::display;
+use super::{mean_std, Campaign, Run};
+use crate::folder::FolderError;
+
+fn failure(e: impl std::fmt::Display) -> FolderError {
+    FolderError::Failure(e.to_string())
+}
 
 /// What [`collect`] found and wrote.
 #[derive(Debug)]
@@ -39,17 +42,17 @@ fn cell(v: Option<&serde_json::Value>) -> (String, Option<f64>) {
     }
 }
 
-fn csv_bytes(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>, CliError> {
+fn csv_bytes(header: &[String], rows: &[Vec<String>]) -> Result<Vec<u8>, FolderError> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(header).map_err(|e| anyhow!("csv: {e}"))?;
+    w.write_record(header).map_err(|e| failure(format!("csv: {e}")))?;
     for r in rows {
-        w.write_record(r).map_err(|e| anyhow!("csv: {e}"))?;
+        w.write_record(r).map_err(|e| failure(format!("csv: {e}")))?;
     }
-    w.into_inner().map_err(|e| CliError::Failure(anyhow!("csv: {e}")))
+    w.into_inner().map_err(|e| failure(format!("csv: {e}")))
 }
 
-fn write(path: &Path, bytes: &[u8], files: &mut Vec<PathBuf>) -> Result<(), CliError> {
-    caking_atomic::write(path, bytes).map_err(|e| CliError::Failure(anyhow!(e)))?;
+fn write(path: &Path, bytes: &[u8], files: &mut Vec<PathBuf>) -> Result<(), FolderError> {
+    caking_atomic::write(path, bytes).map_err(failure)?;
     files.push(path.to_path_buf());
     Ok(())
 }
@@ -62,7 +65,7 @@ struct Point {
 }
 
 /// Reads every run's manifest and summary and writes the tables and the figure into `out`.
-pub fn collect(c: &Campaign, runs: &[Run], out: &Path) -> Result<Collected, CliError> {
+pub fn collect(c: &Campaign, runs: &[Run], out: &Path) -> Result<Collected, FolderError> {
     let fields = c.gathered_fields();
     let sweep_keys: Vec<&str> = c.sweeps.iter().map(|s| s.key.text.as_str()).collect();
     let pooled: Vec<bool> = sweep_keys
@@ -132,7 +135,7 @@ pub fn collect(c: &Campaign, runs: &[Run], out: &Path) -> Result<Collected, CliE
                 .push((run.number, run.describe(), st.word().to_string()));
         }
     }
-    std::fs::create_dir_all(out).map_err(|e| anyhow!("cannot create {}: {e}", out.display()))?;
+    std::fs::create_dir_all(out).map_err(|e| failure(format!("cannot create {}: {e}", out.display())))?;
     write(
         &out.join("results.csv"),
         &csv_bytes(&header, &rows)?,
@@ -203,8 +206,8 @@ fn strength_svg(
     x: &str,
     strength: usize,
     points: &[Point],
-) -> Result<Option<String>, CliError> {
-    let e = |e: &dyn std::fmt::Display| CliError::Failure(anyhow!("plotting the campaign: {e}"));
+) -> Result<Option<String>, FolderError> {
+    let e = |e: &dyn std::fmt::Display| failure(format!("plotting the campaign: {e}"));
     let Some(xi) = keys.iter().position(|k| *k == x) else {
         return Ok(None);
     };

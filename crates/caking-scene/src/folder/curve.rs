@@ -1,7 +1,6 @@
 //! The tensile curve for users: CSV (every stress measure) and an SVG plot (plotters, the
 //! validation report's style); the run's observer writes them atomically.
 
-use anyhow::{anyhow, Result};
 use caking_engine::protocol::TensileCurve;
 use plotters::prelude::*;
 
@@ -12,7 +11,7 @@ pub const CSV_HEADER: &str =
                               kinetic_energy_j";
 
 /// The curve as CSV text (one row per sample); an error names the first non-finite value.
-pub fn csv_text(curve: &TensileCurve) -> Result<String> {
+pub fn csv_text(curve: &TensileCurve) -> Result<String, String> {
     let mut text = String::from(CSV_HEADER);
     text.push('\n');
     for (k, s) in curve.samples.iter().enumerate() {
@@ -28,7 +27,7 @@ pub fn csv_text(curve: &TensileCurve) -> Result<String> {
             ("kinetic_energy", s.kinetic_energy),
         ];
         if let Some((name, v)) = values.iter().find(|(_, v)| !v.is_finite()) {
-            return Err(anyhow!("tensile curve sample {k}: {name} is {v}, not finite"));
+            return Err(format!("tensile curve sample {k}: {name} is {v}, not finite"));
         }
         text.push_str(&format!(
             "{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e},{:e}\n",
@@ -55,8 +54,8 @@ const RED: RGBColor = RGBColor(214, 39, 40);
 
 /// SVG of the curve: the cross-section stress (the seed's measure), the top-layer reaction
 /// and Love-Weber sigma_zz in kPa against the displacement over R, the peak marked.
-pub fn svg_text(curve: &TensileCurve, title: &str) -> Result<String> {
-    let e = |e: &dyn std::fmt::Display| anyhow!("plotting the tensile curve: {e}");
+pub fn svg_text(curve: &TensileCurve, title: &str) -> Result<String, String> {
+    let e = |e: &dyn std::fmt::Display| format!("plotting the tensile curve: {e}");
     let x: Vec<f64> = curve.samples.iter().map(|s| s.displacement_ratio).collect();
     let series: [(&str, RGBColor, Vec<f64>); 3] = [
         (
@@ -91,7 +90,7 @@ pub fn svg_text(curve: &TensileCurve, title: &str) -> Result<String> {
             (a.min(v), b.max(v))
         });
     if !(x0.is_finite() && y0.is_finite()) {
-        return Err(anyhow!("tensile curve: no finite point to plot"));
+        return Err("tensile curve: no finite point to plot".to_string());
     }
     let pad = |lo: f64, hi: f64| {
         let span = if hi > lo { hi - lo } else { hi.abs().max(1.0) };
