@@ -7,6 +7,8 @@ numpy arrays (``to_pandas()`` where pandas is installed).
 - ``bridge(model, radius, gap, volume=... | volume_star=..., contact_angle=0, surface_tension=...)``
 - ``pack(n, porosity, radius=..., seed=1, psd=None, periodic=(True, True, True))``
 - ``Scene.from_toml(text)``, ``Scene.from_file(path)``, ``Scene.from_dict(d)``, ``Scene.run(...)``
+- ``Campaign(path)``, ``Campaign.runs()``, ``Campaign.run(out, client=...)`` (a dask.distributed
+  client, optional), ``campaign_run(path, out, client=...)``
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ import numpy as np
 
 from . import _caking
 from ._caking import REV_TENSILE, Scene as _Scene, SceneError, VERSION
+from .campaign import Campaign, CampaignError, CampaignResult, CampaignRun, campaign_run
 
 __all__ = [
     "bridge",
@@ -27,6 +30,11 @@ __all__ = [
     "pack",
     "Scene",
     "SceneError",
+    "Campaign",
+    "CampaignError",
+    "CampaignResult",
+    "CampaignRun",
+    "campaign_run",
     "BridgeResult",
     "Packing",
     "RunResult",
