@@ -18,7 +18,7 @@ use caking_scene::campaign::Campaign;
 
 use crate::plot::{line_plot, Curve, PlotSpec};
 use crate::report::{Check, Report};
-use crate::studies::{mean_std, rev_scene, Job, Law, Outcome, Rest, RevOutcome, RevSpec};
+use crate::studies::{mean_std, Job, Law, Outcome, Rest, RevOutcome, RevSpec};
 pub use crate::studies::{porosity, radius, run_rev_on, seed_packing};
 use crate::table::{significant, Table};
 
@@ -157,7 +157,7 @@ impl Fig7Config {
 
     /// Figure 7's settings from its campaign file: the packings (the runs of the first
     /// saturation), the particle count, the speed, time step and end of the pull. The file
-    /// must keep figure 7's shape: its runs, in order, are the scenes [`rev_scene`] builds for
+    /// must keep figure 7's shape: its runs, in order, are the scenes [`crate::studies::rev_scene`] builds for
     /// [`Fig7Config::jobs`]' tensile runs (the seeds crossed with [`MULTIPLES`] x [`NU_REF`],
     /// the toroidal law, one thread, the sampling of [`crate::studies::sample_every`], the
     /// softened end), on generated packings of the seed's spheres; an error names the run
@@ -197,51 +197,9 @@ impl Fig7Config {
             max_displacement_ratio: tensile.displacement_radii,
             free_rest_seeds: runs.len() / n,
         };
-        let any = seed_packing(40, 1)?;
-        let specs = cfg.jobs().into_iter().filter_map(|j| match j {
-            Job::Rev(s) => Some(s),
-            Job::Energy(_) => None,
-        });
-        for (run, spec) in runs.iter().zip(specs) {
-            let p = run
-                .scene
-                .particles
-                .packing
-                .as_ref()
-                .context("figure 7's runs generate their packing")?;
-            let seed_spheres = (
-                p.count,
-                p.seed,
-                p.porosity,
-                p.radius,
-                p.radius_min,
-                p.radius_max,
-                p.median,
-                p.sigma,
-            ) == (
-                spec.particles,
-                spec.seed,
-                porosity(),
-                Some(radius()),
-                None,
-                None,
-                None,
-                None,
-            );
-            let mut want = rev_scene(&any, &spec);
-            want.particles = run.scene.particles.clone();
-            want.domain.min = None;
-            want.domain.max = None;
-            anyhow::ensure!(
-                seed_spheres && run.scene == want,
-                "{}: run {} ({}) is not figure 7's scene for saturation {} on packing {}",
-                name.display(),
-                run.number,
-                run.describe(),
-                spec.saturation,
-                spec.seed
-            );
-        }
+        let mut specs = crate::study_campaigns::tensile_specs(cfg.jobs());
+        specs.truncate(runs.len());
+        crate::study_campaigns::check_runs(name, &runs, &specs, "figure 7")?;
         Ok(cfg)
     }
 }

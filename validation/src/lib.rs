@@ -13,6 +13,7 @@ pub mod rumpf;
 pub mod stated_values;
 pub mod studies;
 pub mod studies_report;
+pub mod study_campaigns;
 pub mod table;
 
 use std::path::{Path, PathBuf};

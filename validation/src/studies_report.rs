@@ -906,7 +906,7 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
     let studies = if full {
         StudyConfig::full()
     } else {
-        StudyConfig::quick()
+        StudyConfig::from_study_campaigns()?
     };
     let f_jobs = fig7.jobs();
     let mut jobs = f_jobs.clone();
