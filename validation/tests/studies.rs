@@ -15,7 +15,7 @@ use caking_engine::protocol::{
 };
 use caking_engine::{
     CapillaryParams, CapillaryStage, Composed, Coulomb, Domain, Formation, LinearSpringDashpot, Particles,
-    Settings, Simulation, Sphere, Vec3, VolumeRule, Wetting,
+    Settings, Simulation, Sphere, Vec3, VolumeRule,
 };
 use caking_packing::Packing;
 use caking_scene::seed::rev_tensile;
