@@ -75,25 +75,11 @@ pub fn print(text: &str) -> Result<(), CliError> {
     }
 }
 
-/// The files `caking run` and `caking tensile` may write into their output folder.
-pub const FOLDER_OUTPUTS: [&str; 16] = [
-    "scene.toml",
-    "series.csv",
-    "checkpoint.txt",
-    "start.vtu",
-    "peak.vtu",
-    "failure.vtu",
-    "end.vtu",
-    "start_bridges.vtu",
-    "peak_bridges.vtu",
-    "failure_bridges.vtu",
-    "end_bridges.vtu",
-    "particles.pvd",
-    "bridges.pvd",
-    "tensile.csv",
-    "tensile.svg",
-    "tensile.json",
-];
+/// The files `caking run` and `caking tensile` may write into their output folder: a run
+/// folder's outputs, and the scene text `caking tensile` writes beside them.
+fn folder_outputs() -> impl Iterator<Item = &'static str> {
+    std::iter::once("scene.toml").chain(caking_scene::folder::OUTPUTS)
+}
 
 /// Checks, before any work, that the output folder given by `flag` is a folder or missing
 /// and that none of its output names is taken by a directory, link or device (VTK series
@@ -107,7 +93,7 @@ pub fn check_output_folder(flag: &str, dir: &std::path::Path) -> Result<(), CliE
             ));
         }
     }
-    for name in FOLDER_OUTPUTS {
+    for name in folder_outputs() {
         caking_atomic::check_target(&dir.join(name)).map_err(|e| crate::usage!("{flag}: {e}"))?;
     }
     Ok(())

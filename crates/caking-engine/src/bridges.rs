@@ -235,7 +235,7 @@ impl BridgeStore {
     /// bridges after the first ruptured one move down in runs (block copies), and only
     /// their entries of the link are renumbered.
     pub(crate) fn drop_ruptured(&mut self) {
-        let linked = self.linked_build != UNLINKED && self.slot.len() == self.records.len();
+        let linked = self.linked_build != UNLINKED;
         let n = self.records.len();
         let Some(first) = self.eval.iter().position(|e| e.ruptured) else {
             return;
@@ -274,8 +274,6 @@ impl BridgeStore {
         self.eval.truncate(w);
         if linked {
             self.slot.truncate(w);
-        } else {
-            self.linked_build = UNLINKED;
         }
     }
 }

@@ -56,24 +56,14 @@ impl Exec {
     /// block goes to whichever thread is free, and its cache lines move between cores).
     #[inline]
     pub fn for_each_mut<T: Send, F: Fn(usize, &mut T) + Sync + Send>(&self, items: &mut [T], f: F) {
-        match &self.pool {
-            Some(pool) if items.len() >= SERIAL_BELOW => {
-                let blocks = self.blocks(items.len());
-                let mut parts = Vec::with_capacity(self.threads);
-                let mut rest = items;
-                for w in blocks.windows(2) {
-                    let (head, tail) = rest.split_at_mut(w[1] - w[0]);
-                    parts.push(std::sync::Mutex::new((w[0], head)));
-                    rest = tail;
-                }
-                pool.broadcast(|ctx| {
-                    let mut part = parts[ctx.index()].lock().unwrap_or_else(|e| e.into_inner());
-                    let (first, block) = &mut *part;
-                    block.iter_mut().enumerate().for_each(|(k, x)| f(*first + k, x));
-                });
-            }
-            _ => items.iter_mut().enumerate().for_each(|(i, x)| f(i, x)),
-        }
+        // Zipped with a slice of `()`, which takes no memory and compiles away.
+        let mut none = vec![(); items.len()];
+        self.for_each_mut2(
+            items,
+            &mut none,
+            #[inline(always)]
+            |i, x, _| f(i, x),
+        );
     }
 
     /// As [`Exec::for_each_mut`] over two slices of equal length zipped.

@@ -116,15 +116,13 @@ impl NeighbourList {
 
     /// Whether some particle moved more than skin/2 since the last build.
     pub fn needs_rebuild(&self, exec: &Exec, domain: &Domain, positions: &[Vec3]) -> bool {
-        if self.reference.len() != positions.len() {
+        if !self.has_reference_for(positions.len()) {
             return true;
         }
-        let limit2 = 0.25 * self.skin * self.skin;
-        let reference = &self.reference;
         exec.any(
             positions.len(),
             #[inline(always)]
-            |i| domain.min_image(positions[i] - reference[i]).norm2() > limit2,
+            |i| self.moved_far(domain, i, positions[i]),
         )
     }
 

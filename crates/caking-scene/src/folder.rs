@@ -53,7 +53,7 @@ fn failure(e: impl std::fmt::Display) -> FolderError {
 pub const MANIFEST: &str = "manifest.json";
 
 /// Files a run writes whatever its scene (snapshots `snapshot_*.vtu` besides).
-const OUTPUTS: [&str; 17] = [
+pub const OUTPUTS: [&str; 17] = [
     "budget.json",
     "series.csv",
     "checkpoint.txt",

@@ -296,13 +296,7 @@ fn strength_svg(
                 )
                 .map_err(|x| e(&x))?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(|x| e(&x))?;
+        crate::folder::curve::draw_legend(&mut chart, SeriesLabelPosition::UpperLeft).map_err(|x| e(&x))?;
         root.present().map_err(|x| e(&x))?;
     }
     Ok(Some(svg))
