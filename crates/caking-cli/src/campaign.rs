@@ -148,19 +148,27 @@ fn out_dir(a: &FolderArgs) -> PathBuf {
 }
 
 /// Particle-steps per second of one thread on the seed's REV of 10 000 spheres, per bridge
-/// law: the README's throughput table (`cargo xtask bench --peers --threads 1,2`, a quiet
-/// 2-core AMD EPYC, 2026-12-17); a dry scene at the dry rate; other laws at the slowest
-/// measured (toroidal).
+/// law: the README's throughput table (`cargo xtask bench --peers --threads 1,2`, a nearly
+/// quiet 2-core AMD EPYC, 2026-12-17 18:01 UTC); a dry scene at the dry rate; other laws at
+/// the slowest measured.
 const MEASURED_RATES: [(&str, f64); 4] = [
-    ("washino", 1.90e6),
-    ("toroidal", 1.55e6),
-    ("young-laplace", 1.76e6),
-    ("tabulated", 1.89e6),
+    ("washino", 2.52e6),
+    ("toroidal", 2.25e6),
+    ("young-laplace", 2.42e6),
+    ("tabulated", 2.02e6),
 ];
-const DRY_RATE: f64 = 10.5e6;
+const DRY_RATE: f64 = 12.7e6;
 const RATE_SOURCE: &str =
     "the README's throughput table: `cargo xtask bench`, one thread, the seed's REV of 10 000 \
                            spheres, a quiet 2-core AMD EPYC, 2026-12-17; --rate R for your machine";
+
+/// The rate of a law the table does not list: the slowest it lists.
+fn slowest_rate() -> f64 {
+    MEASURED_RATES
+        .iter()
+        .map(|(_, r)| *r)
+        .fold(f64::INFINITY, f64::min)
+}
 
 fn rate_of(run: &Run) -> f64 {
     match &run.scene.capillary {
@@ -168,7 +176,7 @@ fn rate_of(run: &Run) -> f64 {
         Some(c) => MEASURED_RATES
             .iter()
             .find(|(l, _)| *l == c.law)
-            .map_or(MEASURED_RATES[1].1, |(_, r)| *r),
+            .map_or(slowest_rate(), |(_, r)| *r),
     }
 }
 
@@ -232,7 +240,16 @@ fn check(a: &CheckArgs) -> Result<(), CliError> {
     );
     let source = match a.rate {
         Some(r) => format!("--rate {r}"),
-        None => format!("per law (toroidal 1.55e6 particle-steps/s per core): {RATE_SOURCE}"),
+        None => {
+            let table: Vec<String> = MEASURED_RATES
+                .iter()
+                .map(|(l, r)| format!("{l} {r:.2e}"))
+                .collect();
+            format!(
+                "per law ({} particle-steps/s per core): {RATE_SOURCE}",
+                table.join(", ")
+            )
+        }
     };
     let _ = writeln!(out, "rate: {source}; the equilibration is estimated as measured on the seed's REV (2 500 steps at 2.5e-9 s)");
     crate::args::print(&out)
