@@ -12,6 +12,7 @@
 //! - [`exact`]: the exact Young-Laplace bridge, the reference of every other law.
 //! - [`tabulated`]: the exact solution tabulated and interpolated at closed-form cost.
 //! - [`closed_form`]: the peer codes' fits (YADE's ViscElCap laws, LIGGGHTS easo/washino).
+//! - [`contact_rule`]: the force while the spheres overlap, the law's or a peer's rule.
 //! - [`rupture`]: rupture-distance rules (Lian 1993, Willett 2000).
 //! - [`kelvin`]: the Kelvin equation (water activity, suction, Kelvin radius).
 //!
@@ -31,6 +32,7 @@
 //! ```
 
 pub mod closed_form;
+pub mod contact_rule;
 pub mod error;
 pub mod exact;
 pub mod kelvin;

@@ -242,6 +242,10 @@ pub struct CapillaryTable {
     pub molar_volume: Option<f64>,
     /// Viscous bridge damping [N s/m] (default 0: off, as in the seed).
     pub viscous_damping: Option<f64>,
+    /// The force while the spheres overlap: `law` (default, the law's value at gap 0),
+    /// `rabinovich-a11` (LIGGGHTS washino's rule) or `none` (YADE's); fixed-volume bridges
+    /// only ([`caking_capillary::contact_rule`]).
+    pub at_contact: Option<String>,
 }
 
 /// The condensation cut-off gap over R* where `[capillary] cutoff_ratio` is not given (the

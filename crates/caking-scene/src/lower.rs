@@ -3,19 +3,22 @@
 
 use std::path::{Path, PathBuf};
 
+use caking_capillary::contact_rule::{AtContact, WithContactRule};
 use caking_capillary::law::AnyLaw;
 use caking_capillary::LawKind;
 use caking_engine::protocol::Protocol;
 use caking_engine::{
-    CapillaryParams, CapillaryStage, Composed, ContactLaw, Coulomb, Domain, Dynamics, EngineError, Formation,
-    Hertz, LinearSpringDashpot, NoCapillary, NumericalDamping, Off, Particles, Settings, Simulation, Sphere,
-    Vec3, VolumeRule, Wall,
+    CapillaryParams, CapillaryStage, Composed, ContactLaw, Coulomb, Domain, Dynamics, EngineError, Hertz,
+    LinearSpringDashpot, NoCapillary, NumericalDamping, Off, Particles, Settings, Simulation, Sphere, Vec3,
+    Wall,
 };
 use rand::{Rng, SeedableRng};
 
 use crate::file::{PackingTable, SceneFile};
 use crate::phases::Phase;
 use crate::{locate_key, SceneError};
+
+mod capillary;
 
 /// The normal contact model chosen by `[contact] model`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,6 +36,8 @@ pub struct WetChoice {
     pub law: LawKind,
     /// The stage's rule and parameters.
     pub rule: WetRule,
+    /// The force while the spheres overlap (`at_contact`).
+    pub at_contact: AtContact,
 }
 
 /// How the bridges' liquid is set.
@@ -269,176 +274,7 @@ impl Scene {
         };
         let wet = match &f.capillary {
             None => None,
-            Some(c) => {
-                let law: LawKind = c
-                    .law
-                    .parse()
-                    .map_err(|e: caking_capillary::law::UnknownLaw| bad("capillary", "law", e.to_string()))?;
-                let (g_lo, g_hi) = caking_capillary::SURFACE_TENSION_RANGE;
-                if let Some(g) = c.surface_tension.filter(|g| !(g_lo..=g_hi).contains(g)) {
-                    return Err(bad(
-                        "capillary",
-                        "surface_tension",
-                        format!("must be from {g_lo:e} to {g_hi} N/m (a liquid's), got {g}"),
-                    ));
-                }
-                let formation = match c.formation.as_deref().unwrap_or("condensation") {
-                    "condensation" => Formation::Condensation {
-                        cutoff_ratio: c.cutoff_ratio(),
-                    },
-                    "on-contact" => {
-                        if c.cutoff_ratio.is_some() {
-                            return Err(bad(
-                                "capillary",
-                                "cutoff_ratio",
-                                "only for formation = \"condensation\"".into(),
-                            ));
-                        }
-                        Formation::OnContact
-                    }
-                    other => {
-                        return Err(bad(
-                            "capillary",
-                            "formation",
-                            format!("unknown formation '{other}'; known: condensation, on-contact"),
-                        ))
-                    }
-                };
-                let distributes = f
-                    .phases
-                    .iter()
-                    .any(|p| matches!(p, crate::file::PhaseTable::DistributeLiquid(_)));
-                let theta = c.contact_angle_deg.unwrap_or(0.0);
-                if !(0.0..90.0).contains(&theta) {
-                    return Err(bad(
-                        "capillary",
-                        "contact_angle_deg",
-                        format!("must be in [0, 90), got {theta}"),
-                    ));
-                }
-                if c.humidity.is_none() {
-                    for (key, v) in [("temperature", c.temperature), ("molar_volume", c.molar_volume)] {
-                        if v.is_some() {
-                            return Err(bad(
-                                "capillary",
-                                key,
-                                "only with `humidity` (the Kelvin equation)".into(),
-                            ));
-                        }
-                    }
-                }
-                if let Some(a) = c.humidity {
-                    if let Some(key) = [
-                        ("volume", c.volume.is_some()),
-                        ("saturation", c.saturation.is_some()),
-                    ]
-                    .into_iter()
-                    .find_map(|(k, given)| given.then_some(k))
-                    {
-                        return Err(bad(
-                            "capillary",
-                            key,
-                            "give one of `volume`, `saturation` or `humidity` (constant suction)".into(),
-                        ));
-                    }
-                    if distributes {
-                        return Err(bad(
-                            "capillary",
-                            "humidity",
-                            "a constant-suction stage sets the liquid itself: remove the distribute_liquid phase \
-                             (or give the humidity there, for bridges of fixed volume)"
-                                .into(),
-                        ));
-                    }
-                    if !(a.is_finite() && a > 0.0 && a <= 1.0) {
-                        return Err(bad(
-                            "capillary",
-                            "humidity",
-                            format!("must be in (0, 1] (a fraction, not per cent), got {a}"),
-                        ));
-                    }
-                    let water = caking_capillary::kelvin::Liquid::water_25c();
-                    let positive_or = |key: &str, v: Option<f64>, d: f64| -> Result<f64, SceneError> {
-                        let v = v.unwrap_or(d);
-                        if v.is_finite() && v > 0.0 {
-                            Ok(v)
-                        } else {
-                            Err(bad("capillary", key, format!("must be finite and > 0, got {v}")))
-                        }
-                    };
-                    let liquid = caking_capillary::kelvin::Liquid::new(
-                        positive_or("surface_tension", c.surface_tension, 0.072)?,
-                        positive_or("molar_volume", c.molar_volume, water.molar_volume)?,
-                        positive_or("temperature", c.temperature, water.temperature)?,
-                    )
-                    .map_err(|e| bad("capillary", "humidity", e.to_string()))?;
-                    if caking_capillary::AnyLaw::new(law).suction_law().is_none() {
-                        return Err(bad(
-                            "capillary",
-                            "law",
-                            format!(
-                                "'{}' has no constant-suction form; with `humidity` use toroidal, toroidal-gorge or \
-                                 young-laplace",
-                                c.law
-                            ),
-                        ));
-                    }
-                    let params = caking_engine::SuctionParams::from_humidity(
-                        &liquid,
-                        a,
-                        theta.to_radians(),
-                        formation,
-                        c.viscous_damping.unwrap_or(0.0),
-                    )
-                    .map_err(|e| engine_error(path, text, e))?;
-                    Some(WetChoice {
-                        law,
-                        rule: WetRule::Suction(params),
-                    })
-                } else {
-                    let volume = match (c.volume, c.saturation) {
-                        (Some(_), _) | (_, Some(_)) if distributes => {
-                            let key = if c.volume.is_some() {
-                                "volume"
-                            } else {
-                                "saturation"
-                            };
-                            return Err(bad(
-                                "capillary",
-                                key,
-                                "not used with a distribute_liquid phase, which gives the liquid: remove it"
-                                    .into(),
-                            ));
-                        }
-                        // No liquid before the distribute_liquid phase, which places it once.
-                        (None, None) if distributes => VolumeRule::Dry,
-                        (Some(v), None) => VolumeRule::PerBridge(v),
-                        (None, Some(s)) => VolumeRule::Saturation(
-                            crate::phases::saturation_rule(s)
-                                .map_err(|m| bad("capillary", "saturation", m))?,
-                        ),
-                        _ => {
-                            return Err(bad(
-                                "capillary",
-                                "volume",
-                                "give exactly one of `volume` or `saturation`".into(),
-                            ))
-                        }
-                    };
-                    let params = CapillaryParams {
-                        surface_tension: c.surface_tension.unwrap_or(0.072),
-                        contact_angle: theta.to_radians(),
-                        formation,
-                        volume,
-                        viscous_damping: c.viscous_damping.unwrap_or(0.0),
-                    };
-                    params.validate().map_err(|e| engine_error(path, text, e))?;
-                    Some(WetChoice {
-                        law,
-                        rule: WetRule::Volume(params),
-                    })
-                }
-            }
+            Some(c) => Some(capillary::lower_capillary(path, text, &f, c)?),
         };
         let mut walls = Vec::with_capacity(f.walls.len());
         for w in &f.walls {
@@ -617,6 +453,7 @@ impl Scene {
             Some(WetChoice {
                 law,
                 rule: WetRule::Suction(params),
+                ..
             }) => {
                 let stage = caking_engine::ConstantSuctionStage::new(AnyLaw::new(*law), *params)
                     .map_err(|e| self.engine(e))?;
@@ -628,8 +465,13 @@ impl Scene {
             Some(WetChoice {
                 law,
                 rule: WetRule::Volume(params),
+                at_contact,
             }) => {
-                let stage = CapillaryStage::new(AnyLaw::new(*law), *params).map_err(|e| self.engine(e))?;
+                let law = WithContactRule {
+                    law: AnyLaw::new(*law),
+                    at_contact: *at_contact,
+                };
+                let stage = CapillaryStage::new(law, *params).map_err(|e| self.engine(e))?;
                 Box::new(
                     Simulation::new(particles, self.domain, contact, stage, settings)
                         .map_err(|e| self.engine(e))?,

@@ -205,3 +205,62 @@ fn a_packing_shifted_by_whole_periods_gives_the_same_pairs_and_bridges() {
         assert_eq!(scene(name, shift), unshifted, "{name}");
     }
 }
+
+/// Two overlapping spheres (gap -1e-8 m) with `at_contact` = `rule`: the bridge's force
+/// magnitude after one step [N].
+fn force_at_contact(rule: &str) -> f64 {
+    let overlapping = BASE
+        .replace("-2.3e-6, 0.0", "-2.28e-6, 0.0")
+        .replace("[2.3e-6", "[2.28e-6");
+    let text = format!(
+        "{overlapping}\n[capillary]\nlaw = \"willett-numeric\"\nvolume = 1e-19\ncontact_angle_deg = 20.0\nsurface_tension = 0.07\nat_contact = \"{rule}\"\n"
+    );
+    let mut sim = load(&write(&format!("at-contact-{rule}.toml"), &text))
+        .expect("valid")
+        .build(None)
+        .expect("builds");
+    sim.run(1).expect("one step");
+    let evals = sim.bridge_evaluations();
+    assert_eq!(evals.len(), 1, "one bridge");
+    assert!(evals[0].gap <= 0.0, "the spheres overlap: gap {}", evals[0].gap);
+    evals[0].magnitude
+}
+
+/// LIGGGHTS washino's rule at contact is Rabinovich eq. A11 at zero overlap, 2 pi R_eff gamma
+/// cos(theta), R_eff = R/2 for equal spheres (closed form); YADE's is no force; the default
+/// is the law's own value (Willett's, near 2 pi R gamma cos(theta), about twice A11).
+#[test]
+fn at_contact_picks_the_force_while_the_spheres_overlap() {
+    let a11 = std::f64::consts::PI * 2.285e-6 * 0.07 * 20f64.to_radians().cos();
+    let got = force_at_contact("rabinovich-a11");
+    assert!((got - a11).abs() <= 1e-14 * a11, "{got} vs {a11}");
+    assert_eq!(force_at_contact("none"), 0.0);
+    let law = force_at_contact("law");
+    assert!(
+        law > 0.0 && (law - a11).abs() > 1e-3 * a11,
+        "law {law}, A11 {a11}"
+    );
+}
+
+#[test]
+fn an_unknown_contact_rule_names_the_key_its_line_and_the_known_rules() {
+    let text = format!("{BASE}\n[capillary]\nlaw = \"washino\"\nvolume = 1e-20\nat_contact = \"yade\"\n");
+    let err = load(&write("rule.toml", &text)).expect_err("unknown rule");
+    assert_eq!(line_of(&err), Some(20), "{err}");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("capillary.at_contact") && msg.contains("\"yade\""),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("\"rabinovich-a11\"") && msg.contains("\"none\""),
+        "{msg}"
+    );
+}
+
+#[test]
+fn a_contact_rule_is_refused_at_constant_suction() {
+    let text = format!("{BASE}\n[capillary]\nlaw = \"toroidal\"\nhumidity = 0.8\nat_contact = \"none\"\n");
+    let err = load(&write("rule-suction.toml", &text)).expect_err("rule with humidity");
+    assert!(err.to_string().contains("capillary.at_contact"), "{err}");
+}

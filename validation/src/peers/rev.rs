@@ -9,13 +9,16 @@
 //! frictionless linear spring-dashpot K = 100 N/m, zeta = 0.3; the particles whose centre
 //! lies within 2.5 R of the box bottom (top) held still (driven); 1000 steps with both
 //! layers still, then the top layer pulled at 0.1 m/s for 3000 steps, dt = 3e-9 s. The
-//! stress is the layers' reaction over the box cross-section, tension positive.
+//! stress is the layers' reaction over the box cross-section, tension positive. caking runs
+//! it as a scene ([`rev_scene`]) through caking-scene's experiment runner, the path of
+//! `caking run`: phases fix_layers, run, tensile.
 //!
 //! Pairings: LIGGGHTS `washino` (bridges on every pair within 0.3 R; V^(1/3) = 0.3 R so the
 //! window and rupture coincide) against caking's `Washino` formed by condensation within
 //! 0.3 R; YADE `Willett_numeric` formed on contact against caking's `WillettNumeric` formed
-//! on contact, with the same volume. Rules caking matches through [`PeerContactRule`]: what
-//! the bridge force is while the spheres overlap (LIGGGHTS: Rabinovich eq. A11, whose
+//! on contact, with the same volume. Rules caking matches through the scene's
+//! `[capillary] at_contact` ([`caking_capillary::contact_rule`]): what the bridge force is
+//! while the spheres overlap (LIGGGHTS: Rabinovich eq. A11, whose
 //! value at zero overlap is 2 pi R_eff gamma cos(theta); YADE: none). Rule caking cannot
 //! match: LIGGGHTS's washino is stateless, so pairs that come within 0.3 R during the test
 //! get new bridges there, not in caking's condensation rule; YADE, like caking's on-contact
@@ -24,18 +27,16 @@
 use std::path::Path;
 
 use anyhow::{anyhow, ensure, Context, Result};
-use caking_capillary::closed_form::{Washino, WillettNumeric};
-use caking_capillary::{
-    BridgeForce, BridgeInput, BridgeLaw, BridgeOutcome, BridgeSpec, CapillaryError, NoBridgeReason, Prepared,
-};
-use caking_engine::contact::{Composed, Off};
-use caking_engine::{
-    CapillaryParams, CapillaryStage, Domain, Formation, LinearSpringDashpot, Particles, Settings, Simulation,
-    Sphere, Vec3, VolumeRule,
-};
+use caking_capillary::contact_rule::AtContact;
+use caking_capillary::LawKind;
+use caking_engine::tensile::StressSample;
+use caking_engine::{Dynamics, Formation};
 use caking_packing::{pack, PackRequest, Packing, SizeDistribution};
-
-use caking_engine::Wetting as _;
+use caking_scene::experiment::{Experiment, Observer};
+use caking_scene::file::{
+    CapillaryTable, ContactTable, DomainTable, FixLayersTable, OutputTable, ParticlesTable, PhaseTable,
+    RunTable, SceneFile, SimulationTable, SphereTable, TensileTable,
+};
 
 use super::{num, rows, text};
 use crate::plot::{self, Curve, PlotSpec};
@@ -64,70 +65,36 @@ const SURFACE_TENSION: f64 = 0.07197;
 /// ~40 contact times: the inertial noise of a 0.1 m/s pull on a 600-sphere sample).
 pub const SMOOTHING: usize = 5;
 
-/// What a bridge law gives while the spheres overlap (the engine evaluates its laws at
-/// gap 0 then), to match a peer's rule.
+/// One pairing: the peer's data and caking's matched law, formation rule and rule at
+/// contact (scene keys `[capillary] law`, `formation`, `at_contact`).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum AtContact {
-    /// Rabinovich et al. 2005 eq. A11 at zero overlap, 2 pi R_eff gamma cos(theta) with
-    /// R_eff = R1 R2 / (R1 + R2): LIGGGHTS 3.8.0 washino's `surfacesIntersect` (its growth
-    /// with the overlap, a factor 1 + delta sqrt(pi R_eff / 2V), is below 2 % at the
-    /// overlaps of this scene and is not reproduced).
-    RabinovichA11,
-    /// No capillary force while overlapping, the bridge kept (YADE's ViscElCap law).
-    Off,
-}
-
-/// A bridge law whose force while the spheres overlap follows a peer's rule; at positive
-/// gaps it is the law itself.
-#[derive(Debug, Clone, Copy)]
-pub struct PeerContactRule<L> {
-    /// The law.
-    pub law: L,
-    /// The rule at gap 0.
+pub struct PeerCase {
+    /// The peer's `tensile.csv`, relative to `reference-data/`.
+    pub rel: &'static str,
+    /// caking's law.
+    pub law: LawKind,
+    /// caking's formation rule.
+    pub formation: Formation,
+    /// caking's force while the spheres overlap, the peer's rule.
     pub at_contact: AtContact,
 }
 
-impl<L: BridgeLaw> PeerContactRule<L> {
-    fn contact(&self, input: &BridgeInput) -> BridgeOutcome {
-        match self.at_contact {
-            AtContact::RabinovichA11 => {
-                let r_eff = input.radius1 * input.radius2 / (input.radius1 + input.radius2);
-                BridgeOutcome::Bridge(BridgeForce {
-                    force: 2.0
-                        * std::f64::consts::PI
-                        * r_eff
-                        * input.surface_tension
-                        * input.contact_angle.cos(),
-                    filling_angle: None,
-                    suction: None,
-                })
-            }
-            AtContact::Off => BridgeOutcome::NoBridge(NoBridgeReason::OutsideLawDomain),
-        }
-    }
-}
-
-impl<L: BridgeLaw> BridgeLaw for PeerContactRule<L> {
-    fn name(&self) -> &'static str {
-        self.law.name()
-    }
-    fn rupture_gap(&self, input: &BridgeInput) -> Result<Option<f64>, CapillaryError> {
-        self.law.rupture_gap(input)
-    }
-    fn evaluate(&self, input: &BridgeInput) -> Result<BridgeOutcome, CapillaryError> {
-        if input.gap <= 0.0 {
-            input.validate()?;
-            return Ok(self.contact(input));
-        }
-        self.law.evaluate(input)
-    }
-    /// The law's prepared form with the peer's value at contact (gap 0, where the engine
-    /// evaluates overlapping spheres).
-    fn prepare(&self, spec: &BridgeSpec) -> Result<Prepared, CapillaryError> {
-        let contact = self.contact(&spec.at(0.0)).force();
-        Ok(self.law.prepare(spec)?.with_contact_force(contact))
-    }
-}
+/// LIGGGHTS washino (condensation within 0.3 R, Rabinovich A11 at contact) and YADE
+/// Willett numeric (bridges on contact, no force while overlapping).
+pub const CASES: [PeerCase; 2] = [
+    PeerCase {
+        rel: "liggghts/rev_tensile/tensile.csv",
+        law: LawKind::Washino,
+        formation: Formation::Condensation { cutoff_ratio: WINDOW },
+        at_contact: AtContact::RabinovichA11,
+    },
+    PeerCase {
+        rel: "yade/rev_tensile/tensile.csv",
+        law: LawKind::WillettNumeric,
+        formation: Formation::OnContact,
+        at_contact: AtContact::None,
+    },
+];
 
 /// The packing of `seed`, as the xtask generated it for the peers.
 pub fn packing(seed: u64) -> Result<Packing> {
@@ -156,10 +123,34 @@ pub fn check_packing(root: &Path, seed: u64, packing: &Packing) -> Result<()> {
     Ok(())
 }
 
-/// One tensile run: (step, displacement [m], stress on the top layer, on the bottom layer
-/// [Pa], live bridges or -1 where the peer does not report them), one row per output step,
-/// the relaxation rows at displacement 0.
+/// A peer's tensile run: (step, displacement [m], stress on the top layer, on the bottom
+/// layer [Pa], live bridges or -1 where the peer does not report them), one row per output
+/// step, the relaxation rows at displacement 0.
 pub type TensileRows = Vec<(usize, f64, f64, f64, i64)>;
+
+/// One run as the comparison reads it, from either engine.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RevRun {
+    /// Live bridges at the first output step, or -1 where the peer does not report them.
+    pub first_bridges: i64,
+    /// The pull: (displacement [m], mean of the top- and bottom-layer stresses [Pa]) at
+    /// every output step after the relaxation (their difference is the sample's inertia).
+    pub pull: Vec<(f64, f64)>,
+}
+
+impl RevRun {
+    /// A peer's run from its rows.
+    pub fn from_rows(rows: &TensileRows) -> Self {
+        RevRun {
+            first_bridges: rows.first().map_or(-1, |r| r.4),
+            pull: rows
+                .iter()
+                .filter(|r| r.0 > RELAX)
+                .map(|r| (r.1, 0.5 * (r.2 + r.3)))
+                .collect(),
+        }
+    }
+}
 
 /// A smoothed curve: (displacement [m], stress [Pa]).
 pub type SmoothCurve = Vec<(f64, f64)>;
@@ -173,74 +164,142 @@ pub fn bridge_volume() -> f64 {
     (WINDOW * wet_radius()).powi(3)
 }
 
-/// Runs the tensile protocol in caking's engine on `packing` with `law`, `formation`.
-pub fn caking_tensile<L: BridgeLaw>(packing: &Packing, law: L, formation: Formation) -> Result<TensileRows> {
+/// The peers' REV tensile test as a caking scene on `packing`, for `case`: the inflated
+/// spheres and the packing's box (periodic in x and y, open in z), the contact and bridge
+/// laws, then the phases: fix the layers (2.5 R), `RELAX` steps at rest, the pull at `SPEED`
+/// sampled every `EVERY` steps to `PULL` steps (the end is set half a sample before, so
+/// that the step count does not hang on the rounding of the displacement).
+pub fn rev_scene(packing: &Packing, case: &PeerCase) -> SceneFile {
     let r = wet_radius();
-    let spheres: Vec<Sphere> = packing
-        .centres()
-        .iter()
-        .map(|c| Sphere::at_rest(Vec3::new(c[0], c[1], c[2]), r, DENSITY))
-        .collect();
-    let mut particles = Particles::new(&spheres)?;
     let d = packing.domain();
-    let domain = Domain::new(
-        Vec3::new(d.min[0], d.min[1], d.min[2]),
-        Vec3::new(d.max[0], d.max[1], d.max[2]),
-        d.periodic(),
-    )?;
-    let bottom_group = particles.add_group(Vec3::ZERO);
-    let top_group = particles.add_group(Vec3::ZERO);
-    let (mut top, mut bottom) = (Vec::new(), Vec::new());
-    for i in 0..particles.len() {
-        let z = particles.position[i].z;
-        if z - d.min[2] <= LAYER * r {
-            particles.set_kinematic(i, bottom_group)?;
-            bottom.push(i);
-        } else if d.max[2] - z <= LAYER * r {
-            particles.set_kinematic(i, top_group)?;
-            top.push(i);
-        }
-    }
-    let wetting = CapillaryStage::new(
-        law,
-        CapillaryParams {
-            surface_tension: SURFACE_TENSION,
-            contact_angle: 0.0,
-            formation,
-            volume: VolumeRule::PerBridge(bridge_volume()),
-            viscous_damping: 0.0,
+    let (formation, cutoff_ratio) = match case.formation {
+        Formation::Condensation { cutoff_ratio } => ("condensation", Some(cutoff_ratio)),
+        Formation::OnContact => ("on-contact", None),
+    };
+    let pull_end = (PULL as f64 - 0.5 * EVERY as f64) * DT * SPEED;
+    SceneFile {
+        simulation: SimulationTable {
+            dt: DT,
+            steps: None,
+            skin: Some(0.2 * r),
+            threads: Some(1),
+            energy: None,
         },
-    )?;
-    let contact = Composed {
-        normal: LinearSpringDashpot::new(KN, DAMPING_RATIO)?,
-        tangential: Off,
-    };
-    let settings = Settings {
-        dt: DT,
-        skin: Some(0.2 * r),
+        domain: DomainTable {
+            min: Some(d.min.to_array()),
+            max: Some(d.max.to_array()),
+            periodic: Some(d.periodic()),
+        },
+        particles: ParticlesTable {
+            density: DENSITY,
+            spheres: Some(
+                packing
+                    .centres()
+                    .iter()
+                    .map(|&position| SphereTable {
+                        position,
+                        radius: r,
+                        velocity: None,
+                    })
+                    .collect(),
+            ),
+            file: None,
+            format: None,
+            units: None,
+            lattice: None,
+            packing: None,
+        },
+        contact: ContactTable {
+            model: "linear".into(),
+            stiffness: Some(KN),
+            effective_modulus: None,
+            damping_ratio: Some(DAMPING_RATIO),
+        },
+        friction: None,
+        capillary: Some(CapillaryTable {
+            law: case.law.name().into(),
+            formation: Some(formation.into()),
+            cutoff_ratio,
+            surface_tension: Some(SURFACE_TENSION),
+            contact_angle_deg: Some(0.0),
+            volume: Some(bridge_volume()),
+            saturation: None,
+            humidity: None,
+            temperature: None,
+            molar_volume: None,
+            viscous_damping: None,
+            at_contact: Some(case.at_contact.name().into()),
+        }),
         gravity: None,
-        damping: None,
+        numerical_damping: None,
+        van_der_waals: None,
         walls: Vec::new(),
-        threads: 1,
-        energy: false,
-    };
-    let mut sim = Simulation::new(particles, domain, contact, wetting, settings).context("REV scene")?;
-    let area = (d.max[0] - d.min[0]) * (d.max[1] - d.min[1]);
-    let mut out = Vec::new();
-    for n in 1..=RELAX + PULL {
-        if n == RELAX + 1 {
-            sim.particles.group_velocity[top_group] = Vec3::new(0.0, 0.0, SPEED);
+        groups: Vec::new(),
+        output: Some(OutputTable {
+            csv_every: Some(EVERY as u64),
+            vtk_every: None,
+            checkpoint_every: None,
+        }),
+        phases: vec![
+            PhaseTable::FixLayers(FixLayersTable {
+                layer_thickness_radii: Some(LAYER),
+            }),
+            PhaseTable::Run(RunTable { steps: RELAX as u64 }),
+            PhaseTable::Tensile(TensileTable {
+                layer_thickness_radii: None,
+                velocity: SPEED,
+                displacement_radii: pull_end / r,
+                sample_every: Some(EVERY as u64),
+                stop_below_fraction: None,
+                stop_window_radii: None,
+                failure_fraction: None,
+            }),
+        ],
+    }
+}
+
+/// What the comparison keeps of a caking run: the live bridges at the first series row of
+/// the relaxation, and the pull's samples.
+#[derive(Default)]
+struct Collect {
+    first_bridges: Option<(u64, i64)>,
+    pull: Vec<(f64, f64)>,
+}
+
+impl Observer for Collect {
+    fn series(&mut self, sim: &dyn Dynamics, phase: &str) -> Result<(), String> {
+        if phase == "run" && sim.step() > 0 && self.first_bridges.is_none() {
+            self.first_bridges = Some((sim.step(), sim.bridges().len() as i64));
         }
-        sim.advance()?;
-        if n % EVERY == 0 {
-            let f = &sim.particles.force;
-            let ft: f64 = top.iter().map(|&i| f[i].z).sum();
-            let fb: f64 = bottom.iter().map(|&i| f[i].z).sum();
-            let disp = n.saturating_sub(RELAX) as f64 * DT * SPEED;
-            out.push((n, disp, -ft / area, fb / area, sim.wetting.bridges().len() as i64));
+        Ok(())
+    }
+    fn tensile_sample(&mut self, s: &StressSample) {
+        if s.displacement > 0.0 {
+            self.pull
+                .push((s.displacement, 0.5 * (s.reaction_top + s.reaction_bottom)));
         }
     }
-    Ok(out)
+}
+
+/// Runs the peers' tensile test in caking on `packing` for `case`, through the experiment
+/// runner ([`rev_scene`], as `caking run` runs a scene).
+pub fn caking_tensile(packing: &Packing, case: &PeerCase) -> Result<RevRun> {
+    let name = Path::new("peer-rev.toml");
+    let scene = caking_scene::seed::lower_value(name, Path::new("."), &rev_scene(packing, case))?;
+    let mut collect = Collect::default();
+    Experiment::new(&scene, Some(1))?.run(&mut collect)?;
+    let (step, first_bridges) = collect
+        .first_bridges
+        .ok_or_else(|| anyhow!("{}: the relaxation wrote no series row", case.rel))?;
+    ensure!(
+        step == EVERY as u64,
+        "{}: the first relaxation row is at step {step}, the peers' at {EVERY}",
+        case.rel
+    );
+    Ok(RevRun {
+        first_bridges,
+        pull: collect.pull,
+    })
 }
 
 /// A peer's curves by seed, from its committed `tensile.csv`.
@@ -263,14 +322,8 @@ pub fn peer_tensile(root: &Path, rel: &str) -> Result<Vec<(u64, TensileRows)>> {
     Ok(out)
 }
 
-/// The smoothed curve of the pull: mean of the top and bottom stresses (their difference is
-/// the sample's inertia), moving average over [`SMOOTHING`] samples, pull rows only.
-pub fn smoothed(rows: &TensileRows) -> SmoothCurve {
-    let pull: Vec<(f64, f64)> = rows
-        .iter()
-        .filter(|r| r.0 > RELAX)
-        .map(|r| (r.1, 0.5 * (r.2 + r.3)))
-        .collect();
+/// The smoothed curve of a pull: moving average over [`SMOOTHING`] samples.
+pub fn smoothed(pull: &[(f64, f64)]) -> SmoothCurve {
     let h = SMOOTHING / 2;
     (0..pull.len())
         .map(|k| {
@@ -342,13 +395,9 @@ impl RevComparison {
     }
 }
 
-/// Compares caking's engine, with `law` and `formation`, against the peer data `rel`.
-pub fn compare<L: BridgeLaw + Clone>(
-    root: &Path,
-    rel: &str,
-    law: L,
-    formation: Formation,
-) -> Result<RevComparison> {
+/// Compares caking, running `case`'s scene, against the peer's data.
+pub fn compare(root: &Path, case: &PeerCase) -> Result<RevComparison> {
+    let rel = case.rel;
     let peer = peer_tensile(root, rel)?;
     ensure!(
         peer.len() == SEEDS.len(),
@@ -358,7 +407,7 @@ pub fn compare<L: BridgeLaw + Clone>(
     );
     let mut c = RevComparison {
         case: rel.to_string(),
-        law: law.name().to_string(),
+        law: case.law.name().to_string(),
         peaks: Vec::new(),
         caking: (0.0, 0.0),
         peer: (0.0, 0.0),
@@ -371,17 +420,19 @@ pub fn compare<L: BridgeLaw + Clone>(
     for (seed, peer_rows) in &peer {
         let p = packing(*seed)?;
         check_packing(root, *seed, &p)?;
-        let ours = caking_tensile(&p, law.clone(), formation)?;
+        let ours = caking_tensile(&p, case)?;
+        let theirs = RevRun::from_rows(peer_rows);
         ensure!(
-            ours.len() == peer_rows.len(),
-            "{rel} seed {seed}: {} rows, caking {}",
-            peer_rows.len(),
-            ours.len()
+            ours.pull.len() == theirs.pull.len(),
+            "{rel} seed {seed}: {} pull rows, caking {}",
+            theirs.pull.len(),
+            ours.pull.len()
         );
-        if peer_rows[0].4 >= 0 {
-            c.first_bridges.push((*seed, ours[0].4, peer_rows[0].4));
+        if theirs.first_bridges >= 0 {
+            c.first_bridges
+                .push((*seed, ours.first_bridges, theirs.first_bridges));
         }
-        let (sc, sp) = (smoothed(&ours), smoothed(peer_rows));
+        let (sc, sp) = (smoothed(&ours.pull), smoothed(&theirs.pull));
         c.peaks.push((*seed, peak(&sc), peak(&sp)));
         c.curve_difference += rms_diff(&sc, &sp) / SEEDS.len() as f64;
         c.curves.push((*seed, sc, sp));
@@ -402,28 +453,9 @@ pub fn compare<L: BridgeLaw + Clone>(
     Ok(c)
 }
 
-/// Both comparisons: LIGGGHTS washino and YADE Willett numeric.
+/// Both comparisons ([`CASES`]): LIGGGHTS washino and YADE Willett numeric.
 pub fn revs(root: &Path) -> Result<Vec<RevComparison>> {
-    Ok(vec![
-        compare(
-            root,
-            "liggghts/rev_tensile/tensile.csv",
-            PeerContactRule {
-                law: Washino,
-                at_contact: AtContact::RabinovichA11,
-            },
-            Formation::Condensation { cutoff_ratio: WINDOW },
-        )?,
-        compare(
-            root,
-            "yade/rev_tensile/tensile.csv",
-            PeerContactRule {
-                law: WillettNumeric,
-                at_contact: AtContact::Off,
-            },
-            Formation::OnContact,
-        )?,
-    ])
+    CASES.iter().map(|case| compare(root, case)).collect()
 }
 
 /// Smoothed tensile curves, peers solid and caking dashed, one colour per seed, as CSV and
