@@ -166,7 +166,7 @@ mod tests {
         let expected = std::f64::consts::PI * R * GAMMA * theta.cos();
         assert!((f - expected).abs() <= 1e-15 * expected, "{f} vs {expected}");
         let p = law.prepare(&spec(&input(0.0, theta))).unwrap();
-        assert_eq!(p.force(0.0), f);
+        assert_eq!(p.force(0.0), Some(f));
     }
 
     #[test]
@@ -177,7 +177,7 @@ mod tests {
         };
         assert_eq!(law.evaluate(&input(0.0, 0.0)).unwrap().force(), 0.0);
         let s = spec(&input(0.0, 0.0));
-        assert_eq!(law.prepare(&s).unwrap().force(0.0), 0.0);
+        assert_eq!(law.prepare(&s).unwrap().force(0.0), Some(0.0));
         let beyond = input(0.01, 0.0);
         assert_eq!(
             law.evaluate(&beyond).unwrap().force(),

@@ -100,7 +100,7 @@ fn bench_rev(c: &mut Criterion) {
         eprintln!(
             "willett-numeric, {threads} thread(s): {} bridges, {} candidate pairs",
             sim.wetting_bridges(),
-            sim.neighbours.pairs.len()
+            sim.neighbours().pairs.len()
         );
         g.bench_function(BenchmarkId::new("willett-numeric", threads), |b| {
             b.iter(|| sim.run(STEPS).expect("runs"))
@@ -133,7 +133,7 @@ fn bench_rev1000(c: &mut Criterion) {
         eprintln!(
             "rev1000 {kind}: {} bridges, {} prepared form(s)",
             sim.wetting_bridges(),
-            sim.wetting.prepared_forms()
+            sim.wetting().prepared_forms()
         );
         g.bench_function(kind.name(), |b| b.iter(|| sim.run(1).expect("runs")));
     }
@@ -222,16 +222,16 @@ fn bench_zero_cost(c: &mut Criterion) {
         settings(1),
     )
     .expect("valid");
-    let touching = sim.pair_force.iter().filter(|p| p.touching()).count();
+    let touching = sim.pair_force().iter().filter(|p| p.touching()).count();
     eprintln!(
         "dry forces: {} pairs, {touching} touching",
-        sim.neighbours.pairs.len()
+        sim.neighbours().pairs.len()
     );
     g.bench_function("composed<linear, off>", |b| {
         b.iter(|| sim.compute_forces().expect("ok"))
     });
-    let pairs = sim.neighbours.pairs.clone();
-    let adjacency = sim.neighbours.adjacency.clone();
+    let pairs = sim.neighbours().pairs.clone();
+    let adjacency = sim.neighbours().adjacency.clone();
     let mut out = vec![Vec3::ZERO; pairs.len()];
     let mut force = vec![Vec3::ZERO; sim.particles.len()];
     let reference = sim.particles.position.clone();
@@ -239,7 +239,7 @@ fn bench_zero_cost(c: &mut Criterion) {
     sim.compute_forces().expect("ok");
     hand_written_forces(
         &sim.particles,
-        &sim.domain,
+        &sim.domain(),
         &pairs,
         &adjacency,
         &mut out,
@@ -254,7 +254,7 @@ fn bench_zero_cost(c: &mut Criterion) {
         b.iter(|| {
             hand_written_forces(
                 &sim.particles,
-                &sim.domain,
+                &sim.domain(),
                 &pairs,
                 &adjacency,
                 &mut out,
@@ -279,7 +279,7 @@ fn bench_zero_cost(c: &mut Criterion) {
         for _ in 0..5 {
             hand_written_forces(
                 &sim.particles,
-                &sim.domain,
+                &sim.domain(),
                 &pairs,
                 &adjacency,
                 &mut out,
@@ -311,7 +311,7 @@ trait BridgeCount {
 
 impl<C: caking_engine::ContactLaw, W: caking_engine::Wetting> BridgeCount for Simulation<C, W> {
     fn wetting_bridges(&self) -> usize {
-        self.wetting.bridges().len()
+        self.wetting().bridges().len()
     }
 }
 

@@ -82,9 +82,9 @@ fn time<C: ContactLaw, W: Wetting>(name: &str, threads: usize, steps: u64, mut s
          {:.3e} p-st/s  {:.3e} p-st/CPU-s  bridges {}  pairs {}  builds {}",
         ps / wall,
         ps / cpu,
-        sim.wetting.bridges().len(),
-        sim.neighbours.pairs.len(),
-        sim.neighbours.builds
+        sim.wetting().bridges().len(),
+        sim.neighbours().pairs.len(),
+        sim.neighbours().builds
     );
 }
 

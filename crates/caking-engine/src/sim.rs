@@ -196,36 +196,56 @@ impl<A> PairForce<A> {
 }
 
 /// A running simulation.
+///
+/// A caller may write the particle state (`particles`: positions, velocities, kinematic
+/// groups), the walls and the gravity and damping settings between steps; the engine's own
+/// state (box, laws, bridge store, pair search, contact histories and forces, step count and
+/// clock) is read through accessors and changed only by the engine's methods, so that the
+/// invariants between them (every live bridge is a candidate pair, histories parallel to the
+/// pairs, the clock equal to the steps times dt) hold. Writing them outside the engine does
+/// not compile:
+///
+/// ```compile_fail,E0616
+/// fn rewind<C: caking_engine::ContactLaw>(sim: &mut caking_engine::Simulation<C>) {
+///     sim.step = 0;
+/// }
+/// ```
+///
+/// ```compile_fail,E0616
+/// fn forget_pairs<C: caking_engine::ContactLaw>(sim: &mut caking_engine::Simulation<C>) {
+///     sim.neighbours.pairs.clear();
+/// }
+/// ```
 #[derive(Debug)]
 pub struct Simulation<C: ContactLaw, W: Wetting = NoCapillary> {
     /// Particle state.
     pub particles: Particles,
     /// Box.
-    pub domain: Domain,
+    pub(crate) domain: Domain,
     /// Contact law.
-    pub contact: C,
+    pub(crate) contact: C,
     /// Capillary stage.
-    pub wetting: W,
+    pub(crate) wetting: W,
     /// Walls.
     pub walls: Vec<Wall>,
     /// Force of the particles on each wall, last step [N].
-    pub wall_force: Vec<Vec3>,
+    pub(crate) wall_force: Vec<Vec3>,
     /// Gravity [m/s^2].
     pub gravity: Option<Vec3>,
     /// Numerical damping.
     pub damping: Option<NumericalDamping>,
     /// Time step [s].
-    pub dt: f64,
+    pub(crate) dt: f64,
     /// Steps done.
-    pub step: u64,
+    pub(crate) step: u64,
     /// Simulated time [s].
-    pub time: f64,
+    pub(crate) time: f64,
     /// Pair search.
-    pub neighbours: NeighbourList,
+    pub(crate) neighbours: NeighbourList,
     /// Contact histories, parallel to `neighbours.pairs`.
-    pub history: Vec<C::History>,
+    pub(crate) history: Vec<C::History>,
     /// Contact forces of the last step, parallel to `neighbours.pairs`.
-    pub pair_force: Vec<PairForce<C::Arm>>,
+    pub(crate) pair_force: Vec<PairForce<C::Arm>>,
     pub(crate) exec: Exec,
     history_scratch: Vec<C::History>,
     time_step: TimeStepCheck,
@@ -247,6 +267,56 @@ pub struct EnergyAccount {
 }
 
 impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
+    /// The box.
+    pub fn domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    /// The contact law.
+    pub fn contact(&self) -> &C {
+        &self.contact
+    }
+
+    /// The capillary stage (its bridges, their last evaluations, the liquid bookkeeping).
+    pub fn wetting(&self) -> &W {
+        &self.wetting
+    }
+
+    /// Force of the particles on each wall in the last step [N], parallel to `walls`.
+    pub fn wall_force(&self) -> &[Vec3] {
+        &self.wall_force
+    }
+
+    /// Time step [s].
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// Steps done.
+    pub fn step(&self) -> u64 {
+        self.step
+    }
+
+    /// Simulated time [s].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The pair search: the candidate pairs of this step.
+    pub fn neighbours(&self) -> &NeighbourList {
+        &self.neighbours
+    }
+
+    /// Contact histories, parallel to `neighbours().pairs`.
+    pub fn history(&self) -> &[C::History] {
+        &self.history
+    }
+
+    /// Contact forces of the last step, parallel to `neighbours().pairs`.
+    pub fn pair_force(&self) -> &[PairForce<C::Arm>] {
+        &self.pair_force
+    }
+
     /// Builds and initialises a simulation: checks dt, builds the neighbour list with the
     /// range the stages report, forms the initial bridges and computes the first forces.
     pub fn new(

@@ -94,7 +94,7 @@ fn stage_force_is_the_laws_force(
 ) {
     let volume_star = 1e-3;
     let sim = simulation(kind, gap_star, volume_star, 1);
-    let eval = sim.wetting.evaluations();
+    let eval = sim.wetting().evaluations();
     assert_eq!(eval.len(), 1, "{kind}: one bridge");
     let law = AnyLaw::new(kind);
     let input = BridgeInput::from_star(R, 0.0, volume_star, 0.2, GAMMA);
@@ -120,7 +120,7 @@ fn stage_force_is_the_laws_force(
         BridgeOutcome::NoBridge(_) => assert_eq!(eval[0].magnitude, 0.0, "{kind}"),
     }
     assert_eq!(
-        sim.wetting.bridges()[0].rupture_gap.to_bits(),
+        sim.wetting().bridges()[0].rupture_gap.to_bits(),
         law.rupture_gap(&input).unwrap().unwrap().to_bits(),
         "{kind}: rupture gap"
     );
@@ -130,8 +130,8 @@ fn stage_force_is_the_laws_force(
 #[test]
 fn equal_bridges_share_one_prepared_form() {
     let sim = simulation(LawKind::Toroidal, 0.05, 1e-3, 5);
-    assert_eq!(sim.wetting.bridges().len(), 5);
-    assert_eq!(sim.wetting.prepared_forms(), 1);
+    assert_eq!(sim.wetting().bridges().len(), 5);
+    assert_eq!(sim.wetting().prepared_forms(), 1);
 }
 
 /// A law that returns NaN is refused when its bridge forms, with the particle ids: a

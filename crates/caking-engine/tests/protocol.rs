@@ -93,7 +93,7 @@ fn rev(n: usize, saturation: f64, seed: u64) -> Rev {
 /// Pairs with gap <= 0.3 R, counted over all pairs with the minimum image in x and y.
 fn brute_force_pairs(sim: &Rev) -> usize {
     let p = &sim.particles;
-    let l = sim.domain.lengths();
+    let l = sim.domain().lengths();
     let mut count = 0;
     for i in 0..p.len() {
         for j in i + 1..p.len() {
@@ -113,16 +113,16 @@ fn distribute_liquid_conserves_the_saturation_volume() {
     let nu = 0.0064 * 4.0;
     let mut sim = rev(300, 0.0064, 7);
     let report = distribute_liquid(&mut sim, nu, 0.3).unwrap();
-    let pores = sim.domain.volume() - sim.particles.solid_volume();
+    let pores = sim.domain().volume() - sim.particles.solid_volume();
     // Porosity 0.5 is exact by construction in caking-packing: V_pores = V_solid.
     assert!((pores / sim.particles.solid_volume() - 1.0).abs() < 1e-9);
     assert_eq!(report.bridges, brute_force_pairs(&sim));
     // Pairs within 0.3 R but beyond the toroidal rupture gap for V_b rupture at once; the
     // liquid in bridges plus the released liquid is what was given.
     let liquid: f64 =
-        sim.wetting.bridges().iter().map(|b| b.volume).sum::<f64>() + sim.wetting.released_liquid();
+        sim.wetting().bridges().iter().map(|b| b.volume).sum::<f64>() + sim.wetting().released_liquid();
     assert_eq!(
-        report.ruptured_at_once + sim.wetting.bridges().len(),
+        report.ruptured_at_once + sim.wetting().bridges().len(),
         report.bridges
     );
     assert!((report.liquid / (nu * pores) - 1.0).abs() < 1e-12);
@@ -215,13 +215,13 @@ fn layer_pair_cross_section_equals_reactions_and_hand_stress() {
     let (mut sim, layers) = layer_pair(side, s, v);
     assert_eq!(layers.bottom_count, side * side);
     assert_eq!(layers.top_count, side * side);
-    assert_eq!(sim.wetting.bridges().len(), side * side);
+    assert_eq!(sim.wetting().bridges().len(), side * side);
     // Both layers are kinematic and at rest: running changes nothing.
     sim.run(10).unwrap();
     let m = measure(&sim, &layers, 0.0, true);
     let f = toroidal_force(s, v);
     let n = (side * side) as f64;
-    let area = sim.domain.lengths().x * sim.domain.lengths().y;
+    let area = sim.domain().lengths().x * sim.domain().lengths().y;
     let expected = n * f / area;
     // Sums of 16 equal terms: a few ulps.
     let tol = 1e-12 * expected;
@@ -237,7 +237,7 @@ fn layer_pair_cross_section_equals_reactions_and_hand_stress() {
         m.reaction_top
     );
     assert!((m.reaction_bottom - expected).abs() < tol);
-    let love_weber = n * f * (2.0 * R + s) / sim.domain.volume();
+    let love_weber = n * f * (2.0 * R + s) / sim.domain().volume();
     assert!((m.love_weber_zz - love_weber).abs() < 1e-12 * love_weber);
     assert_eq!(m.bridges, side * side);
     assert!((m.coordination - 1.0).abs() < 1e-15, "one bridge per particle");
@@ -250,7 +250,7 @@ fn layer_pair_pulled_apart_ruptures_at_the_law_gap() {
     // rupture gap of the law.
     let (s0, v) = (0.02 * R, 1e-3 * R * R * R);
     let (mut sim, layers) = layer_pair(3, s0, v);
-    let rupture = sim.wetting.bridges()[0].rupture_gap;
+    let rupture = sim.wetting().bridges()[0].rupture_gap;
     let opts = TensileOptions {
         velocity: 0.5,
         max_displacement_ratio: (rupture - s0) / R + 0.05,
@@ -276,7 +276,8 @@ fn layer_pair_pulled_apart_ruptures_at_the_law_gap() {
         }
     }
     // Liquid conserved: in bridges + released.
-    let total = sim.wetting.released_liquid() + sim.wetting.bridges().iter().map(|b| b.volume).sum::<f64>();
+    let total =
+        sim.wetting().released_liquid() + sim.wetting().bridges().iter().map(|b| b.volume).sum::<f64>();
     assert!((total / (9.0 * v) - 1.0).abs() < 1e-12);
 }
 
@@ -310,7 +311,7 @@ fn equilibrate_converges_and_the_measures_agree_at_rest() {
 fn rev_tensile_rises_peaks_and_softens() {
     let nu = 0.0064 * 4.0;
     let mut sim = rev(250, nu, 5);
-    let pores = sim.domain.volume() - sim.particles.solid_volume();
+    let pores = sim.domain().volume() - sim.particles.solid_volume();
     let layers = Layers::fix(&mut sim, 2.0 * R).unwrap();
     let eq = equilibrate(&mut sim, &EquilibrateOptions::default()).unwrap();
     assert!(eq.converged, "{eq:?}");
@@ -349,7 +350,8 @@ fn rev_tensile_rises_peaks_and_softens() {
     // leaves room for the faster pull here.
     let tol = 0.1 * pk.cross_section;
     assert!((pk.reaction_top - pk.cross_section).abs() < tol, "{pk:?}");
-    let total = sim.wetting.released_liquid() + sim.wetting.bridges().iter().map(|b| b.volume).sum::<f64>();
+    let total =
+        sim.wetting().released_liquid() + sim.wetting().bridges().iter().map(|b| b.volume).sum::<f64>();
     assert!((total / (nu * pores) - 1.0).abs() < 1e-12);
 }
 
@@ -403,7 +405,7 @@ fn humidity_gives_the_kelvin_contact_volume(#[case] humidity: f64, #[case] v_sta
     // u* = Dp R / gamma with the physics.md gamma 0.07197 (the REV stage uses 0.072).
     assert!((r.suction * R / 0.07197 / (if humidity == 0.99 { 43.8 } else { 4.36 }) - 1.0).abs() < 2e-3);
     assert_eq!(r.liquid.bridges, 1);
-    let v = sim.wetting.bridges()[0].volume / (4.0 / 3.0 * PI * R.powi(3));
+    let v = sim.wetting().bridges()[0].volume / (4.0 / 3.0 * PI * R.powi(3));
     eprintln!(
         "a_w {humidity}: V* = {v:.4e} (physics.md {v_star:e}), u* = {}",
         r.suction * R / GAMMA
@@ -432,9 +434,9 @@ fn humidity_bridges_sit_at_the_kelvin_suction_and_wide_gaps_stay_dry() {
     );
     let p = &sim.particles;
     let target = kelvin_suction(0.999);
-    for b in sim.wetting.bridges() {
+    for b in sim.wetting().bridges() {
         let (i, j) = (b.i as usize, b.j as usize);
-        let d = sim.domain.min_image(p.position[j] - p.position[i]);
+        let d = sim.domain().min_image(p.position[j] - p.position[i]);
         let gap = (d.norm() - 2.0 * R).max(0.0);
         let psi = caking_capillary::toroidal::filling_angle(R, gap, b.volume, 0.0)
             .unwrap()
@@ -445,7 +447,7 @@ fn humidity_bridges_sit_at_the_kelvin_suction_and_wide_gaps_stay_dry() {
         assert!((u / target - 1.0).abs() < 1e-6, "gap {gap:e}: {u} vs {target}");
     }
     let total: f64 =
-        sim.wetting.bridges().iter().map(|b| b.volume).sum::<f64>() + sim.wetting.released_liquid();
+        sim.wetting().bridges().iter().map(|b| b.volume).sum::<f64>() + sim.wetting().released_liquid();
     assert!((total / r.liquid.liquid - 1.0).abs() < 1e-12);
     assert!((r.liquid.saturation * r.liquid.pore_volume / r.liquid.liquid - 1.0).abs() < 1e-12);
     for bad in [0.0, -0.5, 1.01, f64::NAN] {
@@ -520,8 +522,8 @@ fn census_of_overlapping_columns_counts_the_contacts_push() {
 
 #[test]
 fn census_without_bridges_has_no_decomposition() {
-    let (mut sim, layers) = layer_pair(2, 0.05 * R, 1e-3 * R * R * R);
-    sim.wetting.restore(Vec::new(), 0.0, 8).unwrap();
+    // Layers 0.5 R apart, beyond the condensation cut-off (0.3 R): no bridge forms.
+    let (mut sim, layers) = layer_pair(2, 0.5 * R, 1e-3 * R * R * R);
     sim.run(1).unwrap();
     let c = census(&sim, &layers, 0.0);
     assert_eq!(c.bridges, 0);

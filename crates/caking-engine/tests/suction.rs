@@ -163,9 +163,9 @@ fn suction_follows_kelvin(#[values(0.9, 0.99, 0.999, 1.0)] activity: f64) {
     let want = kelvin_suction(activity).max(0.0);
     // Same formula, different evaluation order: a few ulps.
     assert!(
-        (sim.wetting.params.suction - want).abs() <= 1e-12 * want.max(1.0),
+        (sim.wetting().params.suction - want).abs() <= 1e-12 * want.max(1.0),
         "a_w {activity}: suction {} vs Kelvin {want}",
-        sim.wetting.params.suction
+        sim.wetting().params.suction
     );
 }
 
@@ -178,7 +178,7 @@ fn suction_follows_kelvin(#[values(0.9, 0.99, 0.999, 1.0)] activity: f64) {
 fn pair_pulled_apart_at_constant_suction(#[values(0.99, 0.999)] activity: f64) {
     let dp = kelvin_suction(activity);
     let mut sim = pair(0.0, activity);
-    assert_eq!(sim.wetting.bridges().len(), 1, "a bridge condenses at contact");
+    assert_eq!(sim.wetting().bridges().len(), 1, "a bridge condenses at contact");
     let ds = 0.002 * R;
     let mut last_volume = f64::NAN;
     let mut volumes = Vec::new();
@@ -188,14 +188,14 @@ fn pair_pulled_apart_at_constant_suction(#[values(0.99, 0.999)] activity: f64) {
         sim.particles.position[1] = Vec3::new(R + 0.5 * s, 0.0, 0.0);
         sim.compute_forces().expect("forces");
         let reference = reference_psi(s, dp);
-        let live = sim.wetting.bridges().len();
+        let live = sim.wetting().bridges().len();
         match reference {
             Some(psi) => {
                 assert_eq!(
                     live, 1,
                     "a_w {activity}: gap {s:e}: the reference has a bridge (psi {psi})"
                 );
-                let f = sim.wetting.evaluations()[0].magnitude;
+                let f = sim.wetting().evaluations()[0].magnitude;
                 let f_ref = reference_force(s, psi);
                 // Both roots are converged to ~1e-12 in psi; the force is smooth in psi.
                 assert!(
@@ -204,7 +204,7 @@ fn pair_pulled_apart_at_constant_suction(#[values(0.99, 0.999)] activity: f64) {
                 );
                 // x component of the force on particle 0: the bridge pulls it towards +x.
                 assert!((sim.particles.force[0].x - f).abs() <= 1e-12 * f);
-                let v = sim.wetting.bridges()[0].volume;
+                let v = sim.wetting().bridges()[0].volume;
                 let v_ref = reference_volume(s, psi);
                 // Simpson with 2000 intervals on a smooth integrand: ~1e-10 relative; the
                 // cap subtraction loses a few digits at small psi.
@@ -212,16 +212,16 @@ fn pair_pulled_apart_at_constant_suction(#[values(0.99, 0.999)] activity: f64) {
                     (v - v_ref).abs() <= 1e-7 * v_ref,
                     "a_w {activity}: gap {s:e}: volume {v:e} vs {v_ref:e}"
                 );
-                assert_eq!(sim.wetting.liquid_in_bridges(), v);
+                assert_eq!(sim.wetting().liquid_in_bridges(), v);
                 last_volume = v;
                 volumes.push(v);
             }
             None => {
                 assert!(k > 0, "a bridge exists at contact");
                 assert_eq!(live, 0, "a_w {activity}: gap {s:e}: the reference has no bridge");
-                assert_eq!(sim.wetting.ruptures, 1);
+                assert_eq!(sim.wetting().ruptures, 1);
                 assert_eq!(
-                    sim.wetting.released_liquid(),
+                    sim.wetting().released_liquid(),
                     last_volume,
                     "the last volume evaporates"
                 );

@@ -139,9 +139,9 @@ fn normal_collision_restitution_and_contact_time(#[case] zeta: f64, #[case] step
     let mut last = None;
     for _ in 0..(5.0 * steps) as usize {
         sim.advance().unwrap();
-        if sim.pair_force.iter().any(|p| p.touching()) {
-            first.get_or_insert(sim.time);
-            last = Some(sim.time);
+        if sim.pair_force().iter().any(|p| p.touching()) {
+            first.get_or_insert(sim.time());
+            last = Some(sim.time());
         }
     }
     let measured_tc = last.unwrap() - first.unwrap() + dt;
@@ -231,7 +231,7 @@ fn bridged_pair_rests_where_spring_balances_bridge() {
         settings(dt),
     )
     .unwrap();
-    assert_eq!(sim.wetting.bridges().len(), 1);
+    assert_eq!(sim.wetting().bridges().len(), 1);
     sim.run(50_000).unwrap();
     let d = sim.particles.position[1].x - sim.particles.position[0].x;
     let overlap = 2.0 * R - d;
@@ -277,7 +277,7 @@ fn pull_off_force_follows_the_law_at_every_gap() {
     for step in 1..=6000u64 {
         sim.advance().unwrap();
         let gap = gap0 + 2.0 * v * dt * step as f64;
-        let evals = sim.wetting.evaluations();
+        let evals = sim.wetting().evaluations();
         if evals.is_empty() {
             ruptured_at.get_or_insert(gap);
             continue;
@@ -300,7 +300,7 @@ fn pull_off_force_follows_the_law_at_every_gap() {
         at > law.rupture && at <= law.rupture + 2.0 * v * dt + 1e-15,
         "ruptured at {at}"
     );
-    assert_eq!(sim.wetting.released_liquid(), 1e-12);
+    assert_eq!(sim.wetting().released_liquid(), 1e-12);
 }
 
 /// Energy conservation with damping off: 8 spheres in a periodic box colliding for 1e6
@@ -345,7 +345,7 @@ fn energy_is_conserved_without_damping_over_a_million_steps() {
     let mut touching_before = false;
     for step in 0..1_000_000u32 {
         sim.advance().unwrap();
-        let touching = sim.pair_force.iter().any(|p| p.touching());
+        let touching = sim.pair_force().iter().any(|p| p.touching());
         if touching && !touching_before {
             collisions += 1;
         }
@@ -355,7 +355,7 @@ fn energy_is_conserved_without_damping_over_a_million_steps() {
             max_dev = max_dev.max(((o.kinetic_energy + o.elastic_energy) - e0).abs() / e0);
         }
     }
-    assert_eq!(sim.step, 1_000_000);
+    assert_eq!(sim.step(), 1_000_000);
     // 50 steps per contact: the shadow-energy oscillation of velocity Verlet is of order
     // (w dt)^2 / 8 ~ 5e-4 of the energy in a contact; no drift is allowed beyond that.
     assert!(max_dev < 2e-3, "relative energy deviation {max_dev}");
@@ -437,7 +437,7 @@ fn dry_schedule_has_no_capillary_stage() {
         "{:?}",
         dry.schedule()
     );
-    assert_eq!(dry.neighbours.range, 0.0);
+    assert_eq!(dry.neighbours().range, 0.0);
     let law = LinearLaw {
         f0: 1e-5,
         rupture: 0.2 * R,
@@ -455,9 +455,9 @@ fn dry_schedule_has_no_capillary_stage() {
         .iter()
         .any(|s| s == "capillary<test-linear, condensation>"));
     // The search covers the condensation cut-off 0.3 R.
-    assert_eq!(wet_sim.neighbours.range, 0.3 * R);
+    assert_eq!(wet_sim.neighbours().range, 0.3 * R);
     // Gap 0.1 R <= 0.3 R: one bridge.
-    assert_eq!(wet_sim.wetting.bridges().len(), 1);
+    assert_eq!(wet_sim.wetting().bridges().len(), 1);
 }
 
 /// On-contact formation: no bridge until the spheres touch, then one that survives
@@ -488,11 +488,11 @@ fn on_contact_bridge_forms_at_touch_and_survives_separation() {
         settings(dt),
     )
     .unwrap();
-    assert_eq!(sim.wetting.bridges().len(), 0);
+    assert_eq!(sim.wetting().bridges().len(), 0);
     sim.run(600).unwrap(); // the gap 2e-5 m closes after 1000 steps
-    assert_eq!(sim.wetting.bridges().len(), 0);
+    assert_eq!(sim.wetting().bridges().len(), 0);
     sim.run(1000).unwrap();
-    assert_eq!(sim.wetting.bridges().len(), 1);
+    assert_eq!(sim.wetting().bridges().len(), 1);
 }
 
 /// dt past the hard limit is an error naming the numbers; past the warning fraction a
@@ -583,14 +583,14 @@ fn one_and_two_threads_give_the_same_bits() {
     let mut b = lattice_scene(2);
     assert_eq!(b.threads(), 2);
     assert!(
-        a.wetting.bridges().len() > 2000,
+        a.wetting().bridges().len() > 2000,
         "{} bridges",
-        a.wetting.bridges().len()
+        a.wetting().bridges().len()
     );
     a.run(300).unwrap();
     b.run(300).unwrap();
     assert!(
-        a.neighbours.builds > 1,
+        a.neighbours().builds > 1,
         "the list must have been rebuilt during the run"
     );
     assert_eq!(a.particles.position, b.particles.position);
@@ -599,7 +599,7 @@ fn one_and_two_threads_give_the_same_bits() {
     // Bridges compared by pair and volume (the warm-start hint is NaN for closed forms,
     // and NaN != NaN).
     let key = |s: &Simulation<_, CapillaryStage<LinearLaw>>| -> Vec<(u32, u32, u64)> {
-        s.wetting
+        s.wetting()
             .bridges()
             .iter()
             .map(|b| (b.i, b.j, b.volume.to_bits()))
@@ -643,9 +643,9 @@ fn hertz_contact_time_matches_johnson() {
     let (mut first, mut last) = (None, None);
     for _ in 0..20_000 {
         sim.advance().unwrap();
-        if sim.pair_force.iter().any(|p| p.touching()) {
-            first.get_or_insert(sim.time);
-            last = Some(sim.time);
+        if sim.pair_force().iter().any(|p| p.touching()) {
+            first.get_or_insert(sim.time());
+            last = Some(sim.time());
         }
     }
     let tc = last.unwrap() - first.unwrap() + dt;
@@ -740,7 +740,7 @@ fn restart_from_checkpoint_continues_with_the_same_bits() {
     assert!(text.starts_with("caking-checkpoint 1\n"));
     let mut resumed = lattice_scene(1);
     resumed.restore(&text).unwrap();
-    assert_eq!(resumed.step, 100);
+    assert_eq!(resumed.step(), 100);
     resumed.run(100).unwrap();
     assert_eq!(straight.particles.position, resumed.particles.position);
     assert_eq!(straight.particles.velocity, resumed.particles.velocity);
@@ -788,9 +788,9 @@ fn sphere_rests_on_a_wall_under_gravity() {
     );
     // Force of the particle on the wall: its weight, downwards.
     assert!(
-        (sim.wall_force[0].z + m * g).abs() < 1e-6 * m * g,
+        (sim.wall_force()[0].z + m * g).abs() < 1e-6 * m * g,
         "{:?}",
-        sim.wall_force[0]
+        sim.wall_force()[0]
     );
 }
 
@@ -895,7 +895,7 @@ fn pull_off_with_willett_numeric_follows_the_closed_form(#[case] v_star: f64) {
     let mut checked = 0;
     for _ in 0..200_000 {
         sim.advance().unwrap();
-        match sim.wetting.evaluations().first() {
+        match sim.wetting().evaluations().first() {
             Some(e) => {
                 let f = willett_numeric_force(R, e.gap, volume, 0.0, gamma);
                 // Same formula, same inputs: rounding only.
@@ -956,7 +956,7 @@ fn viscous_bridge_damping_adds_c_times_the_separation_speed() {
     let mut sim = Simulation::new(particles, open_box(0.1), linear(1.0), stage, settings(1e-5)).unwrap();
     for _ in 0..100 {
         sim.advance().unwrap();
-        let e = sim.wetting.evaluations()[0];
+        let e = sim.wetting().evaluations()[0];
         let expected = law.force(e.gap) + c * 2.0 * v;
         // Rounding only.
         assert!(
@@ -999,14 +999,14 @@ fn servo_wall_reaches_its_target_force() {
     sim.run(200_000).unwrap();
     // Compression on each wall: the target (rounding and the servo's residual speed).
     assert!(
-        (sim.wall_force[1].z - target).abs() < 1e-6 * target,
+        (sim.wall_force()[1].z - target).abs() < 1e-6 * target,
         "{:?}",
-        sim.wall_force[1]
+        sim.wall_force()[1]
     );
     assert!(
-        (sim.wall_force[0].z + target).abs() < 1e-6 * target,
+        (sim.wall_force()[0].z + target).abs() < 1e-6 * target,
         "{:?}",
-        sim.wall_force[0]
+        sim.wall_force()[0]
     );
     let gap = sim.walls[1].point.z - sim.walls[0].point.z;
     assert!(
@@ -1037,7 +1037,7 @@ fn van_der_waals_force_at_a_gap(#[case] gap: f64, #[case] inside: bool) {
     particles.set_kinematic(0, g).unwrap();
     particles.set_kinematic(1, g).unwrap();
     let sim = Simulation::new(particles, open_box(1e-4), law, NoCapillary, settings(1e-12)).unwrap();
-    assert!(sim.neighbours.range >= cutoff);
+    assert!(sim.neighbours().range >= cutoff);
     assert!(sim.schedule().iter().any(|s| s.ends_with("+ van-der-waals")));
     let expected = if inside {
         a * (0.5 * r) / (6.0 * gap * gap)

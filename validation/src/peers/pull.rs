@@ -170,7 +170,7 @@ pub fn caking_pull<L: BridgeLaw>(law: L, peer: &PeerPull) -> Result<(Vec<PullRow
     let mut sim = Simulation::new(particles, domain, contact, wetting, settings).context("pull scene")?;
     use caking_engine::Wetting as _;
     let rupture_gap = sim
-        .wetting
+        .wetting()
         .bridges()
         .first()
         .map(|b| b.rupture_gap)
@@ -181,7 +181,7 @@ pub fn caking_pull<L: BridgeLaw>(law: L, peer: &PeerPull) -> Result<(Vec<PullRow
             step,
             gap: (p.position[1] - p.position[0]).norm() - 2.0 * r,
             force: -p.force[1].x,
-            bridge: !sim.wetting.bridges().is_empty(),
+            bridge: !sim.wetting().bridges().is_empty(),
         }
     };
     let mut out = vec![sample(&sim, 0)];
