@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use anyhow::anyhow;
 use caking_atomic::write as write_atomic;
-use caking_scene::budget::{budget_runs, BudgetRun, ErrorBudget};
+use caking_scene::budget::{budget_runs, BudgetRun, ErrorBudget, Part};
 use caking_scene::experiment::RunOutcome;
 use caking_scene::file::SceneFile;
 use caking_scene::Scene;
@@ -72,6 +72,10 @@ pub struct TensileArgs {
     /// Packings of the budget's scatter part, the run's own included (2 to 100).
     #[arg(long, default_value_t = 3, requires = "budget", allow_hyphen_values = true, value_parser = crate::args::packings)]
     packings: usize,
+    /// Budget runs at once, 1 to 1024 (default: the cores over --threads); the parts do not
+    /// depend on it.
+    #[arg(long, requires = "budget", allow_hyphen_values = true, value_parser = crate::args::threads)]
+    jobs: Option<usize>,
 }
 
 /// The law of `caking tensile` when `--law` is not given: the exact bridge (see `--law`).
@@ -246,20 +250,90 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// Runs `runs` on `--jobs` workers, the costliest first; each run's strength, or its error,
+/// or `None` where it did not start (after a failure), in the runs' order.
+fn run_budget(args: &TensileArgs, runs: &[Prepared]) -> Vec<Option<Result<f64, CliError>>> {
+    use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let jobs = args
+        .jobs
+        .unwrap_or(cores / args.threads)
+        .clamp(1, runs.len().max(1));
+    // The costliest start first (twice the particles, half the step or speed: about twice a
+    // run), so that the last run to start is a short one.
+    let mut order: Vec<usize> = (0..runs.len()).collect();
+    let doubled = |k: &usize| matches!(runs[*k].3.part, Part::Size | Part::TimeStep | Part::Speed);
+    order.sort_by_key(|k| !doubled(k));
+    let (next, failed) = (AtomicUsize::new(0), AtomicBool::new(false));
+    let results: std::sync::Mutex<Vec<Option<Result<f64, CliError>>>> =
+        std::sync::Mutex::new((0..runs.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..jobs {
+            s.spawn(|| loop {
+                if failed.load(Ordering::SeqCst) {
+                    return;
+                }
+                let Some(&k) = order.get(next.fetch_add(1, Ordering::SeqCst)) else {
+                    return;
+                };
+                let (scene, text, out, run) = &runs[k];
+                if !args.quiet {
+                    eprintln!(
+                        "error budget: run {} of {} started: {}",
+                        k + 1,
+                        runs.len(),
+                        run.name
+                    );
+                }
+                let t = Instant::now();
+                let result = run_into(scene, text, out, args, true).and_then(|o| {
+                    o.tensile
+                        .map(|t| t.curve.strength)
+                        .ok_or_else(|| built_in("no tensile phase ran"))
+                });
+                match &result {
+                    Ok(s) if !args.quiet => eprintln!(
+                        "error budget: run {} of {} done: {} gives {s:.4e} Pa in {:.1} s",
+                        k + 1,
+                        runs.len(),
+                        run.name,
+                        t.elapsed().as_secs_f64()
+                    ),
+                    Ok(_) => {}
+                    Err(_) => failed.store(true, Ordering::SeqCst),
+                }
+                results.lock().expect("no budget worker panics")[k] = Some(result);
+            });
+        }
+    });
+    results.into_inner().expect("no budget worker panics")
+}
+
 /// A budget run ready to go: its scene, text, folder and what it measures.
 type Prepared = (Scene, String, PathBuf, BudgetRun);
 
-/// Runs the budget's runs into their folders (`--out/budget/<name>`), one after the other,
-/// and writes the budget to `budget.json` and into `tensile.json` (as `budget`).
+/// Runs the budget's runs into their folders (`--out/budget/<name>`), `--jobs` at once,
+/// and writes the budget to `budget.json` and into `tensile.json` (as `budget`). A failed run
+/// stops the start of others; the first failure in the budget's order is the error.
 fn measure_budget(args: &TensileArgs, runs: &[Prepared], strength: f64) -> Result<ErrorBudget, CliError> {
+    let results = run_budget(args, runs);
     let mut strengths = Vec::new();
-    for (k, (scene, text, out, run)) in runs.iter().enumerate() {
-        if !args.quiet {
-            eprintln!("error budget: run {} of {}: {}", k + 1, runs.len(), run.name);
+    for (result, (_, _, out, run)) in results.iter().zip(runs) {
+        match result {
+            Some(Ok(s)) => strengths.push((run, *s)),
+            Some(Err(_)) => {}
+            None if results.iter().any(|r| matches!(r, Some(Err(_)))) => {}
+            None => {
+                return Err(built_in(&format!(
+                    "budget run {} ({}) did not run",
+                    run.name,
+                    out.display()
+                )))
+            }
         }
-        let outcome = run_into(scene, text, out, args, true)?;
-        let tensile = outcome.tensile.ok_or_else(|| built_in("no tensile phase ran"))?;
-        strengths.push((run, tensile.curve.strength));
+    }
+    if let Some(e) = results.into_iter().find_map(|r| r.and_then(Result::err)) {
+        return Err(e);
     }
     let budget = ErrorBudget::from_runs(strength, &strengths).map_err(|e| CliError::Failure(anyhow!(e)))?;
     let text = serde_json::to_string_pretty(&budget).map_err(|e| CliError::Failure(anyhow!(e)))?;

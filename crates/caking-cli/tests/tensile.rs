@@ -308,6 +308,9 @@ fn budget_parts_come_from_the_runs_they_name() {
         "--budget",
         "--packings",
         "2",
+        // Two budget runs at once (each run is independent: the parts cannot depend on it).
+        "--jobs",
+        "2",
         // The seed's law, so that the budget has its law part (the exact law has none).
         "--law",
         "toroidal",
