@@ -26,13 +26,22 @@ pub const LAW_CAMPAIGN: &str = include_str!("../../campaigns/study-law.toml");
 /// The REV-size study's.
 pub const SIZE_CAMPAIGN: &str = include_str!("../../campaigns/study-size.toml");
 
+/// The speed study's file name, relative to the repository.
+pub const SPEED_CAMPAIGN_NAME: &str = "campaigns/study-speed.toml";
+/// The time-step study's.
+pub const DT_CAMPAIGN_NAME: &str = "campaigns/study-dt.toml";
+/// The bridge-law study's.
+pub const LAW_CAMPAIGN_NAME: &str = "campaigns/study-law.toml";
+/// The REV-size study's.
+pub const SIZE_CAMPAIGN_NAME: &str = "campaigns/study-size.toml";
+
 /// The files' names (relative to the repository) and built-in texts: speed, time step,
 /// law, size.
 pub const STUDY_CAMPAIGNS: [(&str, &str); 4] = [
-    ("campaigns/study-speed.toml", SPEED_CAMPAIGN),
-    ("campaigns/study-dt.toml", DT_CAMPAIGN),
-    ("campaigns/study-law.toml", LAW_CAMPAIGN),
-    ("campaigns/study-size.toml", SIZE_CAMPAIGN),
+    (SPEED_CAMPAIGN_NAME, SPEED_CAMPAIGN),
+    (DT_CAMPAIGN_NAME, DT_CAMPAIGN),
+    (LAW_CAMPAIGN_NAME, LAW_CAMPAIGN),
+    (SIZE_CAMPAIGN_NAME, SIZE_CAMPAIGN),
 ];
 
 /// Checks that `runs` are, in order, the scenes [`rev_scene`] builds for `specs`, on

@@ -41,13 +41,27 @@ impl Table {
 
     /// Writes the table as CSV (full precision), creating parent folders.
     pub fn write_csv(&self, path: &Path) -> Result<()> {
+        self.write_csv_with(path, &[], &vec![Vec::new(); self.rows.len()])
+    }
+
+    /// Writes the table as CSV (full precision), each row followed by its text cells of
+    /// `extra` under the columns `extra_columns` (one row of `extra` per row of the table,
+    /// each as long as `extra_columns`), creating parent folders.
+    pub fn write_csv_with(&self, path: &Path, extra_columns: &[&str], extra: &[Vec<String>]) -> Result<()> {
+        assert_eq!(extra.len(), self.rows.len(), "one row of text cells per row");
         if let Some(dir) = path.parent() {
             std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         }
         let mut w = csv::Writer::from_path(path).with_context(|| format!("writing {}", path.display()))?;
-        w.write_record(&self.columns)?;
-        for row in &self.rows {
-            w.write_record(row.iter().map(|v| format!("{v:e}")))?;
+        w.write_record(
+            self.columns
+                .iter()
+                .map(String::as_str)
+                .chain(extra_columns.iter().copied()),
+        )?;
+        for (row, cells) in self.rows.iter().zip(extra) {
+            assert_eq!(cells.len(), extra_columns.len(), "one text cell per text column");
+            w.write_record(row.iter().map(|v| format!("{v:e}")).chain(cells.iter().cloned()))?;
         }
         w.flush()?;
         Ok(())
@@ -64,6 +78,11 @@ impl Table {
         }
         out
     }
+}
+
+/// A CSV cell of a number that may be absent: full precision, or empty where absent.
+pub fn optional_cell(value: Option<f64>) -> String {
+    value.map_or(String::new(), |v| format!("{v:e}"))
 }
 
 /// `value` in scientific notation with `digits` significant figures (`-0` printed as `0`).
