@@ -16,6 +16,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use caking_scene::campaign::Campaign;
 
+use crate::fig7_budget::{self, SaturationBudget, StudyStrengths};
 use crate::plot::{line_plot, Curve, PlotSpec};
 use crate::report::{Check, Report};
 use crate::studies::{mean_std, Job, Law, Outcome, Rest, RevOutcome, RevSpec};
@@ -259,6 +260,13 @@ pub struct SaturationRow {
     pub wall_time_s: f64,
 }
 
+impl SaturationRow {
+    /// Standard error of the mean strength: std / sqrt(packings) [Pa] (0 with one packing).
+    pub fn standard_error(&self) -> f64 {
+        self.std / (self.strengths.len() as f64).sqrt()
+    }
+}
+
 /// Groups the runs (seed-major, six saturations per seed, as [`Fig7Config::jobs`]) by
 /// saturation.
 pub fn saturation_rows(runs: &[&RevOutcome], seeds: usize) -> Vec<SaturationRow> {
@@ -288,8 +296,9 @@ pub fn saturation_rows(runs: &[&RevOutcome], seeds: usize) -> Vec<SaturationRow>
 
 /// `strength.csv`: per saturation the mean over the packings of the strength, Rumpf, k, F
 /// and the wall time, then the packing count with the sample standard deviation between
-/// packings and the standard error of the mean (std / sqrt(packings); 0 with one packing).
-fn strength_table(rows: &[SaturationRow]) -> Table {
+/// packings and the standard error of the mean (std / sqrt(packings); 0 with one packing),
+/// then the other parts of the error budget ([`crate::fig7_budget::CSV_COLUMNS`]).
+fn write_strength_csv(path: &Path, rows: &[SaturationRow], budget: &[SaturationBudget]) -> Result<()> {
     let mut strength = Table::new(&[
         "saturation",
         "peak_stress_pa",
@@ -303,7 +312,6 @@ fn strength_table(rows: &[SaturationRow]) -> Table {
         "standard_error_pa",
     ]);
     for r in rows {
-        let n = r.strengths.len() as f64;
         strength.push(vec![
             r.saturation,
             r.mean,
@@ -312,23 +320,26 @@ fn strength_table(rows: &[SaturationRow]) -> Table {
             r.coordination,
             r.force,
             r.wall_time_s,
-            n,
+            r.strengths.len() as f64,
             r.std,
-            r.std / n.sqrt(),
+            r.standard_error(),
         ]);
     }
-    strength
+    let cells: Vec<Vec<String>> = budget.iter().map(fig7_budget::csv_cells).collect();
+    strength.write_csv_with(path, &fig7_budget::CSV_COLUMNS, &cells)
 }
 
 /// Figure 7 with Rumpf from the outcomes of [`Fig7Config::jobs`] (same order): writes
-/// `out/fig7/strength.csv` (means over the packings), `strength_by_seed.csv`, one curve
-/// CSV per saturation and packing, `speed.csv`, the plots, and adds the checks and the
-/// section to `report`.
+/// `out/fig7/strength.csv` (means over the packings, with the error budget from `studies`,
+/// the strengths of this run's studies, [`crate::fig7_budget`]; `None`: its study parts are
+/// absent), `strength_by_seed.csv`, one curve CSV per saturation and packing, `speed.csv`,
+/// the plots, and adds the checks and the section to `report`.
 pub fn figure7_section(
     out: &Path,
     report: &mut Report,
     cfg: &Fig7Config,
     outcomes: &[Outcome],
+    studies: Option<&StudyStrengths>,
 ) -> Result<()> {
     let runs: Vec<&RevOutcome> = outcomes
         .iter()
@@ -340,8 +351,8 @@ pub fn figure7_section(
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let rows = saturation_rows(main, n_seeds);
 
-    let strength = strength_table(&rows);
-    strength.write_csv(&dir.join("strength.csv"))?;
+    let budget = fig7_budget::budget(cfg, studies);
+    write_strength_csv(&dir.join("strength.csv"), &rows, &budget)?;
     let mut by_seed = Table::new(&[
         "seed",
         "saturation",
@@ -580,33 +591,8 @@ pub fn figure7_section(
             r.wall_time_s
         ));
     }
-    // Scatter against the gain between neighbouring saturations.
-    body.push_str(
-        "\nScatter between packings against the gain between neighbouring saturations (mean \
-         strengths; `resolved` when the gain exceeds twice the standard error of the difference, \
-         sqrt(std_a^2 + std_b^2) / sqrt(packings)):\n\n\
-         | from [%] | to [%] | gain of the mean | std between packings (relative, larger of the two) | resolved |\n|---|---|---|---|---|\n",
-    );
-    for w in rows.windows(2) {
-        let gain = w[1].mean / w[0].mean - 1.0;
-        let rel = (w[0].std / w[0].mean).max(w[1].std / w[1].mean);
-        let se = ((w[0].std.powi(2) + w[1].std.powi(2)) / n_seeds as f64).sqrt();
-        let resolved = n_seeds > 1 && (w[1].mean - w[0].mean) > 2.0 * se;
-        body.push_str(&format!(
-            "| {:.2} | {:.2} | {:+.1} % | {:.1} % | {} |\n",
-            100.0 * w[0].saturation,
-            100.0 * w[1].saturation,
-            100.0 * gain,
-            100.0 * rel,
-            if n_seeds < 2 {
-                "one packing"
-            } else if resolved {
-                "yes"
-            } else {
-                "no"
-            }
-        ));
-    }
+    body.push_str(&fig7_budget::report_md(&rows, &budget));
+    body.push_str(&scatter_md(&rows, n_seeds));
     body.push_str(&format!(
         "\nSpeed check (packing {}, nu = {:.2} %):\n\n| speed [m/s] | peak [Pa] | inertial number | wall time [s] |\n|---|---|---|---|\n",
         cfg.seeds[0],
@@ -623,7 +609,7 @@ pub fn figure7_section(
     }
     body.push_str(
         "\n![tensile curves](fig7/curves.svg)\n\n![strength](fig7/strength.svg)\n\n\
-         Series: `fig7/strength.csv` (means over the packings), `fig7/strength_by_seed.csv`, \
+         Series: `fig7/strength.csv` (means over the packings, with the error budget's parts), `fig7/strength_by_seed.csv`, \
          `fig7/curve_nu_*.csv` (first packing; `_seed_N` for the others), `fig7/speed.csv`.\n",
     );
     report.section(
@@ -631,4 +617,36 @@ pub fn figure7_section(
         &body,
     );
     Ok(())
+}
+
+/// The table of the scatter between packings against the gain between neighbouring
+/// saturations.
+fn scatter_md(rows: &[SaturationRow], n_seeds: usize) -> String {
+    let mut md = String::from(
+        "\nScatter between packings against the gain between neighbouring saturations (mean \
+         strengths; `resolved` when the gain exceeds twice the standard error of the difference, \
+         sqrt(std_a^2 + std_b^2) / sqrt(packings)):\n\n\
+         | from [%] | to [%] | gain of the mean | std between packings (relative, larger of the two) | resolved |\n|---|---|---|---|---|\n",
+    );
+    for w in rows.windows(2) {
+        let gain = w[1].mean / w[0].mean - 1.0;
+        let rel = (w[0].std / w[0].mean).max(w[1].std / w[1].mean);
+        let se = ((w[0].std.powi(2) + w[1].std.powi(2)) / n_seeds as f64).sqrt();
+        let resolved = n_seeds > 1 && (w[1].mean - w[0].mean) > 2.0 * se;
+        md.push_str(&format!(
+            "| {:.2} | {:.2} | {:+.1} % | {:.1} % | {} |\n",
+            100.0 * w[0].saturation,
+            100.0 * w[1].saturation,
+            100.0 * gain,
+            100.0 * rel,
+            if n_seeds < 2 {
+                "one packing"
+            } else if resolved {
+                "yes"
+            } else {
+                "no"
+            }
+        ));
+    }
+    md
 }

@@ -6,6 +6,7 @@ pub mod accuracy;
 pub mod bridge_figures;
 pub mod failure_plane;
 pub mod fig7;
+pub mod fig7_budget;
 pub mod peers;
 pub mod plot;
 pub mod report;

@@ -19,6 +19,7 @@ use anyhow::{Context, Result};
 use crate::fig7::{
     figure7_section, Fig7Config, DEFAULT_DT, DEFAULT_PARTICLES, DEFAULT_VELOCITY, NU_REF, SEEDS,
 };
+use crate::fig7_budget::StudyStrengths;
 use crate::plot::{line_plot, Curve, PlotSpec};
 use crate::report::{Check, Report};
 use crate::studies::{
@@ -213,14 +214,8 @@ impl StudyConfig {
     }
 }
 
-fn revs(outcomes: &[Outcome]) -> Result<Vec<&RevOutcome>> {
-    outcomes
-        .iter()
-        .map(|o| o.rev().context("a tensile run"))
-        .collect()
-}
-
-fn pct(x: f64) -> String {
+/// A relative change as a signed percentage, two decimals.
+pub(crate) fn pct(x: f64) -> String {
     format!("{:+.2} %", 100.0 * x)
 }
 
@@ -235,21 +230,13 @@ pub fn studies_section(
 ) -> Result<()> {
     let dir = out.join("studies");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-    let n_speed = cfg.speeds.len();
-    let n_dt = cfg.dt_factors.len();
-    let n_energy = cfg.energy_dt_factors.len();
-    let n_law = Law::ALL.len() * cfg.law_saturations.len();
-    let (speed_o, rest) = outcomes.split_at(n_speed);
-    let (dt_o, rest) = rest.split_at(n_dt + n_energy);
-    let (law_o, size_o) = rest.split_at(n_law);
-    let speed = revs(speed_o)?;
-    let dt_runs = revs(&dt_o[..n_dt])?;
-    let energy: Vec<&EnergyOutcome> = dt_o[n_dt..]
-        .iter()
-        .map(|o| o.energy().context("an energy run"))
-        .collect::<Result<_>>()?;
-    let laws = revs(law_o)?;
-    let sizes = revs(size_o)?;
+    let crate::fig7_budget::StudyOutcomes {
+        speed,
+        dt: dt_runs,
+        energy,
+        law: laws,
+        size: sizes,
+    } = cfg.split(outcomes)?;
     let mut checks = Vec::new();
     let mut md = String::new();
 
@@ -988,7 +975,15 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
         .fold(0.0, f64::max)
         * calibration;
     let other_hours = (other_cost / workers as f64).max(other_longest) / measured_rate / 3600.0;
-    figure7_section(out, report, &fig7, &outcomes[..f_jobs.len()])?;
+    // The studies' strengths, for figure 7's error budget.
+    let strengths = if fig7_only {
+        None
+    } else {
+        Some(StudyStrengths::from_outcomes(
+            &studies.split(&outcomes[f_jobs.len()..])?,
+        ))
+    };
+    figure7_section(out, report, &fig7, &outcomes[..f_jobs.len()], strengths.as_ref())?;
     crate::failure_plane::sections(&out.join("fig7"), report, &fig7, &outcomes[..f_jobs.len()])?;
     if !fig7_only {
         studies_section(out, report, &studies, &outcomes[f_jobs.len()..])?;

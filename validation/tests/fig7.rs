@@ -1,7 +1,8 @@
 //! The figure-7 pipeline on a small REV: one packing, two saturations (1x and 20x the
 //! seed's 0.64 %), the strength rises with the liquid (seed fig. 7), Rumpf uses the run's
 //! own k and F, and the curve table holds every sample; and the whole figure-7 section on
-//! tiny REVs writes `strength.csv` with exactly the issue's columns.
+//! tiny REVs writes `strength.csv` with exactly the issue's columns (the error budget's
+//! study parts absent when no study ran).
 
 use std::f64::consts::PI;
 
@@ -60,16 +61,25 @@ fn strength_rises_with_saturation_and_rumpf_uses_the_runs_statistics() {
     assert!(strengths[1] > strengths[0], "{strengths:?}");
 }
 
-/// A figure-7 CSV with this `header`, one row per saturation, as numbers.
-fn read_table(path: &std::path::Path, header: &str) -> Vec<Vec<f64>> {
-    let csv = std::fs::read_to_string(path).unwrap();
-    let mut lines = csv.lines();
-    assert_eq!(lines.next().unwrap(), header);
-    let rows: Vec<Vec<f64>> = lines
-        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+/// A figure-7 CSV with this `header`, one row per saturation, as text cells.
+fn read_cells(path: &std::path::Path, header: &str) -> Vec<Vec<String>> {
+    let mut reader = csv::Reader::from_path(path).unwrap();
+    let columns: Vec<&str> = reader.headers().unwrap().iter().collect();
+    assert_eq!(columns.join(","), header);
+    let rows: Vec<Vec<String>> = reader
+        .records()
+        .map(|r| r.unwrap().iter().map(str::to_string).collect())
         .collect();
     assert_eq!(rows.len(), MULTIPLES.len());
     rows
+}
+
+/// A figure-7 CSV with this `header`, one row per saturation, as numbers.
+fn read_table(path: &std::path::Path, header: &str) -> Vec<Vec<f64>> {
+    read_cells(path, header)
+        .iter()
+        .map(|r| r.iter().map(|x| x.parse().unwrap()).collect())
+        .collect()
 }
 
 /// The section on 40-particle REVs (two packings): `strength.csv` has exactly the columns
@@ -93,13 +103,26 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     let outcomes = run_jobs(&jobs, 2, false).unwrap();
     let dir = std::env::temp_dir().join(format!("caking-fig7-test-{}", std::process::id()));
     let mut report = Report::default();
-    figure7_section(&dir, &mut report, &cfg, &outcomes).unwrap();
+    // No studies ran: the error budget's study parts are absent.
+    figure7_section(&dir, &mut report, &cfg, &outcomes, None).unwrap();
     caking_validation::failure_plane::sections(&dir.join("fig7"), &mut report, &cfg, &outcomes).unwrap();
-    let rows = read_table(
+    let cells = read_cells(
         &dir.join("fig7/strength.csv"),
         "saturation,peak_stress_pa,rumpf_k_pa,rumpf_eps_pa,coordination,mean_bridge_force_n,wall_time_s,\
-         packings,std_pa,standard_error_pa",
+         packings,std_pa,standard_error_pa,dt_part_percent,dt_source,speed_part_percent,speed_source,\
+         size_part_percent,size_source,law_part_percent,law_source",
     );
+    for row in &cells {
+        for part in row[10..].chunks(2) {
+            assert_eq!(part[0], "", "{row:?}");
+            assert!(part[1].starts_with("not measured in this run: the "), "{row:?}");
+            assert!(part[1].ends_with(".toml) did not run"), "{row:?}");
+        }
+    }
+    let rows: Vec<Vec<f64>> = cells
+        .iter()
+        .map(|r| r[..10].iter().map(|x| x.parse().unwrap()).collect())
+        .collect();
     for (m, row) in rows.iter().enumerate() {
         // Saturation m of packing s is job s * 6 + m; the row holds the plain mean.
         let a = outcomes[m].rev().unwrap().strength();
@@ -149,5 +172,12 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     let expected = 0.5 * (free0.curve.samples[0].cross_section + free1.curve.samples[0].cross_section);
     assert!((start - expected).abs() <= 1e-12 * strength.abs(), "{first:?}");
     assert!((strength / (0.5 * (free0.strength() + free1.strength())) - 1.0).abs() < 1e-12);
+    // The report's budget line of every saturation says the study parts are absent.
+    report.write(&dir.join("REPORT.md"), "test").unwrap();
+    let md = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    let absent = "(packings) (dt not measured in this run) (speed not measured in this run) \
+                  (size not measured in this run) (law not measured in this run)";
+    assert_eq!(md.matches(absent).count(), MULTIPLES.len(), "{md}");
+    assert!(!md.contains("NaN"));
     let _ = std::fs::remove_dir_all(&dir);
 }

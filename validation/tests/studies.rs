@@ -3,7 +3,8 @@
 //! run the bits of the conservative run stepped by hand; the job pool gives the sequential
 //! results in job order and runs identical jobs once, the energy error of the conservative REV falls with the
 //! time step as velocity Verlet's should, the other laws run, the helpers match hand
-//! values, and the studies section writes its tables and plots.
+//! values, and the studies section writes its tables and plots (and figure 7's budget reads
+//! the studies' runs in their order).
 
 use caking_capillary::closed_form::WillettNumeric;
 use caking_capillary::tabulated::TabulatedExact;
@@ -20,6 +21,7 @@ use caking_engine::{
 use caking_packing::Packing;
 use caking_scene::seed::rev_tensile;
 use caking_validation::fig7::NU_REF;
+use caking_validation::fig7_budget::{Measured, StudyStrengths};
 use caking_validation::report::Report;
 use caking_validation::studies::{
     cheapest_within, critical_step, inertial_number, mean_std, run_energy, run_job, run_jobs, run_rev_on,
@@ -405,6 +407,17 @@ fn studies_section_writes_tables_plots_and_defaults() {
     let dir = std::env::temp_dir().join(format!("caking-studies-test-{}", std::process::id()));
     let mut report = Report::default();
     studies_section(&dir, &mut report, &cfg, &outcomes).unwrap();
+    // Figure 7's budget reads each study's tensile runs, in the order of its jobs.
+    let strengths = StudyStrengths::from_outcomes(&cfg.split(&outcomes).unwrap());
+    let jobs_of = |m: &[Measured]| m.iter().map(|m| Job::Rev(m.spec.clone())).collect::<Vec<_>>();
+    assert_eq!(jobs_of(&strengths.speed), cfg.speed_jobs());
+    assert_eq!(jobs_of(&strengths.dt), cfg.dt_jobs()[..cfg.dt_factors.len()]);
+    assert_eq!(jobs_of(&strengths.law), cfg.law_jobs());
+    assert_eq!(jobs_of(&strengths.size), cfg.size_jobs());
+    let size_start = jobs.len() - strengths.size.len();
+    for (k, m) in strengths.size.iter().enumerate() {
+        assert_eq!(m.strength, outcomes[size_start + k].rev().unwrap().strength());
+    }
     for f in [
         "speed.csv",
         "speed.svg",
