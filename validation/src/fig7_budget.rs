@@ -6,7 +6,8 @@
 //! Each part is (refined - default) / default of a strength the study measured: "default" the
 //! study's run at figure 7's setting, "refined" its run at the refined one, so a positive part
 //! says that the converged strength is that much higher. Time step and speed: the study's
-//! step (speed) below figure 7's nearest to half of it (in ratio). Size: the mean over the
+//! step (speed) below figure 7's nearest to half of it (in ratio); the source also gives the
+//! change to the study's most refined run. Size: the mean over the
 //! packings of the largest size the study ran against the mean at figure 7's size. Law: the
 //! tabulated exact Young-Laplace bridge against the seed's toroidal law, at the saturation the
 //! law study ran nearest to the row's (in ratio, the lower on a tie). The studies run on their
@@ -226,7 +227,8 @@ fn same(a: f64, b: f64) -> bool {
 }
 
 /// The part of a setting refined downwards (time step, speed): the run at figure 7's
-/// `default` against the run below it nearest to half of it, in ratio.
+/// `default` against the run below it nearest to half of it, in ratio; the source adds what
+/// the study's most refined run gives, where that is another run.
 fn halved_part(
     study: Study,
     runs: &[Measured],
@@ -252,12 +254,25 @@ fn halved_part(
             study.title()
         ));
     };
+    // The study's most refined run, for the reader to see how far the halving is from it.
+    let finest = runs
+        .iter()
+        .min_by(|a, b| setting(&a.spec).total_cmp(&setting(&b.spec)))
+        .filter(|m| !std::ptr::eq(*m, refined))
+        .map(|m| (setting(&m.spec), m.strength / base.strength - 1.0))
+        .filter(|(_, r)| r.is_finite())
+        .map_or(String::new(), |(x, r)| {
+            format!(
+                " (the study's most refined {what}, {x:e} {unit}, gives {})",
+                pct(r)
+            )
+        });
     Part::measured(
         study,
         base.strength,
         refined.strength,
         format!(
-            "{what} {:e} {unit} against figure 7's {default:e} {unit}",
+            "{what} {:e} {unit} against figure 7's {default:e} {unit}{finest}",
             setting(&refined.spec)
         ),
         &base.spec,

@@ -147,12 +147,20 @@ fn each_part_is_the_relative_change_between_the_runs_its_source_names() {
         }
         let source = |s: Study| part(row, s).source.as_str();
         assert!(
-            source(Study::TimeStep).starts_with("the time-step study (campaigns/study-dt.toml): dt 1.25e-9 s against figure 7's 2.5e-9 s; 1000 particles, packing 1, nu 2.56 %, 0.1 m/s"),
+            source(Study::TimeStep).starts_with(&format!(
+                "the time-step study (campaigns/study-dt.toml): dt 1.25e-9 s against figure 7's 2.5e-9 s \
+                 (the study's most refined dt, 6.25e-10 s, gives {:+.2} %); 1000 particles, packing 1, nu 2.56 %, 0.1 m/s",
+                100.0 * (14_050.0 / 14_300.0 - 1.0)
+            )),
             "{}",
             source(Study::TimeStep)
         );
         assert!(
-            source(Study::Speed).starts_with("the speed study (campaigns/study-speed.toml): speed 3e-2 m/s against figure 7's 1e-1 m/s; 100 particles"),
+            source(Study::Speed).starts_with(&format!(
+                "the speed study (campaigns/study-speed.toml): speed 3e-2 m/s against figure 7's 1e-1 m/s \
+                 (the study's most refined speed, 1e-4 m/s, gives {:+.2} %); 100 particles",
+                100.0 * (9_000.0 / 9_300.0 - 1.0)
+            )),
             "{}",
             source(Study::Speed)
         );
