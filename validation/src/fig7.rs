@@ -351,7 +351,20 @@ pub fn figure7_section(
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     let rows = saturation_rows(main, n_seeds);
 
-    let budget = fig7_budget::budget(cfg, studies);
+    // Speed check on the first packing.
+    let reference = main
+        .iter()
+        .find(|r| r.spec.saturation == cfg.check_saturation && r.spec.seed == cfg.seeds[0])
+        .context("the check saturation is one of the six")?;
+    let measured = |r: &RevOutcome| fig7_budget::Measured {
+        spec: r.spec.clone(),
+        strength: r.strength(),
+    };
+    let own_speed = checks.first().map(|c| fig7_budget::SpeedCheck {
+        default: measured(reference),
+        slower: measured(c),
+    });
+    let budget = fig7_budget::budget(cfg, studies, own_speed.as_ref());
     write_strength_csv(&dir.join("strength.csv"), &rows, &budget)?;
     let mut by_seed = Table::new(&[
         "seed",
@@ -437,24 +450,7 @@ pub fn figure7_section(
         &strength_curves,
     )?;
 
-    // Speed check on the first packing.
-    let reference = main
-        .iter()
-        .find(|r| r.spec.saturation == cfg.check_saturation && r.spec.seed == cfg.seeds[0])
-        .context("the check saturation is one of the six")?;
-    let mut speed_rows: Vec<&RevOutcome> = vec![reference];
-    speed_rows.extend(checks.iter().take(1));
-    speed_rows.sort_by(|a, b| a.spec.velocity.total_cmp(&b.spec.velocity));
-    let mut speed = Table::new(&["velocity_m_s", "peak_stress_pa", "inertial_number", "wall_time_s"]);
-    for run in &speed_rows {
-        speed.push(vec![
-            run.spec.velocity,
-            run.strength(),
-            run.inertial_number(),
-            run.wall_time_s,
-        ]);
-    }
-    speed.write_csv(&dir.join("speed.csv"))?;
+    let speed_rows = write_speed_csv(&dir.join("speed.csv"), reference, checks.first().copied())?;
     let check_run = checks.first().copied().unwrap_or(reference);
     let speed_diff = (reference.strength() / check_run.strength() - 1.0).abs();
 
@@ -617,6 +613,29 @@ pub fn figure7_section(
         &body,
     );
     Ok(())
+}
+
+/// `speed.csv`: figure 7's run at the check saturation on the first packing and the speed
+/// check's run, by speed; returns them in that order.
+fn write_speed_csv<'a>(
+    path: &Path,
+    reference: &'a RevOutcome,
+    check: Option<&'a RevOutcome>,
+) -> Result<Vec<&'a RevOutcome>> {
+    let mut speed_rows: Vec<&RevOutcome> = vec![reference];
+    speed_rows.extend(check);
+    speed_rows.sort_by(|a, b| a.spec.velocity.total_cmp(&b.spec.velocity));
+    let mut speed = Table::new(&["velocity_m_s", "peak_stress_pa", "inertial_number", "wall_time_s"]);
+    for run in &speed_rows {
+        speed.push(vec![
+            run.spec.velocity,
+            run.strength(),
+            run.inertial_number(),
+            run.wall_time_s,
+        ]);
+    }
+    speed.write_csv(path)?;
+    Ok(speed_rows)
 }
 
 /// The table of the scatter between packings against the gain between neighbouring

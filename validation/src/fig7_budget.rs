@@ -1,7 +1,9 @@
 //! The error budget of figure 7's strengths: besides the scatter over the packings (the
 //! standard error of the mean, in [`crate::fig7`]), the parts that the accuracy/cost studies
 //! ([`crate::studies_report`]) measured in the same validate run: time step, pull speed, REV
-//! size, and the bridge law against the exact bridge.
+//! size, and the bridge law against the exact bridge. The speed part comes from figure 7's
+//! own speed check where it ran (half figure 7's speed on its own REV), the speed study's
+//! value then in its source.
 //!
 //! Each part is (refined - default) / default of a strength the study measured: "default" the
 //! study's run at figure 7's setting, "refined" its run at the refined one, so a positive part
@@ -80,6 +82,16 @@ pub struct Measured {
     pub spec: RevSpec,
     /// Its strength [Pa].
     pub strength: f64,
+}
+
+/// Figure 7's own speed check: its run at the check saturation on the first packing at
+/// figure 7's speed, and the same run at the check's slower speed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpeedCheck {
+    /// The run at figure 7's speed.
+    pub default: Measured,
+    /// The run at the slower speed.
+    pub slower: Measured,
 }
 
 /// The strengths of the studies' tensile runs in one validate run, by study; an empty list
@@ -360,6 +372,34 @@ fn law_part(runs: &[Measured], saturation: f64) -> Part {
     )
 }
 
+/// The speed part from figure 7's own speed check, on figure 7's REV; the source adds what
+/// the speed study gives (`study`, its part), where it ran. `None` where the check is not
+/// slower than figure 7's speed or gave no finite part.
+fn own_speed_part(check: &SpeedCheck, study: Option<&Part>) -> Option<Part> {
+    let (d, s) = (&check.default, &check.slower);
+    let relative = s.strength / d.strength - 1.0;
+    if !(s.spec.velocity < d.spec.velocity && d.strength > 0.0 && relative.is_finite()) {
+        return None;
+    }
+    let also = study.filter(|p| p.relative.is_some()).map_or(String::new(), |p| {
+        format!(
+            "; {} gives {} ({})",
+            Study::Speed.title(),
+            pct(p.relative.unwrap_or_default()),
+            p.source
+        )
+    });
+    Some(Part {
+        relative: Some(relative),
+        source: format!(
+            "figure 7's own speed check: {} m/s against figure 7's {} m/s on its REV ({}){also}",
+            s.spec.velocity,
+            d.spec.velocity,
+            conditions(&d.spec, Study::Speed)
+        ),
+    })
+}
+
 /// The budget of one saturation of figure 7.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SaturationBudget {
@@ -370,8 +410,14 @@ pub struct SaturationBudget {
 }
 
 /// The budget of each of figure 7's saturations ([`MULTIPLES`] x [`NU_REF`]) from the
-/// studies of this run (`None`: they did not run).
-pub fn budget(cfg: &Fig7Config, studies: Option<&StudyStrengths>) -> Vec<SaturationBudget> {
+/// studies of this run (`None`: they did not run) and, for the speed part, figure 7's own
+/// speed check where it ran slower than figure 7 (it is measured on figure 7's REV; the
+/// speed study's part is then given in its source).
+pub fn budget(
+    cfg: &Fig7Config,
+    studies: Option<&StudyStrengths>,
+    own_speed: Option<&SpeedCheck>,
+) -> Vec<SaturationBudget> {
     MULTIPLES
         .iter()
         .map(|m| {
@@ -380,14 +426,21 @@ pub fn budget(cfg: &Fig7Config, studies: Option<&StudyStrengths>) -> Vec<Saturat
                 saturation: nu,
                 parts: Study::ALL.map(|study| {
                     let runs = studies.map_or(&[][..], |s| s.runs(study));
-                    if runs.is_empty() {
-                        return Part::absent(format!("{} did not run", study.title()));
-                    }
-                    match study {
-                        Study::TimeStep => halved_part(study, runs, cfg.dt, |s| s.dt, "s"),
-                        Study::Speed => halved_part(study, runs, cfg.velocity, |s| s.velocity, "m/s"),
-                        Study::Size => size_part(runs, cfg.particles),
-                        Study::Law => law_part(runs, nu),
+                    let from_study = if runs.is_empty() {
+                        Part::absent(format!("{} did not run", study.title()))
+                    } else {
+                        match study {
+                            Study::TimeStep => halved_part(study, runs, cfg.dt, |s| s.dt, "s"),
+                            Study::Speed => halved_part(study, runs, cfg.velocity, |s| s.velocity, "m/s"),
+                            Study::Size => size_part(runs, cfg.particles),
+                            Study::Law => law_part(runs, nu),
+                        }
+                    };
+                    match (study, own_speed) {
+                        (Study::Speed, Some(check)) => {
+                            own_speed_part(check, Some(&from_study)).unwrap_or(from_study)
+                        }
+                        _ => from_study,
                     }
                 }),
             }

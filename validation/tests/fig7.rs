@@ -103,7 +103,8 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     let outcomes = run_jobs(&jobs, 2, false).unwrap();
     let dir = std::env::temp_dir().join(format!("caking-fig7-test-{}", std::process::id()));
     let mut report = Report::default();
-    // No studies ran: the error budget's study parts are absent.
+    // No studies ran: the error budget's study parts are absent, but the speed part, which
+    // figure 7's own speed check gives.
     figure7_section(&dir, &mut report, &cfg, &outcomes, None).unwrap();
     caking_validation::failure_plane::sections(&dir.join("fig7"), &mut report, &cfg, &outcomes).unwrap();
     let cells = read_cells(
@@ -112,8 +113,29 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
          packings,std_pa,standard_error_pa,dt_part_percent,dt_source,speed_part_percent,speed_source,\
          size_part_percent,size_source,law_part_percent,law_source",
     );
+    // The check (job 12, half the speed) against the same packing's run at its saturation
+    // (job 2, 4 x 0.64 %), in percent.
+    let check = outcomes[2 * MULTIPLES.len()].rev().unwrap();
+    let reference = outcomes[2].rev().unwrap();
+    assert_eq!(
+        (reference.spec.saturation, reference.spec.seed),
+        (check.spec.saturation, check.spec.seed)
+    );
+    let speed_percent = 100.0 * (check.strength() / reference.strength() - 1.0);
     for row in &cells {
-        for part in row[10..].chunks(2) {
+        for (k, part) in row[10..].chunks(2).enumerate() {
+            if k == 1 {
+                let got: f64 = part[0].parse().unwrap();
+                assert!(
+                    (got - speed_percent).abs() <= 1e-12 * speed_percent.abs(),
+                    "{row:?}"
+                );
+                assert!(
+                    part[1].starts_with("figure 7's own speed check: 0.1 m/s against figure 7's 0.2 m/s"),
+                    "{row:?}"
+                );
+                continue;
+            }
             assert_eq!(part[0], "", "{row:?}");
             assert!(part[1].starts_with("not measured in this run: the "), "{row:?}");
             assert!(part[1].ends_with(".toml) did not run"), "{row:?}");
@@ -172,12 +194,16 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     let expected = 0.5 * (free0.curve.samples[0].cross_section + free1.curve.samples[0].cross_section);
     assert!((start - expected).abs() <= 1e-12 * strength.abs(), "{first:?}");
     assert!((strength / (0.5 * (free0.strength() + free1.strength())) - 1.0).abs() < 1e-12);
-    // The report's budget line of every saturation says the study parts are absent.
+    // The report's budget line of every saturation says the study parts are absent, and gives
+    // the speed check's part.
     report.write(&dir.join("REPORT.md"), "test").unwrap();
     let md = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
-    let absent = "(packings) (dt not measured in this run) (speed not measured in this run) \
-                  (size not measured in this run) (law not measured in this run)";
-    assert_eq!(md.matches(absent).count(), MULTIPLES.len(), "{md}");
+    let speed = format!("{:+.2} % (speed)", speed_percent);
+    let line = format!(
+        "(packings) (dt not measured in this run) {speed} (size not measured in this run) (law not measured in this \
+         run)"
+    );
+    assert_eq!(md.matches(&line).count(), MULTIPLES.len(), "{line}\n{md}");
     assert!(!md.contains("NaN"));
     let _ = std::fs::remove_dir_all(&dir);
 }

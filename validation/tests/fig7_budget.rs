@@ -5,7 +5,7 @@
 
 use caking_validation::fig7::{Fig7Config, MULTIPLES, NU_REF};
 use caking_validation::fig7_budget::{
-    budget, csv_cells, line, Measured, Part, SaturationBudget, Study, StudyStrengths, CSV_COLUMNS,
+    budget, csv_cells, line, Measured, Part, SaturationBudget, SpeedCheck, Study, StudyStrengths, CSV_COLUMNS,
 };
 use caking_validation::studies::{Law, RevSpec};
 
@@ -116,7 +116,7 @@ fn close(a: f64, b: f64) -> bool {
 fn each_part_is_the_relative_change_between_the_runs_its_source_names() {
     let cfg = Fig7Config::quick();
     assert_eq!((cfg.dt, cfg.velocity, cfg.particles), (DT, 0.1, 2500));
-    let b = budget(&cfg, Some(&studies()));
+    let b = budget(&cfg, Some(&studies()), None);
     assert_eq!(b.len(), MULTIPLES.len());
     // Time step: half figure 7's step against figure 7's, on the study's REV.
     let dt = 14_100.0 / 14_300.0 - 1.0;
@@ -192,7 +192,7 @@ fn each_part_is_the_relative_change_between_the_runs_its_source_names() {
 #[test]
 fn a_study_that_did_not_run_gives_an_absent_part() {
     let cfg = Fig7Config::quick();
-    for row in budget(&cfg, None) {
+    for row in budget(&cfg, None, None) {
         for p in &row.parts {
             assert_eq!(p.relative, None);
             assert!(
@@ -205,7 +205,7 @@ fn a_study_that_did_not_run_gives_an_absent_part() {
     }
     let mut some = studies();
     some.dt.clear();
-    for row in budget(&cfg, Some(&some)) {
+    for row in budget(&cfg, Some(&some), None) {
         let dt = part(&row, Study::TimeStep);
         assert_eq!(dt.relative, None);
         assert_eq!(
@@ -225,7 +225,7 @@ fn a_study_without_figure_7s_setting_or_a_refined_one_gives_an_absent_part() {
     cfg.particles = 5000;
     // A zero toroidal strength leaves no finite law part at 0.64 %.
     s.law[0].strength = 0.0;
-    let b = budget(&cfg, Some(&s));
+    let b = budget(&cfg, Some(&s), None);
     let dt = part(&b[0], Study::TimeStep);
     assert_eq!(dt.relative, None);
     assert!(
@@ -251,7 +251,7 @@ fn a_study_without_figure_7s_setting_or_a_refined_one_gives_an_absent_part() {
     }
     // Nothing slower than figure 7's speed in the speed study.
     s.speed.retain(|m| m.spec.velocity >= 0.1);
-    let speed = part(&budget(&Fig7Config::quick(), Some(&s))[0], Study::Speed).clone();
+    let speed = part(&budget(&Fig7Config::quick(), Some(&s), None)[0], Study::Speed).clone();
     assert_eq!(speed.relative, None);
     assert!(
         speed.source.contains("ran no speed below figure 7's 1e-1 m/s"),
@@ -293,4 +293,51 @@ fn the_line_and_the_csv_cells() {
         assert_eq!(CSV_COLUMNS[2 * k], format!("{}_part_percent", study.name()));
         assert_eq!(CSV_COLUMNS[2 * k + 1], format!("{}_source", study.name()));
     }
+}
+
+/// Figure 7's own speed check (half its speed, on its own REV) gives the speed part, with or
+/// without the studies; the speed study's part is then named in the source. A check that is
+/// not slower than figure 7 leaves the study's part.
+#[test]
+fn figure_7s_own_speed_check_gives_the_speed_part() {
+    let cfg = Fig7Config::quick();
+    let check = SpeedCheck {
+        default: measured(at(2500, NU), 13_224.0),
+        slower: measured(
+            RevSpec {
+                velocity: 0.05,
+                ..at(2500, NU)
+            },
+            13_361.0,
+        ),
+    };
+    let own = 13_361.0 / 13_224.0 - 1.0;
+    for studies in [None, Some(studies())] {
+        for row in budget(&cfg, studies.as_ref(), Some(&check)) {
+            let p = part(&row, Study::Speed);
+            assert!(close(p.relative.unwrap(), own), "{p:?}");
+            assert!(
+                p.source
+                    .starts_with("figure 7's own speed check: 0.05 m/s against figure 7's 0.1 m/s on its REV (2500 particles"),
+                "{}",
+                p.source
+            );
+            assert_eq!(
+                p.source
+                    .contains("the speed study (campaigns/study-speed.toml) gives -1.61 %"),
+                studies.is_some(),
+                "{}",
+                p.source
+            );
+        }
+    }
+    let not_slower = SpeedCheck {
+        slower: measured(at(2500, NU), 13_000.0),
+        ..check
+    };
+    let b = budget(&cfg, Some(&studies()), Some(&not_slower));
+    assert!(close(
+        part(&b[0], Study::Speed).relative.unwrap(),
+        9_150.0 / 9_300.0 - 1.0
+    ));
 }
