@@ -382,12 +382,9 @@ fn own_speed_part(check: &SpeedCheck, study: Option<&Part>) -> Option<Part> {
         return None;
     }
     let also = study.filter(|p| p.relative.is_some()).map_or(String::new(), |p| {
-        format!(
-            "; {} gives {} ({})",
-            Study::Speed.title(),
-            pct(p.relative.unwrap_or_default()),
-            p.source
-        )
+        let title = Study::Speed.title();
+        let what = p.source.strip_prefix(&format!("{title}: ")).unwrap_or(&p.source);
+        format!("; {title} gives {} ({what})", pct(p.relative.unwrap_or_default()))
     });
     Some(Part {
         relative: Some(relative),
