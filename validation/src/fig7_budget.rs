@@ -445,9 +445,21 @@ pub fn budget(
         .collect()
 }
 
+impl SaturationBudget {
+    /// The discretisation parts added up, dt + speed + size [-]: to first order the change of
+    /// the strength when all three are refined together (each was measured refining one
+    /// alone). `None` unless all three were measured. The law part is a model's error, not
+    /// a discretisation's, and stays apart.
+    pub fn discretisation(&self) -> Option<f64> {
+        let [dt, speed, size, _] = &self.parts;
+        Some(dt.relative? + speed.relative? + size.relative?)
+    }
+}
+
 /// The budget's columns of `strength.csv`: per part its value in percent (empty where
-/// absent) and its source.
-pub const CSV_COLUMNS: [&str; 8] = [
+/// absent) and its source, then the discretisation parts added up
+/// ([`SaturationBudget::discretisation`]).
+pub const CSV_COLUMNS: [&str; 9] = [
     "dt_part_percent",
     "dt_source",
     "speed_part_percent",
@@ -456,6 +468,7 @@ pub const CSV_COLUMNS: [&str; 8] = [
     "size_source",
     "law_part_percent",
     "law_source",
+    "discretisation_percent",
 ];
 
 /// The cells of [`CSV_COLUMNS`] for one saturation.
@@ -464,12 +477,14 @@ pub fn csv_cells(budget: &SaturationBudget) -> Vec<String> {
         .parts
         .iter()
         .flat_map(|p| [optional_cell(p.relative.map(|r| 100.0 * r)), p.source.clone()])
+        .chain([optional_cell(budget.discretisation().map(|r| 100.0 * r))])
         .collect()
 }
 
 /// One line: `13.10 kPa +- 0.21 (packings) -1.70 % (dt) +0.50 % (speed) ...`, the mean
 /// strength `mean` [Pa] with the standard error over `packings` packings, then the parts
-/// (`(dt not measured in this run)` where absent).
+/// (`(dt not measured in this run)` where absent), then their discretisation sum where
+/// measured (`; dt + speed + size +1.20 %`).
 pub fn line(mean: f64, standard_error: f64, packings: usize, budget: &SaturationBudget) -> String {
     let mut s = format!("{:.2} kPa", mean / 1e3);
     if packings > 1 {
@@ -483,6 +498,9 @@ pub fn line(mean: f64, standard_error: f64, packings: usize, budget: &Saturation
             None => format!(" ({} not measured in this run)", study.name()),
         };
     }
+    if let Some(d) = budget.discretisation() {
+        s += &format!("; dt + speed + size {}", pct(d));
+    }
     s
 }
 
@@ -493,7 +511,8 @@ pub fn report_md(rows: &[SaturationRow], budget: &[SaturationBudget]) -> String 
          relative change of the strength that the accuracy/cost studies of this run measured when one \
          setting is refined, (refined - default) / default: a positive part says the converged strength \
          is that much higher. The parts are measured on the studies' REVs, not on figure 7's (which \
-         study and settings: below); they are not added up.\n\n",
+         study and settings: below). The three discretisation parts are also given added up (to first \
+         order, refining all three together); the law part, a model's error, stays apart.\n\n",
     );
     for (r, b) in rows.iter().zip(budget) {
         md.push_str(&format!(

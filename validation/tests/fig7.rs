@@ -111,7 +111,7 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
         &dir.join("fig7/strength.csv"),
         "saturation,peak_stress_pa,rumpf_k_pa,rumpf_eps_pa,coordination,mean_bridge_force_n,wall_time_s,\
          packings,std_pa,standard_error_pa,dt_part_percent,dt_source,speed_part_percent,speed_source,\
-         size_part_percent,size_source,law_part_percent,law_source",
+         size_part_percent,size_source,law_part_percent,law_source,discretisation_percent",
     );
     // The check (job 12, half the speed) against the same packing's run at its saturation
     // (job 2, 4 x 0.64 %), in percent.
@@ -123,7 +123,9 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     );
     let speed_percent = 100.0 * (check.strength() / reference.strength() - 1.0);
     for row in &cells {
-        for (k, part) in row[10..].chunks(2).enumerate() {
+        // dt and size absent: no discretisation sum.
+        assert_eq!(row[18], "", "{row:?}");
+        for (k, part) in row[10..18].chunks(2).enumerate() {
             if k == 1 {
                 let got: f64 = part[0].parse().unwrap();
                 assert!(

@@ -273,9 +273,11 @@ fn synthetic(parts: [Option<f64>; 4]) -> SaturationBudget {
 #[test]
 fn the_line_and_the_csv_cells() {
     let b = synthetic([Some(-0.017), Some(0.005), Some(0.03), None]);
+    // dt + speed + size = -1.7 + 0.5 + 3.0 = +1.8 %.
     assert_eq!(
         line(13_100.0, 210.0, 2, &b),
-        "13.10 kPa +- 0.21 (packings) -1.70 % (dt) +0.50 % (speed) +3.00 % (size) (law not measured in this run)"
+        "13.10 kPa +- 0.21 (packings) -1.70 % (dt) +0.50 % (speed) +3.00 % (size) (law not measured in this run); \
+         dt + speed + size +1.80 %"
     );
     assert_eq!(
         line(13_100.0, 0.0, 1, &synthetic([None; 4])),
@@ -289,6 +291,15 @@ fn the_line_and_the_csv_cells() {
     assert_eq!(cells[1], "a source, with a comma");
     assert!(close(cells[4].parse::<f64>().unwrap(), 3.0), "{}", cells[4]);
     assert_eq!(cells[6], "");
+    assert!(close(cells[8].parse::<f64>().unwrap(), 1.8), "{}", cells[8]);
+    assert_eq!(CSV_COLUMNS[8], "discretisation_percent");
+    // The law part does not enter the sum; a missing discretisation part leaves it empty.
+    let with_law = synthetic([Some(-0.017), Some(0.005), Some(0.03), Some(0.2)]);
+    assert!(close(with_law.discretisation().unwrap(), 0.018));
+    let no_size = synthetic([Some(-0.017), Some(0.005), None, Some(0.2)]);
+    assert_eq!(no_size.discretisation(), None);
+    assert_eq!(csv_cells(&no_size)[8], "");
+    assert!(!line(13_100.0, 210.0, 2, &no_size).contains("dt + speed + size"));
     for (k, study) in Study::ALL.iter().enumerate() {
         assert_eq!(CSV_COLUMNS[2 * k], format!("{}_part_percent", study.name()));
         assert_eq!(CSV_COLUMNS[2 * k + 1], format!("{}_source", study.name()));
