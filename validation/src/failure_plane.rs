@@ -68,6 +68,10 @@ pub fn sections(dir: &Path, report: &mut Report, cfg: &Fig7Config, outcomes: &[O
         .get(1..1 + free_runs)
         .context("figure 7 runs every saturation resting free")?;
     decomposition_section(dir, report, main, seeds)?;
+    if free_seeds == 0 {
+        // `--fig7-free-rest 0`: no free runs, no protocol comparison.
+        return Ok(());
+    }
     // Seed-major: the first packings' fixed runs come first, each paired with its free run.
     rest_section(dir, report, &main[..free_runs], free, free_seeds)
 }

@@ -40,7 +40,8 @@ pub const DEFAULT_DT: f64 = 2.5e-9;
 /// size's (1 000 particles are 8.5 % stronger than 5 000); see [`crate::studies_report`].
 /// At the seed's [`SEED_PARTICLES`] these defaults do not hold: there 0.1 m/s is 2.95 %
 /// above 0.05 m/s and five of eighteen curves have not softened to 80 % of their peak by
-/// 0.6 R (`--fig7-particles 10000 --fig7-seeds 3`, 2026-12-17).
+/// 0.6 R (`--fig7-particles 10000 --fig7-seeds 3`, 2026-12-17); [`Fig7Config::seed_rev`]
+/// gives the settings that do.
 pub const DEFAULT_PARTICLES: usize = 2500;
 /// The seed's REV: 10 000 spheres.
 pub const SEED_PARTICLES: usize = 10_000;
@@ -89,6 +90,59 @@ impl Fig7Config {
             check_saturation: 4.0 * NU_REF,
             max_displacement_ratio: MAX_DISPLACEMENT_RATIO,
             free_rest_seeds: DEFAULT_SEEDS,
+        }
+    }
+
+    /// The figure 7 of `cargo xtask validate` with `options`: `--full`'s, `--seed-rev`'s or
+    /// the campaign file's ([`Fig7Config::from_fig7_campaign`]), then the `--fig7-*`
+    /// overrides.
+    pub fn for_validate(options: &crate::ValidateOptions) -> Result<Self> {
+        let mut fig7 = if options.full {
+            Fig7Config::full()
+        } else if options.seed_rev {
+            Fig7Config::seed_rev()
+        } else {
+            Fig7Config::from_fig7_campaign()?
+        };
+        if let Some(n) = options.fig7_particles {
+            fig7.particles = n;
+        }
+        if let Some(v) = options.fig7_velocity {
+            fig7.velocity = v;
+            // The check runs at half the speed (the seed's 1e-4 m/s bounds it in `--full`).
+            fig7.check_velocity = match (options.full, v > 1e-4) {
+                (true, true) => (0.5 * v).max(1e-4),
+                _ => 0.5 * v,
+            };
+        }
+        if let Some(k) = options.fig7_seeds {
+            fig7.seeds = SEEDS[..k].to_vec();
+        }
+        if let Some(r) = options.fig7_displacement {
+            fig7.max_displacement_ratio = r;
+        }
+        if let Some(k) = options.fig7_free_rest {
+            fig7.free_rest_seeds = k;
+        }
+        Ok(fig7)
+    }
+
+    /// The seed's REV (`cargo xtask validate --seed-rev`): [`SEED_PARTICLES`] particles, three
+    /// packings, 0.025 m/s checked against 0.0125 m/s, pulls to 1 R, no free-rest reruns. The
+    /// 43.8 R tall REV needs the slower speed (0.05 m/s is 2.38 % above 0.025 m/s) and the
+    /// longer pull (four curves had not softened to 80 % by 0.6 R). Measured 2026-12-17 on
+    /// the 2-core machine, `--only fig7`: 44 of 44 checks passed, 871 s of runs, 0.025 m/s
+    /// within 0.07 % of 0.0125 m/s.
+    pub fn seed_rev() -> Self {
+        Fig7Config {
+            particles: SEED_PARTICLES,
+            velocity: 0.025,
+            dt: DEFAULT_DT,
+            seeds: SEEDS[..3].to_vec(),
+            check_velocity: 0.0125,
+            check_saturation: 4.0 * NU_REF,
+            max_displacement_ratio: 1.0,
+            free_rest_seeds: 0,
         }
     }
 

@@ -51,6 +51,8 @@ pub fn workspace_root() -> PathBuf {
 pub struct ValidateOptions {
     /// Run the slow, paper-speed campaign.
     pub full: bool,
+    /// Figure 7 on the seed's 10 000-sphere REV ([`fig7::Fig7Config::seed_rev`]).
+    pub seed_rev: bool,
     /// Do not run the criterion bench; use the estimates already under target/criterion.
     pub no_bench: bool,
     /// Run only these sections (`--only bridges,accuracy,peers,fig7,studies`); empty: all.
@@ -62,6 +64,10 @@ pub struct ValidateOptions {
     pub fig7_velocity: Option<f64>,
     /// See `fig7_particles`.
     pub fig7_seeds: Option<usize>,
+    /// End of figure 7's pulls over R (`--fig7-displacement R`).
+    pub fig7_displacement: Option<f64>,
+    /// Packings figure 7 reruns resting free, 0 for none (`--fig7-free-rest K`).
+    pub fig7_free_rest: Option<usize>,
 }
 
 impl ValidateOptions {
@@ -72,6 +78,7 @@ impl ValidateOptions {
         while let Some(a) = args.next() {
             match a.as_str() {
                 "--full" => o.full = true,
+                "--seed-rev" => o.seed_rev = true,
                 "--no-bench" => o.no_bench = true,
                 "--only" => {
                     let list = args
@@ -86,6 +93,28 @@ impl ValidateOptions {
                         }
                         o.only.push(s.to_string());
                     }
+                }
+                "--fig7-displacement" => {
+                    let v = args.next().context("--fig7-displacement needs a value")?;
+                    o.fig7_displacement = Some(
+                        v.parse()
+                            .ok()
+                            .filter(|x: &f64| x.is_finite() && *x > 0.0 && *x <= 5.0)
+                            .with_context(|| {
+                                format!("--fig7-displacement: '{v}' is not in (0, 5] (radii)")
+                            })?,
+                    );
+                }
+                "--fig7-free-rest" => {
+                    let v = args.next().context("--fig7-free-rest needs a value")?;
+                    o.fig7_free_rest = Some(
+                        v.parse()
+                            .ok()
+                            .filter(|n| *n <= fig7::SEEDS.len())
+                            .with_context(|| {
+                                format!("--fig7-free-rest: '{v}' is not in 0..={}", fig7::SEEDS.len())
+                            })?,
+                    );
                 }
                 "--fig7-particles" | "--fig7-velocity" | "--fig7-seeds" => {
                     let v = args.next().with_context(|| format!("{a} needs a value"))?;
@@ -116,9 +145,13 @@ impl ValidateOptions {
                 }
                 other => bail!(
                     "unknown option '{other}' for validate (known: --full, --no-bench, --only LIST, \
-                     --fig7-particles N, --fig7-velocity V, --fig7-seeds K)"
+                     --seed-rev, --fig7-particles N, --fig7-velocity V, --fig7-seeds K, --fig7-displacement R, \
+                     --fig7-free-rest K)"
                 ),
             }
+        }
+        if o.full && o.seed_rev {
+            bail!("--seed-rev and --full each choose figure 7's settings: give one");
         }
         Ok(o)
     }

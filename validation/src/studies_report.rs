@@ -871,25 +871,7 @@ pub fn studies_section(
 pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOptions) -> Result<()> {
     let full = options.full;
     let fig7_only = !options.runs("studies");
-    let mut fig7 = if full {
-        Fig7Config::full()
-    } else {
-        Fig7Config::from_fig7_campaign()?
-    };
-    if let Some(n) = options.fig7_particles {
-        fig7.particles = n;
-    }
-    if let Some(v) = options.fig7_velocity {
-        fig7.velocity = v;
-        // The check runs at half the speed (the seed's 1e-4 m/s bounds it in `--full`).
-        fig7.check_velocity = match (full, v > 1e-4) {
-            (true, true) => (0.5 * v).max(1e-4),
-            _ => 0.5 * v,
-        };
-    }
-    if let Some(k) = options.fig7_seeds {
-        fig7.seeds = SEEDS[..k].to_vec();
-    }
+    let fig7 = Fig7Config::for_validate(options)?;
     let studies = if full {
         StudyConfig::full()
     } else {

@@ -19,6 +19,10 @@ fn only_and_fig7_overrides_parse() {
         "1e-4",
         "--fig7-seeds",
         "3",
+        "--fig7-displacement",
+        "1.0",
+        "--fig7-free-rest",
+        "0",
         "--full",
     ]))
     .unwrap();
@@ -27,6 +31,9 @@ fn only_and_fig7_overrides_parse() {
     assert_eq!(o.fig7_particles, Some(1000));
     assert_eq!(o.fig7_velocity, Some(1e-4));
     assert_eq!(o.fig7_seeds, Some(3));
+    assert_eq!(o.fig7_displacement, Some(1.0));
+    assert_eq!(o.fig7_free_rest, Some(0));
+    assert!(ValidateOptions::parse(&args(&["--seed-rev"])).unwrap().seed_rev);
     // No --only: every section runs.
     assert!(ValidateOptions::parse(&[]).unwrap().runs("bridges"));
 }
@@ -39,8 +46,53 @@ fn only_and_fig7_overrides_parse() {
 #[case(&["--fig7-velocity", "NaN"], "'NaN'")]
 #[case(&["--fig7-seeds", "9"], "'9'")]
 #[case(&["--fig7-seeds"], "--fig7-seeds")]
+#[case(&["--fig7-displacement", "0"], "'0'")]
+#[case(&["--fig7-displacement", "inf"], "'inf'")]
+#[case(&["--fig7-free-rest", "-1"], "'-1'")]
+#[case(&["--fig7-free-rest", "6"], "'6'")]
+#[case(&["--full", "--seed-rev"], "--seed-rev")]
 #[case(&["--fast"], "--fast")]
 fn bad_options_name_themselves(#[case] a: &[&str], #[case] named: &str) {
     let e = ValidateOptions::parse(&args(a)).unwrap_err().to_string();
     assert!(e.contains(named), "{e}");
+}
+
+/// `--seed-rev` is the seed's REV (section 3.2): 10 000 spheres, at least three packings per
+/// saturation, the seed's toroidal law, its speed check at half the speed.
+#[test]
+fn the_seed_rev_preset_is_the_seeds_rev() {
+    use caking_validation::fig7::{Fig7Config, NU_REF};
+    use caking_validation::studies::Law;
+    let c = Fig7Config::seed_rev();
+    assert_eq!(c.particles, 10_000);
+    assert!(c.seeds.len() >= 3);
+    assert_eq!(c.check_velocity, 0.5 * c.velocity);
+    assert_eq!(c.spec(NU_REF, c.seeds[0], c.velocity).law, Law::Toroidal);
+}
+
+/// `--seed-rev` gives the settings of the measured run it records
+/// (`--fig7-particles 10000 --fig7-seeds 3 --fig7-velocity 0.025 --fig7-displacement 1.0
+/// --fig7-free-rest 0`), and the overrides still apply on top of it.
+#[test]
+fn the_seed_rev_preset_equals_its_measured_flags() {
+    use caking_validation::fig7::Fig7Config;
+    let config = |a: &[&str]| Fig7Config::for_validate(&ValidateOptions::parse(&args(a)).unwrap()).unwrap();
+    let flags = config(&[
+        "--fig7-particles",
+        "10000",
+        "--fig7-seeds",
+        "3",
+        "--fig7-velocity",
+        "0.025",
+        "--fig7-displacement",
+        "1.0",
+        "--fig7-free-rest",
+        "0",
+    ]);
+    assert_eq!(config(&["--seed-rev"]), flags);
+    assert_eq!(config(&["--seed-rev"]), Fig7Config::seed_rev());
+    assert_eq!(
+        config(&["--seed-rev", "--fig7-free-rest", "1"]).free_rest_seeds,
+        1
+    );
 }
