@@ -381,11 +381,12 @@ fn own_speed_part(check: &SpeedCheck, study: Option<&Part>) -> Option<Part> {
     if !(s.spec.velocity < d.spec.velocity && d.strength > 0.0 && relative.is_finite()) {
         return None;
     }
-    let also = study.filter(|p| p.relative.is_some()).map_or(String::new(), |p| {
-        let title = Study::Speed.title();
-        let what = p.source.strip_prefix(&format!("{title}: ")).unwrap_or(&p.source);
-        format!("; {title} gives {} ({what})", pct(p.relative.unwrap_or_default()))
-    });
+    let title = Study::Speed.title();
+    let also = study
+        .and_then(|p| Some((p.relative?, p.source.strip_prefix(&format!("{title}: "))?)))
+        .map_or(String::new(), |(r, what)| {
+            format!("; {title} gives {} ({what})", pct(r))
+        });
     Some(Part {
         relative: Some(relative),
         source: format!(

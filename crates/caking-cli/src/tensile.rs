@@ -316,24 +316,18 @@ type Prepared = (Scene, String, PathBuf, BudgetRun);
 /// and writes the budget to `budget.json` and into `tensile.json` (as `budget`). A failed run
 /// stops the start of others; the first failure in the budget's order is the error.
 fn measure_budget(args: &TensileArgs, runs: &[Prepared], strength: f64) -> Result<ErrorBudget, CliError> {
-    let results = run_budget(args, runs);
+    // A run left `None` did not start because an earlier one failed; the first failure in
+    // the budget's order is the error.
     let mut strengths = Vec::new();
-    for (result, (_, _, out, run)) in results.iter().zip(runs) {
+    for (result, (_, _, _, run)) in run_budget(args, runs).into_iter().zip(runs) {
         match result {
-            Some(Ok(s)) => strengths.push((run, *s)),
-            Some(Err(_)) => {}
-            None if results.iter().any(|r| matches!(r, Some(Err(_)))) => {}
-            None => {
-                return Err(built_in(&format!(
-                    "budget run {} ({}) did not run",
-                    run.name,
-                    out.display()
-                )))
-            }
+            Some(Ok(s)) => strengths.push((run, s)),
+            Some(Err(e)) => return Err(e),
+            None => {}
         }
     }
-    if let Some(e) = results.into_iter().find_map(|r| r.and_then(Result::err)) {
-        return Err(e);
+    if strengths.len() < runs.len() {
+        return Err(built_in("a budget run did not start although none failed"));
     }
     let budget = ErrorBudget::from_runs(strength, &strengths).map_err(|e| CliError::Failure(anyhow!(e)))?;
     let text = serde_json::to_string_pretty(&budget).map_err(|e| CliError::Failure(anyhow!(e)))?;

@@ -200,10 +200,10 @@ impl<A> PairForce<A> {
 /// A caller may write the particle state (`particles`: positions, velocities, kinematic
 /// groups), the walls and the gravity and damping settings between steps; the engine's own
 /// state (box, laws, bridge store, pair search, contact histories and forces, step count and
-/// clock) is read through accessors and changed only by the engine's methods, so that the
-/// invariants between them (every live bridge is a candidate pair, histories parallel to the
-/// pairs, the clock equal to the steps times dt) hold. Writing them outside the engine does
-/// not compile:
+/// clock) is `pub(crate)`, read through accessors where callers need it, and changed only
+/// by the engine's methods, so that the invariants between them (every live bridge is a
+/// candidate pair, histories parallel to the pairs, the clock equal to the steps times dt)
+/// hold. Writing them outside the engine does not compile:
 ///
 /// ```compile_fail,E0616
 /// fn rewind<C: caking_engine::ContactLaw>(sim: &mut caking_engine::Simulation<C>) {
@@ -272,11 +272,6 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         &self.domain
     }
 
-    /// The contact law.
-    pub fn contact(&self) -> &C {
-        &self.contact
-    }
-
     /// The capillary stage (its bridges, their last evaluations, the liquid bookkeeping).
     pub fn wetting(&self) -> &W {
         &self.wetting
@@ -305,11 +300,6 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
     /// The pair search: the candidate pairs of this step.
     pub fn neighbours(&self) -> &NeighbourList {
         &self.neighbours
-    }
-
-    /// Contact histories, parallel to `neighbours().pairs`.
-    pub fn history(&self) -> &[C::History] {
-        &self.history
     }
 
     /// Contact forces of the last step, parallel to `neighbours().pairs`.

@@ -36,16 +36,14 @@ pub struct WetChoice {
     pub law: LawKind,
     /// The stage's rule and parameters.
     pub rule: WetRule,
-    /// The force while the spheres overlap (`at_contact`).
-    pub at_contact: AtContact,
 }
 
 /// How the bridges' liquid is set.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum WetRule {
     /// Fixed volume per bridge (`volume`, `saturation`, or a distribute_liquid phase): the
-    /// seed's [`CapillaryStage`].
-    Volume(CapillaryParams),
+    /// seed's [`CapillaryStage`], with the force while the spheres overlap (`at_contact`).
+    Volume(CapillaryParams, AtContact),
     /// Constant suction from `humidity` (Kelvin): [`caking_engine::ConstantSuctionStage`].
     Suction(caking_engine::SuctionParams),
 }
@@ -453,7 +451,6 @@ impl Scene {
             Some(WetChoice {
                 law,
                 rule: WetRule::Suction(params),
-                ..
             }) => {
                 let stage = caking_engine::ConstantSuctionStage::new(AnyLaw::new(*law), *params)
                     .map_err(|e| self.engine(e))?;
@@ -464,8 +461,7 @@ impl Scene {
             }
             Some(WetChoice {
                 law,
-                rule: WetRule::Volume(params),
-                at_contact,
+                rule: WetRule::Volume(params, at_contact),
             }) => {
                 let law = WithContactRule {
                     law: AnyLaw::new(*law),

@@ -248,7 +248,7 @@ fn built_protocol_runs_the_phases_and_conserves_the_liquid() {
     // The liquid is placed once, by the phase: the stage is built dry (no stand-in bridges
     // formed and removed) and holds no bridge and no liquid before it.
     let Some(caking_scene::WetChoice {
-        rule: caking_scene::WetRule::Volume(params),
+        rule: caking_scene::WetRule::Volume(params, _),
         ..
     }) = scene.wet
     else {

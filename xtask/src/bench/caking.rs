@@ -314,7 +314,7 @@ mod tests {
                 Some(w) => {
                     assert!(wet(law));
                     assert_eq!(w.law, law.parse::<LawKind>().expect("a law name"));
-                    let WetRule::Volume(p) = w.rule else {
+                    let WetRule::Volume(p, _) = w.rule else {
                         panic!("{law}: not a fixed volume per bridge");
                     };
                     assert_eq!(p.volume, VolumeRule::PerBridge(b.bridge_volume()));

@@ -196,7 +196,6 @@ impl Capillary<'_> {
         Ok(WetChoice {
             law: self.law,
             rule: WetRule::Suction(params),
-            at_contact: AtContact::Law,
         })
     }
 
@@ -240,8 +239,7 @@ impl Capillary<'_> {
         params.validate().map_err(|e| self.engine(e))?;
         Ok(WetChoice {
             law: self.law,
-            rule: WetRule::Volume(params),
-            at_contact,
+            rule: WetRule::Volume(params, at_contact),
         })
     }
 }
