@@ -17,6 +17,8 @@ fn caking(args: &[&str]) -> Output {
 
 fn temp_dir(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("caking-cli-tensile-{name}-{}", std::process::id()));
+    // A folder left by an earlier test process with the same id would hold another run.
+    let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
