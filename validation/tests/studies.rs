@@ -88,15 +88,7 @@ fn build_rev<L: BridgeLaw>(
         },
     )
     .unwrap();
-    let settings = Settings {
-        dt,
-        skin: None,
-        gravity: None,
-        damping: None,
-        walls: vec![],
-        threads: 1,
-        energy: false,
-    };
+    let settings = Settings::new(dt);
     Simulation::new(
         Particles::new(&spheres).unwrap(),
         domain,

@@ -229,6 +229,7 @@ pub fn execute(scene: &Scene, o: &Execute) -> Result<RunOutcome, CliError> {
     warn_dt(experiment.sim().as_dynamics());
     let start = Instant::now();
     let first = experiment.sim().step();
+    let first_builds = experiment.sim().as_dynamics().neighbour_builds();
     let result = experiment.run(&mut Shown::new(&mut files, o.quiet));
     let step = experiment.sim().step();
     match files.finish(result, step).map_err(folder_error)? {
@@ -236,13 +237,16 @@ pub fn execute(scene: &Scene, o: &Execute) -> Result<RunOutcome, CliError> {
             if !o.quiet {
                 let secs = start.elapsed().as_secs_f64();
                 let n = experiment.sim().particles().len() as f64;
+                let builds = experiment.sim().as_dynamics().neighbour_builds() - first_builds;
                 println!(
-                    "done: {} steps of {} particles in {:.2} s ({:.3e} particle-steps/s, {} thread(s)); output in {}",
+                    "done: {} steps of {} particles in {:.2} s ({:.3e} particle-steps/s, {} thread(s)); {} \
+                     neighbour-list builds; output in {}",
                     step - first,
                     n,
                     secs,
                     n * (step - first) as f64 / secs.max(1e-9),
                     o.threads.unwrap_or(scene.settings.threads),
+                    builds,
                     o.out.display()
                 );
             }

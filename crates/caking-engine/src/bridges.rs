@@ -8,6 +8,14 @@
 //! Every array is kept sorted by (i, j) and parallel to the others, so the evaluations of
 //! the last step match [`BridgeStore::pairs`].
 //!
+//! A bridge that ruptures is marked dead where it stands ([`BridgeStore::mark_ruptured`]:
+//! unlinked, skipped by the bridge loop, force zero) and removed later, at
+//! [`BridgeStore::compact`]. Compaction moves every array behind the first dead bridge, so
+//! the engine does it once per `run`/`advance` and before a neighbour rebuild, not at every
+//! step with a rupture; the views ([`BridgeStore::records`], [`BridgeStore::pairs`],
+//! [`BridgeStore::evaluations`], `released`, `ruptures`) are those of the live bridges
+//! after a compaction.
+//!
 //! Every bridge is one of the neighbour list's candidate pairs (the list keeps the bridges'
 //! pairs, [`crate::neighbours::NeighbourList::build`]). The store links each candidate
 //! pair to its bridge ([`BridgeStore::link`]), so the force gather walks the candidate
@@ -24,6 +32,8 @@ use crate::vec3::Vec3;
 
 /// Marks a bridge whose prepared form is still to be made (after a restore).
 pub(crate) const UNPREPARED: u32 = u32::MAX;
+/// Marks a bridge that ruptured and waits for [`BridgeStore::compact`].
+const DEAD: u32 = u32::MAX - 1;
 /// Marks a candidate pair without a bridge.
 const NO_BRIDGE: u32 = u32::MAX;
 /// Marks a store not linked to any build of the neighbour list.
@@ -46,6 +56,8 @@ pub(crate) struct BridgeStore {
     pub(crate) released: f64,
     /// Number of bridges removed by [`BridgeStore::drop_ruptured`].
     pub(crate) ruptures: u64,
+    /// Number of bridges marked dead and not yet removed.
+    dead: usize,
 }
 
 impl Default for BridgeStore {
@@ -60,6 +72,7 @@ impl Default for BridgeStore {
             linked_build: UNLINKED,
             released: 0.0,
             ruptures: 0,
+            dead: 0,
         }
     }
 }
@@ -70,17 +83,19 @@ impl BridgeStore {
         debug_assert_eq!(records.len(), form.len());
         self.records = records;
         self.form = form;
+        self.dead = 0;
         self.refresh();
         self.eval.clear();
         self.eval.resize(self.records.len(), BridgeEval::default());
     }
 
     /// Adds the bridges `new` (with their forms; pairs not yet in the store) and keeps the
-    /// order by (i, j).
+    /// order by (i, j); the dead bridges are removed first.
     pub(crate) fn insert(&mut self, new: Vec<(Bridge, u32)>) {
         if new.is_empty() {
             return;
         }
+        self.compact();
         let mut all: Vec<(Bridge, u32)> = self
             .records
             .drain(..)
@@ -94,9 +109,11 @@ impl BridgeStore {
         self.refresh();
     }
 
-    /// Whether the pair (i, j), i < j, has a bridge.
+    /// Whether the pair (i, j), i < j, has a live bridge.
     pub(crate) fn contains(&self, i: u32, j: u32) -> bool {
-        self.pairs.binary_search(&(i, j)).is_ok()
+        self.pairs
+            .binary_search(&(i, j))
+            .is_ok_and(|b| self.form[b] != DEAD)
     }
 
     /// The bridges changed: their pairs again, and a new link at the next
@@ -131,7 +148,9 @@ impl BridgeStore {
                 )));
             }
             self.slot.push(k as u32);
-            self.bridge_at[k] = b as u32;
+            if self.form[b] != DEAD {
+                self.bridge_at[k] = b as u32;
+            }
         }
         self.linked_build = neighbours.builds;
         Ok(())
@@ -162,7 +181,8 @@ impl BridgeStore {
         &self.eval
     }
 
-    /// Sets the form of every bridge with `prepare(k, record)` where it is [`UNPREPARED`].
+    /// Sets the form of every live bridge with `prepare(k, record)` where it is
+    /// [`UNPREPARED`].
     pub(crate) fn prepare_missing<E>(
         &mut self,
         mut prepare: impl FnMut(&mut Bridge) -> Result<u32, E>,
@@ -175,12 +195,14 @@ impl BridgeStore {
         Ok(())
     }
 
-    /// Evaluates every bridge, in parallel when worthwhile, each writing its own
+    /// Evaluates every live bridge, in parallel when worthwhile, each writing its own
     /// evaluation: the gap s and unit normal n of its pair, then `force(form, max(s, 0),
     /// record)`, the attractive force magnitude F [N] of the bridge's prepared form (which
     /// may update the record), or `None` when it ruptured. The force on i is F n minus the
-    /// viscous term `damping` (n . (v_i - v_j)) n [N s/m]. Returns whether some bridge
-    /// ruptured.
+    /// viscous term `damping` (n . (v_i - v_j)) n [N s/m]. A dead bridge keeps the
+    /// evaluation of the step it ruptured at. Returns the bridges that ruptured, for
+    /// [`BridgeStore::mark_ruptured`] (in no particular order; ruptures are rare, so they are
+    /// collected under a lock rather than found by a scan).
     #[inline(always)]
     pub(crate) fn evaluate<F>(
         &mut self,
@@ -189,18 +211,21 @@ impl BridgeStore {
         particles: &Particles,
         damping: f64,
         force: F,
-    ) -> bool
+    ) -> Vec<usize>
     where
         F: Fn(u32, f64, &mut Bridge) -> Option<f64> + Sync + Send,
     {
         self.eval.resize(self.records.len(), BridgeEval::default());
-        let ruptured = std::sync::atomic::AtomicBool::new(false);
+        let ruptured = std::sync::Mutex::new(Vec::new());
         let (pairs, form) = (&self.pairs, &self.form);
         exec.for_each_mut2(
             &mut self.records,
             &mut self.eval,
             #[inline(always)]
             |k, b, out| {
+                if form[k] == DEAD {
+                    return;
+                }
                 let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
                 let (normal, gap) = gap_of(domain, particles, i, j);
                 *out = BridgeEval {
@@ -220,12 +245,36 @@ impl BridgeStore {
                     }
                     None => {
                         out.ruptured = true;
-                        ruptured.store(true, std::sync::atomic::Ordering::Relaxed);
+                        ruptured.lock().unwrap_or_else(|e| e.into_inner()).push(k);
                     }
                 }
             },
         );
-        ruptured.into_inner()
+        ruptured.into_inner().unwrap_or_else(|e| e.into_inner())
+    }
+
+    /// Marks dead the bridges `ruptured` (those of the last evaluation): unlinked from
+    /// their candidate pair (the gather adds no force for them) and skipped by the next
+    /// evaluations, until [`BridgeStore::compact`] removes them.
+    pub(crate) fn mark_ruptured(&mut self, ruptured: &[usize]) {
+        let linked = self.linked_build != UNLINKED;
+        for &k in ruptured {
+            debug_assert!(self.eval[k].ruptured && self.form[k] != DEAD);
+            self.form[k] = DEAD;
+            self.dead += 1;
+            if linked {
+                self.bridge_at[self.slot[k] as usize] = NO_BRIDGE;
+            }
+        }
+    }
+
+    /// Removes the dead bridges ([`BridgeStore::mark_ruptured`]), counting their liquid as
+    /// released; nothing to do when none is dead.
+    pub(crate) fn compact(&mut self) {
+        if self.dead > 0 {
+            self.drop_ruptured();
+            self.dead = 0;
+        }
     }
 
     /// Removes the bridges whose evaluation says ruptured (with their forms and
@@ -234,7 +283,7 @@ impl BridgeStore {
     /// The link to the neighbour list stays valid (the candidate pairs did not change): the
     /// bridges after the first ruptured one move down in runs (block copies), and only
     /// their entries of the link are renumbered.
-    pub(crate) fn drop_ruptured(&mut self) {
+    fn drop_ruptured(&mut self) {
         let linked = self.linked_build != UNLINKED;
         let n = self.records.len();
         let Some(first) = self.eval.iter().position(|e| e.ruptured) else {

@@ -157,6 +157,11 @@ pub trait Wetting: Send + Sync {
     /// [`Wetting::compute`] was given, if that pair has a bridge: every bridge is a
     /// candidate pair, so the force gather adds it with the pair's contact force.
     fn pair_force(&self, k: usize) -> Option<Vec3>;
+    /// Removes the bridges that ruptured since the last settle. Until then a ruptured
+    /// bridge is dead where it stands (no force, not evaluated) and still listed by the
+    /// views below; the engine settles at the end of every `advance` and `run` and before
+    /// a neighbour rebuild, so that callers only ever see settled views.
+    fn settle(&mut self);
     /// Live bridges.
     fn bridges(&self) -> &[Bridge];
     /// This step's evaluations, parallel to the bridges of the last compute (before
@@ -192,6 +197,8 @@ impl Wetting for NoCapillary {
     fn pair_force(&self, _: usize) -> Option<Vec3> {
         None
     }
+    #[inline(always)]
+    fn settle(&mut self) {}
     fn bridges(&self) -> &[Bridge] {
         &[]
     }
@@ -422,12 +429,14 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             #[inline(always)]
             |form, gap, _| forms[form as usize].force(gap),
         );
-        if ruptured {
-            let before = self.store.ruptures;
-            self.store.drop_ruptured();
-            self.ruptures += self.store.ruptures - before;
-        }
+        self.store.mark_ruptured(&ruptured);
         self.store.link(neighbours)
+    }
+
+    fn settle(&mut self) {
+        let before = self.store.ruptures;
+        self.store.compact();
+        self.ruptures += self.store.ruptures - before;
     }
 
     #[inline(always)]

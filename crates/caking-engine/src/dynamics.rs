@@ -46,6 +46,8 @@ pub trait Dynamics: Send {
     fn neighbour_range(&self) -> (f64, f64);
     /// Number of candidate pairs in the Verlet list.
     fn candidate_pairs(&self) -> usize;
+    /// Number of neighbour-list builds so far (the first included).
+    fn neighbour_builds(&self) -> u64;
     /// Checkpoint text of the current state ([`crate::checkpoint`]).
     fn checkpoint(&self) -> String;
     /// Restores a checkpoint written by the same scene.
@@ -100,6 +102,9 @@ where
     }
     fn candidate_pairs(&self) -> usize {
         self.neighbours.pairs.len()
+    }
+    fn neighbour_builds(&self) -> u64 {
+        self.neighbours.builds
     }
     fn checkpoint(&self) -> String {
         Simulation::checkpoint(self)

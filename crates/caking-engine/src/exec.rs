@@ -66,7 +66,9 @@ impl Exec {
         );
     }
 
-    /// As [`Exec::for_each_mut`] over two slices of equal length zipped.
+    /// As [`Exec::for_each_mut`] over two slices of equal length zipped. Written out rather
+    /// than as [`Exec::for_each_mut3`] with a slice of `()`: that triple zip cost the
+    /// contact pass and the gather about 10 % more instructions (callgrind).
     #[inline]
     pub fn for_each_mut2<A: Send, B: Send, F: Fn(usize, &mut A, &mut B) + Sync + Send>(
         &self,
@@ -101,6 +103,48 @@ impl Exec {
                 .zip(b.iter_mut())
                 .enumerate()
                 .for_each(|(i, (x, y))| f(i, x, y)),
+        }
+    }
+
+    /// As [`Exec::for_each_mut`] over three slices of equal length zipped.
+    #[inline]
+    pub fn for_each_mut3<A: Send, B: Send, C: Send, F: Fn(usize, &mut A, &mut B, &mut C) + Sync + Send>(
+        &self,
+        a: &mut [A],
+        b: &mut [B],
+        c: &mut [C],
+        f: F,
+    ) {
+        debug_assert!(a.len() == b.len() && a.len() == c.len());
+        match &self.pool {
+            Some(pool) if a.len() >= SERIAL_BELOW => {
+                let blocks = self.blocks(a.len());
+                let mut parts = Vec::with_capacity(self.threads);
+                let (mut rest_a, mut rest_b, mut rest_c) = (a, b, c);
+                for w in blocks.windows(2) {
+                    let (head_a, tail_a) = rest_a.split_at_mut(w[1] - w[0]);
+                    let (head_b, tail_b) = rest_b.split_at_mut(w[1] - w[0]);
+                    let (head_c, tail_c) = rest_c.split_at_mut(w[1] - w[0]);
+                    parts.push(std::sync::Mutex::new((w[0], head_a, head_b, head_c)));
+                    (rest_a, rest_b, rest_c) = (tail_a, tail_b, tail_c);
+                }
+                pool.broadcast(|ctx| {
+                    let mut part = parts[ctx.index()].lock().unwrap_or_else(|e| e.into_inner());
+                    let (first, block_a, block_b, block_c) = &mut *part;
+                    block_a
+                        .iter_mut()
+                        .zip(block_b.iter_mut())
+                        .zip(block_c.iter_mut())
+                        .enumerate()
+                        .for_each(|(k, ((x, y), z))| f(*first + k, x, y, z));
+                });
+            }
+            _ => a
+                .iter_mut()
+                .zip(b.iter_mut())
+                .zip(c.iter_mut())
+                .enumerate()
+                .for_each(|(i, ((x, y), z))| f(i, x, y, z)),
         }
     }
 

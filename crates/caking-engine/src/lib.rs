@@ -41,6 +41,7 @@ pub mod sim;
 pub mod suction;
 pub mod tensile;
 pub mod vtk;
+pub mod walls;
 
 pub use capillary::{CapillaryParams, CapillaryStage, Formation, NoCapillary, VolumeRule, Wetting};
 pub use contact::{Composed, ContactLaw, Coulomb, Hertz, LinearSpringDashpot, Off, VanDerWaals, WithVdw};

@@ -190,56 +190,8 @@ impl NeighbourList {
             g.members[*slot as usize] = i as u32;
             *slot += 1;
         }
-        // Neighbour cells of every cell, deduplicated (a periodic axis with fewer than 3
-        // cells would list a cell twice), padded with u32::MAX to 27.
-        g.around.clear();
-        g.around.resize(27 * ncell, u32::MAX);
-        for cz in 0..dims[2] {
-            for cy in 0..dims[1] {
-                for cx in 0..dims[0] {
-                    let c = [cx, cy, cz];
-                    let row = &mut g.around[27 * flat(c)..27 * flat(c) + 27];
-                    let mut k = 0;
-                    for dz in -1i64..=1 {
-                        for dy in -1i64..=1 {
-                            for dx in -1i64..=1 {
-                                let d = [dx, dy, dz];
-                                let mut cc = [0usize; 3];
-                                let mut ok = true;
-                                for a in 0..3 {
-                                    let v = c[a] as i64 + d[a];
-                                    let m = dims[a] as i64;
-                                    if v < 0 || v >= m {
-                                        if domain.boundary[a].is_periodic() {
-                                            cc[a] = v.rem_euclid(m) as usize;
-                                        } else {
-                                            ok = false;
-                                        }
-                                    } else {
-                                        cc[a] = v as usize;
-                                    }
-                                }
-                                if ok {
-                                    row[k] = flat(cc) as u32;
-                                    k += 1;
-                                }
-                            }
-                        }
-                    }
-                    row[..k].sort_unstable();
-                    let mut w = 0;
-                    for r in 0..k {
-                        if w == 0 || row[r] != row[w - 1] {
-                            row[w] = row[r];
-                            w += 1;
-                        }
-                    }
-                    for x in &mut row[w..] {
-                        *x = u32::MAX;
-                    }
-                }
-            }
-        }
+        let periodic = [0, 1, 2].map(|a| domain.boundary[a].is_periodic());
+        g.refresh_around(dims, periodic);
         // Positions and radii in cell order, so that a cell's candidates are read from
         // contiguous memory.
         g.sorted.clear();
@@ -334,7 +286,72 @@ struct Grid {
     fill: Vec<u32>,
     members: Vec<u32>,
     around: Vec<u32>,
+    /// The cell counts and periodic axes `around` was made for.
+    around_for: Option<([usize; 3], [bool; 3])>,
     sorted: Vec<(Vec3, f64)>,
+}
+
+impl Grid {
+    /// Makes `around`, the neighbour cells of every cell of a grid of `dims` cells
+    /// (wrapping along the `periodic` axes), deduplicated (a periodic axis with fewer than
+    /// 3 cells would list a cell twice) and padded with u32::MAX to 27; kept while the grid
+    /// stays the same (in a fixed box, every build).
+    fn refresh_around(&mut self, dims: [usize; 3], periodic: [bool; 3]) {
+        if self.around_for == Some((dims, periodic)) {
+            return;
+        }
+        let flat = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
+        let ncell = dims[0] * dims[1] * dims[2];
+        self.around.clear();
+        self.around.resize(27 * ncell, u32::MAX);
+        for cz in 0..dims[2] {
+            for cy in 0..dims[1] {
+                for cx in 0..dims[0] {
+                    let c = [cx, cy, cz];
+                    let row = &mut self.around[27 * flat(c)..27 * flat(c) + 27];
+                    let mut k = 0;
+                    for dz in -1i64..=1 {
+                        for dy in -1i64..=1 {
+                            for dx in -1i64..=1 {
+                                let d = [dx, dy, dz];
+                                let mut cc = [0usize; 3];
+                                let mut ok = true;
+                                for a in 0..3 {
+                                    let v = c[a] as i64 + d[a];
+                                    let m = dims[a] as i64;
+                                    if v < 0 || v >= m {
+                                        if periodic[a] {
+                                            cc[a] = v.rem_euclid(m) as usize;
+                                        } else {
+                                            ok = false;
+                                        }
+                                    } else {
+                                        cc[a] = v as usize;
+                                    }
+                                }
+                                if ok {
+                                    row[k] = flat(cc) as u32;
+                                    k += 1;
+                                }
+                            }
+                        }
+                    }
+                    row[..k].sort_unstable();
+                    let mut w = 0;
+                    for r in 0..k {
+                        if w == 0 || row[r] != row[w - 1] {
+                            row[w] = row[r];
+                            w += 1;
+                        }
+                    }
+                    for x in &mut row[w..] {
+                        *x = u32::MAX;
+                    }
+                }
+            }
+        }
+        self.around_for = Some((dims, periodic));
+    }
 }
 
 /// As [`carry_over`], into `out` (cleared first; its storage is reused).

@@ -171,3 +171,46 @@ impl Particles {
         e
     }
 }
+
+/// What a half kick reads (forces, torques, inverse masses, kinematic groups), borrowed
+/// beside the velocities and positions it and the drift write.
+pub(crate) struct Kick<'a> {
+    force: &'a [Vec3],
+    torque: &'a [Vec3],
+    motion: &'a [Motion],
+    inv_mass: &'a [f64],
+    inv_inertia: &'a [f64],
+    group_velocity: &'a [Vec3],
+}
+
+impl<'a> Kick<'a> {
+    /// The kick's view of `p`, and its velocities, angular velocities and positions.
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn split(p: &'a mut Particles) -> (Self, &'a mut [Vec3], &'a mut [Vec3], &'a mut [Vec3]) {
+        let kick = Kick {
+            force: &p.force,
+            torque: &p.torque,
+            motion: &p.motion,
+            inv_mass: &p.inv_mass,
+            inv_inertia: &p.inv_inertia,
+            group_velocity: &p.group_velocity,
+        };
+        (kick, &mut p.velocity, &mut p.angular_velocity, &mut p.position)
+    }
+
+    /// Half kick of particle `i` by `h` [s]: a free particle's velocities gain F h / m and
+    /// T h / I; a kinematic one takes its group's velocity and no spin.
+    #[inline(always)]
+    pub(crate) fn apply(&self, i: usize, h: f64, v: &mut Vec3, w: &mut Vec3) {
+        match self.motion[i] {
+            Motion::Free => {
+                *v += self.force[i] * (self.inv_mass[i] * h);
+                *w += self.torque[i] * (self.inv_inertia[i] * h);
+            }
+            Motion::Kinematic { group } => {
+                *v = self.group_velocity[group];
+                *w = Vec3::ZERO;
+            }
+        }
+    }
+}

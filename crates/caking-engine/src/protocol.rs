@@ -274,12 +274,15 @@ impl Rest {
         sim: &mut Simulation<C, W>,
         options: &EquilibrateOptions,
     ) -> Result<(RestSample, Option<Equilibrium>), EngineError> {
-        for _ in 0..options.check_every {
-            sim.advance()?;
+        let steps: Result<(), EngineError> = (0..options.check_every).try_for_each(|_| {
+            sim.advance_unsettled()?;
             if let Some(f) = self.quench_factor {
                 quench(sim, f);
             }
-        }
+            Ok(())
+        });
+        sim.settle();
+        steps?;
         let ke = sim.particles.kinetic_energy();
         let threshold = options.relative_threshold * capillary_energy_scale(sim);
         let sample = RestSample {

@@ -25,64 +25,9 @@ use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
 use crate::neighbours::{carry_over_into, NeighbourList};
-use crate::particles::{Motion, Particles};
+use crate::particles::{Kick, Motion, Particles};
 use crate::vec3::Vec3;
-
-/// A planar wall: the half-space (x - point) . normal < 0 is solid.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Wall {
-    /// A point of the plane [m].
-    pub point: Vec3,
-    /// Unit normal pointing into the domain.
-    pub normal: Vec3,
-    /// Prescribed velocity [m/s] (zero: fixed); for a servo wall, its current velocity.
-    pub velocity: Vec3,
-    /// Servo control, if the wall seeks a target force.
-    pub servo: Option<Servo>,
-}
-
-/// A servo-controlled wall: each step its normal velocity is set to
-/// v = clamp(gain (F_target - F), -max_speed, max_speed) along its normal, F the
-/// compressive force the particles exert on it (the usual DEM stress servo, e.g. YADE's
-/// `TriaxialStressController` in its simplest form).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Servo {
-    /// Target compressive force [N] (a target stress times the wall's area).
-    pub target_force: f64,
-    /// Gain [m/(s N)].
-    pub gain: f64,
-    /// Speed limit [m/s].
-    pub max_speed: f64,
-}
-
-impl Wall {
-    /// A validated wall (the normal is normalised).
-    pub fn new(point: Vec3, normal: Vec3, velocity: Vec3) -> Result<Self, EngineError> {
-        let n = normal.norm();
-        if !(n.is_finite() && n > 0.0 && point.is_finite() && velocity.is_finite()) {
-            return Err(EngineError::InvalidSetup(format!(
-                "wall: point {point:?}, normal {normal:?} and velocity {velocity:?} must be finite, normal non-zero"
-            )));
-        }
-        Ok(Wall {
-            point,
-            normal: normal / n,
-            velocity,
-            servo: None,
-        })
-    }
-
-    /// A servo wall starting at rest (see [`Servo`]).
-    pub fn servo(point: Vec3, normal: Vec3, servo: Servo) -> Result<Self, EngineError> {
-        require_non_negative("wall.target_force", servo.target_force)?;
-        require_positive("wall.gain", servo.gain)?;
-        require_positive("wall.max_speed", servo.max_speed)?;
-        Ok(Wall {
-            servo: Some(servo),
-            ..Wall::new(point, normal, Vec3::ZERO)?
-        })
-    }
-}
+pub use crate::walls::{Servo, Wall};
 
 /// Numerical (non-physical) damping for relaxation: Cundall's local damping
 /// F_i -= alpha |F_i| sgn(v_i), per component (Cundall & Strack 1979; YADE's
@@ -175,6 +120,22 @@ pub struct Settings {
     /// Track the work of the capillary forces and of gravity (an energy balance; costs
     /// two O(N) passes per step).
     pub energy: bool,
+}
+
+impl Settings {
+    /// Time step `dt` [s] and nothing else: the default skin (0.1 R_max), no gravity, no
+    /// numerical damping, no walls, one thread, no energy account.
+    pub fn new(dt: f64) -> Self {
+        Settings {
+            dt,
+            skin: None,
+            gravity: None,
+            damping: None,
+            walls: vec![],
+            threads: 1,
+            energy: false,
+        }
+    }
 }
 
 /// Per-pair output of the contact stage for one step.
@@ -457,25 +418,41 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
     /// Advances `n` steps; stops with [`EngineError::NonFinite`] if the state blows up
     /// (checked every step on the forces, which every non-finite state reaches).
     pub fn run(&mut self, n: u64) -> Result<(), EngineError> {
-        for _ in 0..n {
-            self.advance()?;
-        }
-        Ok(())
+        let result = (0..n).try_for_each(|_| self.advance_unsettled());
+        self.wetting.settle();
+        result
     }
 
     /// One velocity-Verlet step.
     pub fn advance(&mut self) -> Result<(), EngineError> {
+        let result = self.advance_unsettled();
+        self.wetting.settle();
+        result
+    }
+
+    /// Removes the bridges that ruptured since the last step that did (see
+    /// [`Wetting::settle`]); for loops of [`Simulation::advance_unsettled`].
+    pub(crate) fn settle(&mut self) {
+        self.wetting.settle();
+    }
+
+    /// One velocity-Verlet step that leaves the bridges it ruptured dead in the store: a
+    /// loop of them ends with [`Simulation::settle`] before anything reads the bridges.
+    pub(crate) fn advance_unsettled(&mut self) -> Result<(), EngineError> {
         let dt = self.dt;
-        self.kick(0.5 * dt);
-        let p = &mut self.particles;
-        let (velocity, domain, neighbours) = (&p.velocity, &self.domain, &self.neighbours);
-        // The drift also asks whether the neighbour list needs a rebuild (one pass).
+        let (kick, velocity, angular_velocity, position) = Kick::split(&mut self.particles);
+        let (domain, neighbours) = (&self.domain, &self.neighbours);
+        // One pass: the first half kick, the drift, and whether some particle moved far
+        // enough for a neighbour rebuild.
         let moved_far = std::sync::atomic::AtomicBool::new(false);
-        self.exec.for_each_mut(
-            &mut p.position,
+        self.exec.for_each_mut3(
+            velocity,
+            angular_velocity,
+            position,
             #[inline(always)]
-            |i, x| {
-                *x = domain.wrap(*x + velocity[i] * dt);
+            |i, v, w, x| {
+                kick.apply(i, 0.5 * dt, v, w);
+                *x = domain.wrap(*x + *v * dt);
                 if neighbours.moved_far(domain, i, *x) {
                     moved_far.store(true, std::sync::atomic::Ordering::Relaxed);
                 }
@@ -549,29 +526,20 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
     }
 
     fn kick(&mut self, h: f64) {
-        let p = &mut self.particles;
-        let (force, torque, motion) = (&p.force, &p.torque, &p.motion);
-        let (inv_mass, inv_inertia, group_velocity) = (&p.inv_mass, &p.inv_inertia, &p.group_velocity);
+        let (kick, velocity, angular_velocity, _) = Kick::split(&mut self.particles);
         self.exec.for_each_mut2(
-            &mut p.velocity,
-            &mut p.angular_velocity,
+            velocity,
+            angular_velocity,
             #[inline(always)]
-            |i, v, w| match motion[i] {
-                Motion::Free => {
-                    *v += force[i] * (inv_mass[i] * h);
-                    *w += torque[i] * (inv_inertia[i] * h);
-                }
-                Motion::Kinematic { group } => {
-                    *v = group_velocity[group];
-                    *w = Vec3::ZERO;
-                }
-            },
+            |i, v, w| kick.apply(i, h, v, w),
         );
     }
 
     /// Recomputes every force and torque of the current state.
     pub fn compute_forces(&mut self) -> Result<(), EngineError> {
-        self.forces(None)
+        let result = self.forces(None);
+        self.wetting.settle();
+        result
     }
 
     /// [`Simulation::compute_forces`], where `moved_far` says whether the step's drift moved
@@ -584,6 +552,8 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 .needs_rebuild(&self.exec, &self.domain, &self.particles.position),
         };
         if rebuild {
+            // The list keeps the live bridges' pairs: the dead ones go first.
+            self.wetting.settle();
             self.neighbours.build(
                 &self.exec,
                 &self.domain,

@@ -293,12 +293,14 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
                 })
             },
         );
-        if ruptured {
-            let before = self.store.ruptures;
-            self.store.drop_ruptured();
-            self.ruptures += self.store.ruptures - before;
-        }
+        self.store.mark_ruptured(&ruptured);
         self.store.link(neighbours)
+    }
+
+    fn settle(&mut self) {
+        let before = self.store.ruptures;
+        self.store.compact();
+        self.ruptures += self.store.ruptures - before;
     }
 
     #[inline(always)]

@@ -62,15 +62,7 @@ fn build<L: BridgeLaw>(
         .unwrap(),
         contact,
         CapillaryStage::new(law, params)?,
-        Settings {
-            dt: 1e-10,
-            skin: None,
-            gravity: None,
-            damping: None,
-            walls: vec![],
-            threads: 1,
-            energy: false,
-        },
+        Settings::new(1e-10),
     )
 }
 

@@ -50,15 +50,7 @@ fn contact() -> Composed<LinearSpringDashpot, Coulomb> {
 }
 
 fn settings() -> Settings {
-    Settings {
-        dt: DT,
-        skin: None,
-        gravity: None,
-        damping: None,
-        walls: vec![],
-        threads: 1,
-        energy: false,
-    }
+    Settings::new(DT)
 }
 
 /// A packing of `n` spheres at porosity 0.5, periodic in x and y, walls in z (so the box

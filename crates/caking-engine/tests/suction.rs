@@ -137,15 +137,7 @@ fn pair(
         normal: LinearSpringDashpot::new(100.0, 1.0).expect("valid"),
         tangential: Off,
     };
-    let settings = Settings {
-        dt: 1e-9,
-        skin: None,
-        gravity: None,
-        damping: None,
-        walls: vec![],
-        threads: 1,
-        energy: false,
-    };
+    let settings = Settings::new(1e-9);
     Simulation::new(
         Particles::new(&spheres).expect("valid"),
         domain,

@@ -32,15 +32,7 @@ fn open_box(half: f64) -> Domain {
 }
 
 fn settings(dt: f64) -> Settings {
-    Settings {
-        dt,
-        skin: None,
-        gravity: None,
-        damping: None,
-        walls: vec![],
-        threads: 1,
-        energy: false,
-    }
+    Settings::new(dt)
 }
 
 fn linear(zeta: f64) -> Composed<LinearSpringDashpot, Off> {
