@@ -14,7 +14,7 @@ const SERIAL_BELOW: usize = 512;
 /// A thread pool of a fixed size.
 #[derive(Debug)]
 pub struct Exec {
-    pool: Option<rayon::ThreadPool>,
+    pool: Option<std::sync::Arc<rayon::ThreadPool>>,
     threads: usize,
 }
 
@@ -33,16 +33,35 @@ impl Exec {
             });
         }
         let pool = if threads > 1 {
-            Some(
+            Some(std::sync::Arc::new(
                 rayon::ThreadPoolBuilder::new()
                     .num_threads(threads)
                     .build()
                     .map_err(|e| EngineError::InvalidSetup(format!("thread pool: {e}")))?,
-            )
+            ))
         } else {
             None
         };
         Ok(Exec { pool, threads })
+    }
+
+    /// Runs `f` on one of the pool's threads (here, without a pool), so that the parallel
+    /// loops it starts hand work to the other threads from inside the pool: the calling
+    /// thread does its own block instead of sleeping until the pool wakes it.
+    pub fn install<R: Send>(&self, f: impl FnOnce() -> R + Send) -> R {
+        match &self.pool {
+            Some(pool) => std::sync::Arc::clone(pool).install(f),
+            None => f(),
+        }
+    }
+
+    /// A handle that runs work in this pool ([`Exec::install`]) while the `Exec` itself is
+    /// borrowed by that work.
+    pub fn handle(&self) -> Exec {
+        Exec {
+            pool: self.pool.clone(),
+            threads: self.threads,
+        }
     }
 
     /// Number of threads.

@@ -274,12 +274,15 @@ impl Rest {
         sim: &mut Simulation<C, W>,
         options: &EquilibrateOptions,
     ) -> Result<(RestSample, Option<Equilibrium>), EngineError> {
-        let steps: Result<(), EngineError> = (0..options.check_every).try_for_each(|_| {
-            sim.advance_unsettled()?;
-            if let Some(f) = self.quench_factor {
-                quench(sim, f);
-            }
-            Ok(())
+        let quench_factor = self.quench_factor;
+        let steps: Result<(), EngineError> = sim.exec.handle().install(|| {
+            (0..options.check_every).try_for_each(|_| {
+                sim.advance_unsettled()?;
+                if let Some(f) = quench_factor {
+                    quench(sim, f);
+                }
+                Ok(())
+            })
         });
         sim.settle();
         steps?;

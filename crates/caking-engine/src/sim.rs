@@ -418,14 +418,17 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
     /// Advances `n` steps; stops with [`EngineError::NonFinite`] if the state blows up
     /// (checked every step on the forces, which every non-finite state reaches).
     pub fn run(&mut self, n: u64) -> Result<(), EngineError> {
-        let result = (0..n).try_for_each(|_| self.advance_unsettled());
+        let result = self
+            .exec
+            .handle()
+            .install(|| (0..n).try_for_each(|_| self.advance_unsettled()));
         self.wetting.settle();
         result
     }
 
     /// One velocity-Verlet step.
     pub fn advance(&mut self) -> Result<(), EngineError> {
-        let result = self.advance_unsettled();
+        let result = self.exec.handle().install(|| self.advance_unsettled());
         self.wetting.settle();
         result
     }
@@ -437,7 +440,10 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
     }
 
     /// One velocity-Verlet step that leaves the bridges it ruptured dead in the store: a
-    /// loop of them ends with [`Simulation::settle`] before anything reads the bridges.
+    /// loop of them ends with [`Simulation::settle`] before anything reads the bridges. A
+    /// loop of steps runs inside the pool (`self.exec.handle().install`), so that each of
+    /// the step's parallel loops starts from a pool thread: started from outside, each
+    /// loop cost a hand-over to the pool and back (2 threads: 12 % of the bench REV's step).
     pub(crate) fn advance_unsettled(&mut self) -> Result<(), EngineError> {
         let dt = self.dt;
         let (kick, velocity, angular_velocity, position) = Kick::split(&mut self.particles);
