@@ -279,6 +279,8 @@ impl Rest {
             (0..options.check_every).try_for_each(|_| {
                 sim.advance_unsettled()?;
                 if let Some(f) = quench_factor {
+                    // The quench scales the velocities of the end of the step.
+                    sim.finish_kick();
                     quench(sim, f);
                 }
                 Ok(())

@@ -9,6 +9,10 @@
 //!    its bridge's); numerical damping if enabled;
 //! 5. half kick v += F/m dt/2.
 //!
+//! Within a run, step 5 is folded into the next step's step 1 and step 2 (one pass over the
+//! particles: two half kicks with the same force, then the drift), and the last one is
+//! applied when the run ends; observers and callers only see the state after step 5.
+//!
 //! The dashpots see the half-step velocity v(t + dt/2), as in LIGGGHTS and YADE. This lags
 //! the damping by dt/2, an O(dt) error in the restitution (about 5 % at 32 steps per
 //! contact for a damping ratio 0.3), but keeps explicit damping stable up to C dt / m* < 2;
@@ -211,6 +215,9 @@ pub struct Simulation<C: ContactLaw, W: Wetting = NoCapillary> {
     history_scratch: Vec<C::History>,
     time_step: TimeStepCheck,
     energy: Option<EnergyAccount>,
+    /// Whether the last step's closing half kick is still to be applied (it is folded into
+    /// the next step's opening pass; [`Simulation::settle`] applies it at the end of a run).
+    kick_pending: bool,
 }
 
 /// Work done on the particles since the start, for the energy balance
@@ -364,6 +371,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             history_scratch: Vec::new(),
             time_step,
             energy: None,
+            kick_pending: false,
         };
         sim.wetting
             .initialise(&sim.domain, &sim.particles, &sim.neighbours)?;
@@ -422,34 +430,46 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             .exec
             .handle()
             .install(|| (0..n).try_for_each(|_| self.advance_unsettled()));
-        self.wetting.settle();
+        self.settle();
         result
     }
 
     /// One velocity-Verlet step.
     pub fn advance(&mut self) -> Result<(), EngineError> {
         let result = self.exec.handle().install(|| self.advance_unsettled());
-        self.wetting.settle();
+        self.settle();
         result
     }
 
-    /// Removes the bridges that ruptured since the last step that did (see
-    /// [`Wetting::settle`]); for loops of [`Simulation::advance_unsettled`].
+    /// Ends a loop of [`Simulation::advance_unsettled`]: applies the last step's closing
+    /// half kick and removes the bridges that ruptured ([`Wetting::settle`]), so that
+    /// velocities and bridges are those of the end of the step.
     pub(crate) fn settle(&mut self) {
+        self.finish_kick();
         self.wetting.settle();
     }
 
-    /// One velocity-Verlet step that leaves the bridges it ruptured dead in the store: a
-    /// loop of them ends with [`Simulation::settle`] before anything reads the bridges. A
+    /// Applies the last step's closing half kick if it is pending.
+    pub(crate) fn finish_kick(&mut self) {
+        if std::mem::take(&mut self.kick_pending) {
+            self.kick(0.5 * self.dt);
+        }
+    }
+
+    /// One velocity-Verlet step that leaves the bridges it ruptured dead in the store and
+    /// its closing half kick pending (the next step applies it in its opening pass, with the
+    /// same force and the same two additions as two separate kicks): a loop of them ends
+    /// with [`Simulation::settle`] before anything reads the velocities or the bridges. A
     /// loop of steps runs inside the pool (`self.exec.handle().install`), so that each of
     /// the step's parallel loops starts from a pool thread: started from outside, each
     /// loop cost a hand-over to the pool and back (2 threads: 12 % of the bench REV's step).
     pub(crate) fn advance_unsettled(&mut self) -> Result<(), EngineError> {
         let dt = self.dt;
+        let pending = std::mem::take(&mut self.kick_pending);
         let (kick, velocity, angular_velocity, position) = Kick::split(&mut self.particles);
         let (domain, neighbours) = (&self.domain, &self.neighbours);
-        // One pass: the first half kick, the drift, and whether some particle moved far
-        // enough for a neighbour rebuild.
+        // One pass: the last step's closing half kick if pending, this step's opening one,
+        // the drift, and whether some particle moved far enough for a neighbour rebuild.
         let moved_far = std::sync::atomic::AtomicBool::new(false);
         self.exec.for_each_mut3(
             velocity,
@@ -457,6 +477,9 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             position,
             #[inline(always)]
             |i, v, w, x| {
+                if pending {
+                    kick.apply(i, 0.5 * dt, v, w);
+                }
                 kick.apply(i, 0.5 * dt, v, w);
                 *x = domain.wrap(*x + *v * dt);
                 if neighbours.moved_far(domain, i, *x) {
@@ -481,7 +504,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 wall.velocity = wall.normal * v;
             }
         }
-        self.kick(0.5 * dt);
+        self.kick_pending = true;
         Ok(())
     }
 
@@ -543,6 +566,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
 
     /// Recomputes every force and torque of the current state.
     pub fn compute_forces(&mut self) -> Result<(), EngineError> {
+        self.finish_kick();
         let result = self.forces(None);
         self.wetting.settle();
         result
