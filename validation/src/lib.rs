@@ -95,53 +95,27 @@ impl ValidateOptions {
                     }
                 }
                 "--fig7-displacement" => {
-                    let v = args.next().context("--fig7-displacement needs a value")?;
-                    o.fig7_displacement = Some(
-                        v.parse()
-                            .ok()
-                            .filter(|x: &f64| x.is_finite() && *x > 0.0 && *x <= 5.0)
-                            .with_context(|| {
-                                format!("--fig7-displacement: '{v}' is not in (0, 5] (radii)")
-                            })?,
-                    );
+                    o.fig7_displacement = Some(value(a, &mut args, "in (0, 5] (radii)", |x: &f64| {
+                        x.is_finite() && *x > 0.0 && *x <= 5.0
+                    })?)
                 }
                 "--fig7-free-rest" => {
-                    let v = args.next().context("--fig7-free-rest needs a value")?;
-                    o.fig7_free_rest = Some(
-                        v.parse()
-                            .ok()
-                            .filter(|n| *n <= fig7::SEEDS.len())
-                            .with_context(|| {
-                                format!("--fig7-free-rest: '{v}' is not in 0..={}", fig7::SEEDS.len())
-                            })?,
-                    );
+                    let seeds = fig7::SEEDS.len();
+                    o.fig7_free_rest = Some(value(a, &mut args, &format!("in 0..={seeds}"), |n| *n <= seeds)?)
                 }
-                "--fig7-particles" | "--fig7-velocity" | "--fig7-seeds" => {
-                    let v = args.next().with_context(|| format!("{a} needs a value"))?;
-                    let bad = || format!("{a}: '{v}' is not a positive number");
-                    match a.as_str() {
-                        "--fig7-particles" => {
-                            o.fig7_particles = Some(v.parse().ok().filter(|n| *n > 0).with_context(bad)?)
-                        }
-                        "--fig7-seeds" => {
-                            o.fig7_seeds = Some(
-                                v.parse()
-                                    .ok()
-                                    .filter(|n| (1..=fig7::SEEDS.len()).contains(n))
-                                    .with_context(|| {
-                                        format!("{a}: '{v}' is not in 1..={}", fig7::SEEDS.len())
-                                    })?,
-                            )
-                        }
-                        _ => {
-                            o.fig7_velocity = Some(
-                                v.parse()
-                                    .ok()
-                                    .filter(|x: &f64| x.is_finite() && *x > 0.0)
-                                    .with_context(bad)?,
-                            )
-                        }
-                    }
+                "--fig7-particles" => {
+                    o.fig7_particles = Some(value(a, &mut args, "a positive number", |n| *n > 0)?)
+                }
+                "--fig7-seeds" => {
+                    let seeds = fig7::SEEDS.len();
+                    o.fig7_seeds = Some(value(a, &mut args, &format!("in 1..={seeds}"), |n| {
+                        (1..=seeds).contains(n)
+                    })?)
+                }
+                "--fig7-velocity" => {
+                    o.fig7_velocity = Some(value(a, &mut args, "a positive number", |x: &f64| {
+                        x.is_finite() && *x > 0.0
+                    })?)
                 }
                 other => bail!(
                     "unknown option '{other}' for validate (known: --full, --no-bench, --only LIST, \
@@ -160,6 +134,21 @@ impl ValidateOptions {
     pub fn runs(&self, name: &str) -> bool {
         self.only.is_empty() || self.only.iter().any(|s| s == name)
     }
+}
+
+/// The value after option `option` in `args`, parsed and accepted by `accept`; otherwise an
+/// error naming the option, the value as typed and what it should be (`requirement`).
+fn value<'a, T: std::str::FromStr>(
+    option: &str,
+    args: &mut impl Iterator<Item = &'a String>,
+    requirement: &str,
+    accept: impl Fn(&T) -> bool,
+) -> Result<T> {
+    let v = args.next().with_context(|| format!("{option} needs a value"))?;
+    v.parse()
+        .ok()
+        .filter(|x| accept(x))
+        .with_context(|| format!("{option}: '{v}' is not {requirement}"))
 }
 
 /// Section names of `--only`.

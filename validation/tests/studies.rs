@@ -192,7 +192,7 @@ fn energy_by_hand(spec: &EnergySpec) -> (f64, f64, f64, f64, f64, f64, f64, u64)
     let mut sim = build_rev(&packing, Toroidal::boundary(), spec.saturation, spec.dt, true);
     distribute_liquid(&mut sim, spec.saturation, cutoff_ratio()).unwrap();
     let forces = |sim: &Rev<Toroidal>| -> Vec<Vec3> { sim.capillary_forces() };
-    let ruptures0 = sim.wetting().ruptures;
+    let ruptures0 = sim.wetting().ruptures();
     let o = sim.observe();
     let initial = o.kinetic_energy + o.elastic_energy;
     let (mut work, mut max_rel) = (0.0, 0.0f64);
@@ -222,7 +222,7 @@ fn energy_by_hand(spec: &EnergySpec) -> (f64, f64, f64, f64, f64, f64, f64, u64)
         o.elastic_energy,
         max_rel,
         err / work,
-        sim.wetting().ruptures - ruptures0,
+        sim.wetting().ruptures() - ruptures0,
     )
 }
 

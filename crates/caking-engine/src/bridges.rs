@@ -54,7 +54,8 @@ pub(crate) struct BridgeStore {
     linked_build: u64,
     /// Liquid of the bridges removed by [`BridgeStore::drop_ruptured`] [m^3].
     pub(crate) released: f64,
-    /// Number of bridges removed by [`BridgeStore::drop_ruptured`].
+    /// Number of bridges removed by [`BridgeStore::drop_ruptured`] (the stage's rupture
+    /// count).
     pub(crate) ruptures: u64,
     /// Number of bridges marked dead and not yet removed.
     dead: usize,

@@ -235,8 +235,6 @@ pub struct CapillaryStage<L> {
     volume_per_new_bridge: f64,
     /// Whether some bridge waits for its prepared form (after a restore).
     unprepared: bool,
-    /// Number of bridges that ruptured so far.
-    pub ruptures: u64,
 }
 
 impl<L: BridgeLaw> CapillaryStage<L> {
@@ -253,7 +251,6 @@ impl<L: BridgeLaw> CapillaryStage<L> {
                 VolumeRule::Saturation(_) | VolumeRule::Dry => f64::NAN,
             },
             unprepared: false,
-            ruptures: 0,
         })
     }
 
@@ -297,6 +294,11 @@ impl<L: BridgeLaw> CapillaryStage<L> {
             },
             form,
         ))
+    }
+
+    /// Number of bridges that ruptured so far.
+    pub fn ruptures(&self) -> u64 {
+        self.store.ruptures
     }
 
     /// Volume given to each bridge formed after the start [m^3].
@@ -434,9 +436,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
     }
 
     fn settle(&mut self) {
-        let before = self.store.ruptures;
         self.store.compact();
-        self.ruptures += self.store.ruptures - before;
     }
 
     #[inline(always)]

@@ -75,7 +75,7 @@ pub fn distribute_liquid<C: ContactLaw, L: BridgeLaw>(
         .initialise(&sim.domain, &sim.particles, &sim.neighbours)?;
     let formed = sim.wetting.bridges().len();
     let liquid = sim.wetting.bridges().iter().map(|b| b.volume).sum();
-    let ruptures = sim.wetting.ruptures;
+    let ruptures = sim.wetting.ruptures();
     sim.compute_forces()?;
     Ok(LiquidReport {
         saturation,
@@ -83,7 +83,7 @@ pub fn distribute_liquid<C: ContactLaw, L: BridgeLaw>(
         bridges: formed,
         volume_per_bridge: sim.wetting.volume_per_bridge(),
         liquid,
-        ruptured_at_once: (sim.wetting.ruptures - ruptures) as usize,
+        ruptured_at_once: (sim.wetting.ruptures() - ruptures) as usize,
         liquid_released_at_once: sim.wetting.released_liquid(),
     })
 }
@@ -450,7 +450,7 @@ pub fn distribute_humidity<C: ContactLaw, L: BridgeLaw>(
     sim.wetting.params.formation = Formation::Condensation { cutoff_ratio };
     let n = sim.particles.len();
     sim.wetting.restore(bridges, 0.0, n)?;
-    let ruptures = sim.wetting.ruptures;
+    let ruptures = sim.wetting.ruptures();
     sim.compute_forces()?;
     Ok(HumidityReport {
         humidity,
@@ -463,7 +463,7 @@ pub fn distribute_humidity<C: ContactLaw, L: BridgeLaw>(
             bridges: formed,
             volume_per_bridge: total / formed as f64,
             liquid: total,
-            ruptured_at_once: (sim.wetting.ruptures - ruptures) as usize,
+            ruptured_at_once: (sim.wetting.ruptures() - ruptures) as usize,
             liquid_released_at_once: sim.wetting.released_liquid(),
         },
     })

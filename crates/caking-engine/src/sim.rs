@@ -436,9 +436,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
 
     /// One velocity-Verlet step.
     pub fn advance(&mut self) -> Result<(), EngineError> {
-        let result = self.exec.handle().install(|| self.advance_unsettled());
-        self.settle();
-        result
+        self.run(1)
     }
 
     /// Ends a loop of [`Simulation::advance_unsettled`]: applies the last step's closing

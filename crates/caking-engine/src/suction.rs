@@ -120,8 +120,6 @@ pub struct ConstantSuctionStage<L> {
     cache: PreparedCache<PreparedSuction>,
     /// Whether some bridge waits for its prepared form (after a restore).
     unprepared: bool,
-    /// Number of bridges that ruptured so far.
-    pub ruptures: u64,
 }
 
 /// Effective radius R* = 2 R1 R2 / (R1 + R2) [m].
@@ -130,6 +128,11 @@ fn effective_radius(r1: f64, r2: f64) -> f64 {
 }
 
 impl<L: SuctionLaw + BridgeLaw> ConstantSuctionStage<L> {
+    /// Number of bridges that ruptured so far.
+    pub fn ruptures(&self) -> u64 {
+        self.store.ruptures
+    }
+
     /// A stage with no bridges yet (they form in [`Wetting::initialise`]). Fails when the
     /// law has no suction form (a closed form inside an [`caking_capillary::AnyLaw`]).
     pub fn new(law: L, params: SuctionParams) -> Result<Self, EngineError> {
@@ -147,7 +150,6 @@ impl<L: SuctionLaw + BridgeLaw> ConstantSuctionStage<L> {
             store: BridgeStore::default(),
             cache: PreparedCache::new(),
             unprepared: false,
-            ruptures: 0,
         })
     }
 
@@ -298,9 +300,7 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
     }
 
     fn settle(&mut self) {
-        let before = self.store.ruptures;
         self.store.compact();
-        self.ruptures += self.store.ruptures - before;
     }
 
     #[inline(always)]

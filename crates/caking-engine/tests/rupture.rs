@@ -89,7 +89,7 @@ fn ruptures_inside_a_run_leave_the_state_of_one_step_at_a_time() {
     }
 
     // The case must exercise what it tests: ruptures, and a rebuild while some are pending.
-    let ruptures = whole.wetting().ruptures;
+    let ruptures = whole.wetting().ruptures();
     assert!(ruptures >= 20, "{ruptures} ruptures of {formed} bridges");
     assert!(
         whole.neighbours().builds >= builds + 2,
@@ -99,7 +99,7 @@ fn ruptures_inside_a_run_leave_the_state_of_one_step_at_a_time() {
     assert!(state(&whole) == state(&single), "run(n) and n advances differ");
     assert!(state(&whole) == state(&chunks), "run(n) and runs of 10 differ");
     for other in [&single, &chunks] {
-        assert_eq!(other.wetting().ruptures, ruptures);
+        assert_eq!(other.wetting().ruptures(), ruptures);
         assert_eq!(
             other.wetting().released_liquid().to_bits(),
             whole.wetting().released_liquid().to_bits()

@@ -211,7 +211,7 @@ fn pair_pulled_apart_at_constant_suction(#[values(0.99, 0.999)] activity: f64) {
             None => {
                 assert!(k > 0, "a bridge exists at contact");
                 assert_eq!(live, 0, "a_w {activity}: gap {s:e}: the reference has no bridge");
-                assert_eq!(sim.wetting().ruptures, 1);
+                assert_eq!(sim.wetting().ruptures(), 1);
                 assert_eq!(
                     sim.wetting().released_liquid(),
                     last_volume,
