@@ -175,7 +175,7 @@ pub fn main(args: TensileArgs) -> Result<(), CliError> {
         (Some(nu), None) if !(nu.is_finite() && nu > 0.0 && nu < 1.0) => {
             return Err(crate::usage!("--saturation {nu} is invalid: must be in (0, 1)"))
         }
-        (None, Some(a)) if !(a.is_finite() && a > 0.0 && a <= 1.0) => {
+        (None, Some(a)) if caking_engine::error::require_humidity("--humidity", a).is_err() => {
             return Err(crate::usage!(
                 "--humidity {a} is invalid: must be in (0, 1] (a fraction)"
             ))

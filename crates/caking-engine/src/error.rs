@@ -90,6 +90,20 @@ pub fn require_positive(name: &str, value: f64) -> Result<f64, EngineError> {
     }
 }
 
+/// Checks that `value` is a relative humidity as a fraction, in (0, 1] (the one definition of
+/// the range: the suction stage, the humidity phase and `caking tensile --humidity`).
+pub fn require_humidity(name: &str, value: f64) -> Result<f64, EngineError> {
+    if value > 0.0 && value <= 1.0 {
+        Ok(value)
+    } else {
+        Err(EngineError::InvalidParameter {
+            name: name.into(),
+            value,
+            requirement: "in (0, 1] (relative humidity as a fraction)",
+        })
+    }
+}
+
 /// Checks that `value` is finite and >= 0.
 pub fn require_non_negative(name: &str, value: f64) -> Result<f64, EngineError> {
     if value.is_finite() && value >= 0.0 {

@@ -359,13 +359,7 @@ pub fn distribute_humidity<C: ContactLaw, L: BridgeLaw>(
     cutoff_ratio: f64,
 ) -> Result<HumidityReport, EngineError> {
     use caking_capillary::{BridgeInput, SuctionLaw};
-    if !(humidity.is_finite() && humidity > 0.0 && humidity <= 1.0) {
-        return Err(EngineError::InvalidParameter {
-            name: "distribute_liquid.humidity".into(),
-            value: humidity,
-            requirement: "in (0, 1] (relative humidity as a fraction)",
-        });
-    }
+    crate::error::require_humidity("distribute_liquid.humidity", humidity)?;
     require_positive("distribute_liquid.cutoff_ratio", cutoff_ratio)?;
     let r_max = sim.particles.max_radius();
     if cutoff_ratio * r_max > sim.neighbours.range * (1.0 + 1e-12) {

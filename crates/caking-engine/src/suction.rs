@@ -74,13 +74,7 @@ impl SuctionParams {
         formation: Formation,
         viscous_damping: f64,
     ) -> Result<Self, EngineError> {
-        if !(relative_humidity > 0.0 && relative_humidity <= 1.0) {
-            return Err(EngineError::InvalidParameter {
-                name: "capillary.humidity".into(),
-                value: relative_humidity,
-                requirement: "in (0, 1] (relative humidity as a fraction)",
-            });
-        }
+        crate::error::require_humidity("capillary.humidity", relative_humidity)?;
         let suction = liquid
             .suction_from_activity(relative_humidity)
             .map_err(|e| EngineError::InvalidSetup(format!("capillary.humidity: {e}")))?;
