@@ -22,11 +22,12 @@
 //! pairs of a particle once and adds each pair's bridge force with its contact force: no
 //! incidence lists of its own to rebuild when a bridge ruptures.
 
-use crate::capillary::{gap_of, Bridge, BridgeEval};
+use crate::capillary::{Bridge, BridgeEval};
 use crate::domain::Domain;
 use crate::error::EngineError;
 use crate::exec::Exec;
 use crate::neighbours::NeighbourList;
+use crate::pair_pass::PairPass;
 use crate::particles::Particles;
 use crate::vec3::Vec3;
 
@@ -196,57 +197,87 @@ impl BridgeStore {
         Ok(())
     }
 
-    /// Evaluates every live bridge, in parallel when worthwhile, each writing its own
-    /// evaluation: the gap s and unit normal n of its pair, then `force(form, max(s, 0),
-    /// record)`, the attractive force magnitude F [N] of the bridge's prepared form (which
-    /// may update the record), or `None` when it ruptured. The force on i is F n minus the
-    /// viscous term `damping` (n . (v_i - v_j)) n [N s/m]. A dead bridge keeps the
-    /// evaluation of the step it ruptured at. Returns the bridges that ruptured, for
-    /// [`BridgeStore::mark_ruptured`] (in no particular order; ruptures are rare, so they are
-    /// collected under a lock rather than found by a scan).
+    /// The step's pass over the candidate pairs `pairs` (those of the linked neighbour list,
+    /// [`BridgeStore::link`] first), in parallel when worthwhile: each pair's minimum-image
+    /// separation d = x_j - x_i is computed once and given to the contact stage's `pass`
+    /// (writing the pair's `pair_out` and `history` element), and where the pair has a live
+    /// bridge, the bridge is evaluated with the same d, writing its own evaluation: the gap
+    /// s and unit normal n, then `force(form, max(s, 0), record)`, the attractive force
+    /// magnitude F [N] of the bridge's prepared form (which may update the record), or
+    /// `None` when it ruptured. The force on i is F n minus the viscous term `damping`
+    /// (n . (v_i - v_j)) n [N s/m]. A dead bridge keeps the evaluation of the step it
+    /// ruptured at. Returns the bridges that ruptured, for [`BridgeStore::mark_ruptured`]
+    /// (in no particular order; ruptures are rare, so they are collected under a lock
+    /// rather than found by a scan).
     #[inline(always)]
-    pub(crate) fn evaluate<F>(
+    #[allow(clippy::type_complexity)]
+    pub(crate) fn evaluate<F, P>(
         &mut self,
         exec: &Exec,
         domain: &Domain,
         particles: &Particles,
         damping: f64,
         force: F,
+        (pairs, pass, pair_out, history): (&[(u32, u32)], &P, &mut [P::Force], &mut [P::History]),
     ) -> Vec<usize>
     where
         F: Fn(u32, f64, &mut Bridge) -> Option<f64> + Sync + Send,
+        P: PairPass,
     {
+        debug_assert!(self.linked_build != UNLINKED && self.slot.len() == self.records.len());
         self.eval.resize(self.records.len(), BridgeEval::default());
         let ruptured = std::sync::Mutex::new(Vec::new());
-        let (pairs, form) = (&self.pairs, &self.form);
-        exec.for_each_mut2(
+        let (slot, form) = (&self.slot, &self.form);
+        let position = &particles.position;
+        exec.for_each_block_with(
+            pair_out,
+            history,
             &mut self.records,
             &mut self.eval,
+            |k| slot.partition_point(|&s| (s as usize) < k),
             #[inline(always)]
-            |k, b, out| {
-                if form[k] == DEAD {
-                    return;
-                }
-                let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
-                let (normal, gap) = gap_of(domain, particles, i, j);
-                *out = BridgeEval {
-                    gap,
-                    ..BridgeEval::default()
-                };
-                // Never NaN: a NaN gap gives 0 here, and the non-finite check of the
-                // positions stops the step.
-                match force(form[k], gap.max(0.0), b) {
-                    Some(f) => {
-                        out.magnitude = f;
-                        out.force = normal * f;
-                        if damping > 0.0 {
-                            let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
-                            out.force -= normal * (damping * approach);
-                        }
+            |k0, pair_out, history, b0, records, eval| {
+                // The next bridge of the block, and the candidate pair it belongs to.
+                let mut b = 0;
+                let mut next = slot.get(b0).map_or(usize::MAX, |&s| s as usize);
+                for (dk, (out, hist)) in pair_out.iter_mut().zip(history.iter_mut()).enumerate() {
+                    let k = k0 + dk;
+                    let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
+                    let d = domain.min_image(position[j] - position[i]);
+                    let dist2 = d.norm2();
+                    pass.pair(i, j, d, dist2, out, hist);
+                    if k != next || b >= records.len() {
+                        continue;
                     }
-                    None => {
-                        out.ruptured = true;
-                        ruptured.lock().unwrap_or_else(|e| e.into_inner()).push(k);
+                    let bridge = b0 + b;
+                    b += 1;
+                    next = slot.get(b0 + b).map_or(usize::MAX, |&s| s as usize);
+                    if form[bridge] == DEAD {
+                        continue;
+                    }
+                    let dist = dist2.sqrt();
+                    let normal = d * (1.0 / dist);
+                    let gap = dist - particles.radius[i] - particles.radius[j];
+                    let out = &mut eval[bridge - b0];
+                    *out = BridgeEval {
+                        gap,
+                        ..BridgeEval::default()
+                    };
+                    // Never NaN: a NaN gap gives 0 here, and the non-finite check of the
+                    // positions stops the step.
+                    match force(form[bridge], gap.max(0.0), &mut records[bridge - b0]) {
+                        Some(f) => {
+                            out.magnitude = f;
+                            out.force = normal * f;
+                            if damping > 0.0 {
+                                let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
+                                out.force -= normal * (damping * approach);
+                            }
+                        }
+                        None => {
+                            out.ruptured = true;
+                            ruptured.lock().unwrap_or_else(|e| e.into_inner()).push(bridge);
+                        }
                     }
                 }
             },

@@ -32,6 +32,7 @@ use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
 use crate::neighbours::NeighbourList;
+use crate::pair_pass::{each_pair, PairPass};
 use crate::particles::Particles;
 use crate::vec3::Vec3;
 
@@ -144,14 +145,21 @@ pub trait Wetting: Send + Sync {
         particles: &Particles,
         neighbours: &NeighbourList,
     ) -> Result<(), EngineError>;
-    /// Forms on-contact bridges, evaluates forces, removes ruptured bridges, and links the
-    /// candidate pairs of `neighbours` to the bridges (which must all be among them).
-    fn compute(
+    /// Runs the step's pass over the candidate pairs of `neighbours`: forms on-contact
+    /// bridges, links the candidate pairs to the bridges (which must all be among them),
+    /// then, in one loop, gives each pair's separation to the contact stage's `pass`
+    /// (writing `force` and `history`, parallel to the pairs) and evaluates the pair's
+    /// bridge with it; bridges that ruptured are marked dead ([`Wetting::settle`]).
+    #[allow(clippy::too_many_arguments)]
+    fn compute<P: PairPass>(
         &mut self,
         exec: &Exec,
         domain: &Domain,
         particles: &Particles,
         neighbours: &NeighbourList,
+        pass: &P,
+        force: &mut [P::Force],
+        history: &mut [P::History],
     ) -> Result<(), EngineError>;
     /// The force on i of the bridge of candidate pair `k` of the neighbour list the last
     /// [`Wetting::compute`] was given, if that pair has a bridge: every bridge is a
@@ -190,7 +198,25 @@ impl Wetting for NoCapillary {
         Ok(())
     }
     #[inline(always)]
-    fn compute(&mut self, _: &Exec, _: &Domain, _: &Particles, _: &NeighbourList) -> Result<(), EngineError> {
+    fn compute<P: PairPass>(
+        &mut self,
+        exec: &Exec,
+        domain: &Domain,
+        particles: &Particles,
+        neighbours: &NeighbourList,
+        pass: &P,
+        force: &mut [P::Force],
+        history: &mut [P::History],
+    ) -> Result<(), EngineError> {
+        each_pair(
+            exec,
+            domain,
+            &particles.position,
+            &neighbours.pairs,
+            pass,
+            force,
+            history,
+        );
         Ok(())
     }
     #[inline(always)]
@@ -393,12 +419,15 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
         Ok(())
     }
 
-    fn compute(
+    fn compute<P: PairPass>(
         &mut self,
         exec: &Exec,
         domain: &Domain,
         particles: &Particles,
         neighbours: &NeighbourList,
+        pass: &P,
+        force: &mut [P::Force],
+        history: &mut [P::History],
     ) -> Result<(), EngineError> {
         if self.params.formation == Formation::OnContact && self.params.volume != VolumeRule::Dry {
             let mut new = Vec::new();
@@ -422,6 +451,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             result?;
             self.unprepared = false;
         }
+        self.store.link(neighbours)?;
         let forms = self.cache.forms();
         let ruptured = self.store.evaluate(
             exec,
@@ -430,9 +460,10 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             self.params.viscous_damping,
             #[inline(always)]
             |form, gap, _| forms[form as usize].force(gap),
+            (&neighbours.pairs, pass, force, history),
         );
         self.store.mark_ruptured(&ruptured);
-        self.store.link(neighbours)
+        Ok(())
     }
 
     fn settle(&mut self) {

@@ -167,6 +167,62 @@ impl Exec {
         }
     }
 
+    /// Calls `f(k0, a, b, m0, c, d)` on blocks of two families of slices: `a`, `b` of equal
+    /// length n (items 0..n, blocks as [`Exec::for_each_mut2`]'s), and `c`, `d` of equal
+    /// length, whose items belong to the first family's in order: the block of items
+    /// k0..k1 gets the second family's `first_of(k0)..first_of(k1)` (`first_of`
+    /// non-decreasing, `first_of(0) = 0`, `first_of(n)` their length). The pass over the
+    /// candidate pairs uses it to write each pair's output and each of its bridges' in one
+    /// loop. Serial: one block, `f(0, a, b, 0, c, d)`.
+    #[inline]
+    #[allow(clippy::type_complexity)]
+    pub fn for_each_block_with<A, B, C, D, G, F>(
+        &self,
+        a: &mut [A],
+        b: &mut [B],
+        c: &mut [C],
+        d: &mut [D],
+        first_of: G,
+        f: F,
+    ) where
+        A: Send,
+        B: Send,
+        C: Send,
+        D: Send,
+        G: Fn(usize) -> usize,
+        F: Fn(usize, &mut [A], &mut [B], usize, &mut [C], &mut [D]) + Sync + Send,
+    {
+        debug_assert!(a.len() == b.len() && c.len() == d.len());
+        match &self.pool {
+            Some(pool) if a.len() >= SERIAL_BELOW => {
+                let blocks = self.blocks(a.len());
+                let mut parts = Vec::with_capacity(self.threads);
+                let (mut rest_a, mut rest_b, mut rest_c, mut rest_d) = (a, b, c, d);
+                let mut m0 = 0;
+                for w in blocks.windows(2) {
+                    let m1 = if w[1] == blocks[self.threads] {
+                        m0 + rest_c.len()
+                    } else {
+                        first_of(w[1]).clamp(m0, m0 + rest_c.len())
+                    };
+                    let (head_a, tail_a) = rest_a.split_at_mut(w[1] - w[0]);
+                    let (head_b, tail_b) = rest_b.split_at_mut(w[1] - w[0]);
+                    let (head_c, tail_c) = rest_c.split_at_mut(m1 - m0);
+                    let (head_d, tail_d) = rest_d.split_at_mut(m1 - m0);
+                    parts.push(std::sync::Mutex::new((w[0], head_a, head_b, m0, head_c, head_d)));
+                    (rest_a, rest_b, rest_c, rest_d) = (tail_a, tail_b, tail_c, tail_d);
+                    m0 = m1;
+                }
+                pool.broadcast(|ctx| {
+                    let mut part = parts[ctx.index()].lock().unwrap_or_else(|e| e.into_inner());
+                    let (k0, block_a, block_b, m0, block_c, block_d) = &mut *part;
+                    f(*k0, block_a, block_b, *m0, block_c, block_d);
+                });
+            }
+            _ => f(0, a, b, 0, c, d),
+        }
+    }
+
     /// The bounds of the fixed blocks of 0..n, one per thread: `threads + 1` offsets.
     fn blocks(&self, n: usize) -> Vec<usize> {
         (0..=self.threads).map(|t| t * n / self.threads).collect()

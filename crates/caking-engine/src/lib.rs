@@ -35,6 +35,7 @@ pub mod error;
 pub mod exec;
 pub mod neighbours;
 pub mod observe;
+pub mod pair_pass;
 pub mod particles;
 pub mod protocol;
 pub mod sim;

@@ -200,27 +200,37 @@ impl NeighbourList {
                 .iter()
                 .map(|&j| (positions[j as usize], radius[j as usize])),
         );
-        let (members, start, around, cell, sorted) = (&g.members, &g.start, &g.around, &g.cell, &g.sorted);
+        // Along a periodic axis of at least 3 cells, a neighbour cell is reached across the
+        // boundary by one stencil offset only, so the image of a partner within reach is
+        // the one that offset gives: its separation is x_j - x_i plus that offset's period,
+        // the bits of `Domain::min_image` for every pair within reach (which the cell
+        // length bounds by a third of the period), without its comparisons. With fewer
+        // cells the table lists a cell for two offsets, so the minimum image is taken.
+        let by_offset = (0..3).all(|a| !periodic[a] || dims[a] >= 3);
+        // The 27 offsets' period shifts, indexed by `around_wrap`.
+        let mut shift = [Vec3::ZERO; 27];
+        for (code, sh) in shift.iter_mut().enumerate() {
+            let w = [code % 3, code / 3 % 3, code / 9].map(|x| x as f64 - 1.0);
+            *sh = Vec3::new(w[0] * len[0], w[1] * len[1], w[2] * len[2]);
+        }
+        let wrap = &g.around_wrap;
+        let stencil = Stencil {
+            members: &g.members,
+            start: &g.start,
+            around: &g.around,
+            cell: &g.cell,
+            sorted: &g.sorted,
+            extra,
+        };
         exec.fill_chunks(n, &mut self.chunks, |range, out| {
             for i in range {
-                let pi = positions[i];
-                let ri = radius[i];
                 let first = out.len();
-                let c = cell[i] as usize;
-                for &cc in &around[27 * c..27 * c + 27] {
-                    if cc == u32::MAX {
-                        break;
-                    }
-                    let cc = cc as usize;
-                    // Members of a cell are in increasing index order: skip to j > i.
-                    let (lo, hi) = (start[cc] as usize, start[cc + 1] as usize);
-                    let from = lo + members[lo..hi].partition_point(|&j| j as usize <= i);
-                    for (&j, &(pj, rj)) in members[from..hi].iter().zip(&sorted[from..hi]) {
-                        let reach = ri + rj + extra;
-                        if domain.min_image(pj - pi).norm2() < reach * reach {
-                            out.push((i as u32, j));
-                        }
-                    }
+                if by_offset {
+                    stencil.collect(i, positions[i], radius[i], out, |d, e| {
+                        d + shift[wrap[e] as usize]
+                    });
+                } else {
+                    stencil.collect(i, positions[i], radius[i], out, |d, _| domain.min_image(d));
                 }
                 out[first..].sort_unstable_by_key(|p| p.1);
             }
@@ -278,6 +288,50 @@ fn union_into(pairs: &mut Vec<(u32, u32)>, keep: &[(u32, u32)]) {
     *pairs = merged;
 }
 
+/// The cell grid of one build, in the form the pair search reads.
+struct Stencil<'a> {
+    members: &'a [u32],
+    start: &'a [u32],
+    around: &'a [u32],
+    cell: &'a [u32],
+    sorted: &'a [(Vec3, f64)],
+    extra: f64,
+}
+
+impl Stencil<'_> {
+    /// Appends to `out` the pairs (i, j), j > i, of particle i (at `pi`, radius `ri`) with
+    /// the particles of the cells around its own within reach, cell by cell; `sep(x_j -
+    /// x_i, e)` is the separation of a partner found through entry `e` of the table.
+    #[inline(always)]
+    fn collect<S: Fn(Vec3, usize) -> Vec3>(
+        &self,
+        i: usize,
+        pi: Vec3,
+        ri: f64,
+        out: &mut Vec<(u32, u32)>,
+        sep: S,
+    ) {
+        let c = self.cell[i] as usize;
+        for (s, &cc) in self.around[27 * c..27 * c + 27].iter().enumerate() {
+            if cc == u32::MAX {
+                break;
+            }
+            let cc = cc as usize;
+            let (lo, hi) = (self.start[cc] as usize, self.start[cc + 1] as usize);
+            // Members of a cell are in increasing index order.
+            for (&j, &(pj, rj)) in self.members[lo..hi].iter().zip(&self.sorted[lo..hi]) {
+                if j as usize <= i {
+                    continue;
+                }
+                let reach = ri + rj + self.extra;
+                if sep(pj - pi, 27 * c + s).norm2() < reach * reach {
+                    out.push((i as u32, j));
+                }
+            }
+        }
+    }
+}
+
 /// Reused storage of the cell grid.
 #[derive(Debug, Clone, Default)]
 struct Grid {
@@ -286,6 +340,10 @@ struct Grid {
     fill: Vec<u32>,
     members: Vec<u32>,
     around: Vec<u32>,
+    /// Per entry of `around`, the periods w (-1, 0 or 1 per axis) its offset crosses, as
+    /// (w_x + 1) + 3 (w_y + 1) + 9 (w_z + 1): the image of that cell's particles next to
+    /// the cell is x + w L.
+    around_wrap: Vec<u8>,
     /// The cell counts and periodic axes `around` was made for.
     around_for: Option<([usize; 3], [bool; 3])>,
     sorted: Vec<(Vec3, f64)>,
@@ -304,17 +362,19 @@ impl Grid {
         let ncell = dims[0] * dims[1] * dims[2];
         self.around.clear();
         self.around.resize(27 * ncell, u32::MAX);
+        self.around_wrap.clear();
+        self.around_wrap.resize(27 * ncell, 13);
         for cz in 0..dims[2] {
             for cy in 0..dims[1] {
                 for cx in 0..dims[0] {
                     let c = [cx, cy, cz];
-                    let row = &mut self.around[27 * flat(c)..27 * flat(c) + 27];
-                    let mut k = 0;
+                    let mut row: Vec<(u32, u8)> = Vec::with_capacity(27);
                     for dz in -1i64..=1 {
                         for dy in -1i64..=1 {
                             for dx in -1i64..=1 {
                                 let d = [dx, dy, dz];
                                 let mut cc = [0usize; 3];
+                                let mut wrap = [0i8; 3];
                                 let mut ok = true;
                                 for a in 0..3 {
                                     let v = c[a] as i64 + d[a];
@@ -322,6 +382,9 @@ impl Grid {
                                     if v < 0 || v >= m {
                                         if periodic[a] {
                                             cc[a] = v.rem_euclid(m) as usize;
+                                            // Below the first cell: the image of the last
+                                            // cell's particles is one period down.
+                                            wrap[a] = if v < 0 { -1 } else { 1 };
                                         } else {
                                             ok = false;
                                         }
@@ -330,22 +393,21 @@ impl Grid {
                                     }
                                 }
                                 if ok {
-                                    row[k] = flat(cc) as u32;
-                                    k += 1;
+                                    let code = (wrap[0] + 1) + 3 * (wrap[1] + 1) + 9 * (wrap[2] + 1);
+                                    row.push((flat(cc) as u32, code as u8));
                                 }
                             }
                         }
                     }
-                    row[..k].sort_unstable();
-                    let mut w = 0;
-                    for r in 0..k {
-                        if w == 0 || row[r] != row[w - 1] {
-                            row[w] = row[r];
-                            w += 1;
-                        }
-                    }
-                    for x in &mut row[w..] {
-                        *x = u32::MAX;
+                    // Sorted by cell and deduplicated (a periodic axis of fewer than 3 cells
+                    // reaches a cell by two offsets; such a grid takes the minimum image, so
+                    // the offset kept does not matter).
+                    row.sort_unstable_by_key(|e| e.0);
+                    row.dedup_by_key(|e| e.0);
+                    let base = 27 * flat(c);
+                    for (k, &(cell, wrap)) in row.iter().enumerate() {
+                        self.around[base + k] = cell;
+                        self.around_wrap[base + k] = wrap;
                     }
                 }
             }
@@ -411,6 +473,60 @@ mod tests {
         let mut same = vec![(0, 1), (1, 2)];
         union_into(&mut same, &[(1, 2)]);
         assert_eq!(same, vec![(0, 1), (1, 2)]);
+    }
+
+    /// Every pair (i < j) with |minimum image of x_j - x_i| < R_i + R_j + range + skin,
+    /// by brute force.
+    fn brute_force(domain: &Domain, x: &[Vec3], r: &[f64], extra: f64) -> Vec<(u32, u32)> {
+        let mut pairs = Vec::new();
+        for i in 0..x.len() {
+            for j in i + 1..x.len() {
+                let reach = r[i] + r[j] + extra;
+                if domain.min_image(x[j] - x[i]).norm2() < reach * reach {
+                    pairs.push((i as u32, j as u32));
+                }
+            }
+        }
+        pairs
+    }
+
+    /// The cell search against brute force in boxes whose periodic axes have many cells
+    /// (partners across a boundary found by the stencil offset's period) and 1 or 2 cells
+    /// (the minimum image), open axes included, with particles on the faces and corners.
+    #[rstest::rstest]
+    #[case::periodic_many_cells([true; 3], 10.0)]
+    #[case::periodic_three_cells([true; 3], 5.0)]
+    #[case::periodic_two_cells([true; 3], 3.5)]
+    #[case::mixed([true, false, true], 9.0)]
+    #[case::open([false; 3], 9.0)]
+    fn the_cell_search_lists_the_pairs_brute_force_finds(#[case] periodic: [bool; 3], #[case] side: f64) {
+        let boundary = periodic.map(|p| if p { Boundary::Periodic } else { Boundary::Open });
+        let domain = Domain::cube(side, boundary).unwrap();
+        // A reproducible scatter (a linear congruential sequence), radii 0.3 to 0.6, and
+        // particles on the box's faces and corners.
+        let mut state = 12345u64;
+        let mut next = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut x: Vec<Vec3> = (0..400)
+            .map(|_| Vec3::new(next() * side, next() * side, next() * side))
+            .collect();
+        x.extend([
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(side * (1.0 - 1e-15), side * 0.5, 0.0),
+            Vec3::new(side * (1.0 - 1e-15), side * (1.0 - 1e-15), side * (1.0 - 1e-15)),
+            Vec3::new(side * 0.5, 0.0, side * (1.0 - 1e-15)),
+        ]);
+        let r: Vec<f64> = (0..x.len()).map(|_| 0.3 + 0.3 * next()).collect();
+        let exec = Exec::new(1).unwrap();
+        let mut list = NeighbourList::new(0.25, 0.1);
+        list.build(&exec, &domain, &x, &r, &[]);
+        let expected = brute_force(&domain, &x, &r, 0.35);
+        assert!(expected.len() > 100, "too few pairs to test: {}", expected.len());
+        assert_eq!(list.pairs, expected);
     }
 
     #[test]

@@ -4,7 +4,8 @@
 //! 1. half kick v += F/m dt/2 (free particles; kinematic ones take their group's velocity);
 //! 2. drift x += v dt (wrapped into periodic axes); walls move;
 //! 3. neighbours: rebuild the Verlet list when some particle moved more than skin/2;
-//! 4. forces: gravity, contact (pair loop), capillary (bridge loop), walls, summed per
+//! 4. forces: gravity, contact and capillary (one pass over the candidate pairs, each
+//!    pair's separation computed once: [`crate::pair_pass`]), walls, summed per
 //!    particle in a fixed order (over its candidate pairs, each pair's contact force then
 //!    its bridge's); numerical damping if enabled;
 //! 5. half kick v += F/m dt/2.
@@ -24,11 +25,12 @@
 //! ([`NoCapillary`] for a dry scene), so each stage is chosen once, not per pair.
 
 use crate::capillary::{NoCapillary, Wetting};
-use crate::contact::{ContactLaw, ContactMode, PairGeometry, TorqueArm};
+use crate::contact::{ContactLaw, ContactMode, TorqueArm};
 use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
 use crate::neighbours::{carry_over_into, NeighbourList};
+use crate::pair_pass::ContactPass;
 use crate::particles::{Kick, Motion, Particles};
 use crate::vec3::Vec3;
 pub use crate::walls::{Servo, Wall};
@@ -599,66 +601,22 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             self.pair_force
                 .resize(self.neighbours.pairs.len(), PairForce::<C::Arm>::default());
         }
-        // Contact stage: one pass over candidate pairs, each writing its own output.
-        {
-            let particles = &self.particles;
-            let domain = &self.domain;
-            let law = &self.contact;
-            let pairs = &self.neighbours.pairs;
-            let dt = self.dt;
-            let (vel, ang) = (&self.particles.velocity, &self.particles.angular_velocity);
-            self.exec.for_each_mut2(
-                &mut self.pair_force,
-                &mut self.history,
-                #[inline(always)]
-                |k, out, hist| {
-                    let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
-                    let d = domain.min_image(particles.position[j] - particles.position[i]);
-                    let (ri, rj) = (particles.radius[i], particles.radius[j]);
-                    let dist2 = d.norm2();
-                    let sum = ri + rj;
-                    if dist2 >= sum * sum {
-                        *hist = C::History::default();
-                        *out = PairForce::<C::Arm>::default();
-                        if C::DISTANT {
-                            let dist = dist2.sqrt();
-                            let f = law.distant(dist - sum, ri * rj / sum);
-                            if f != 0.0 {
-                                out.force = d * (f / dist);
-                            }
-                        }
-                        return;
-                    }
-                    let dist = dist2.sqrt();
-                    let normal = d * (1.0 / dist);
-                    let (mi, mj) = (particles.mass[i], particles.mass[j]);
-                    let g = PairGeometry {
-                        normal,
-                        overlap: sum - dist,
-                        // The spin term (R_i w_i + R_j w_j) x n is normal to n: only a tangential
-                        // law can see it, so a frictionless law does not compute it.
-                        relative_velocity: if <C::Arm as TorqueArm>::ON {
-                            vel[i] - vel[j] + (ang[i] * ri + ang[j] * rj).cross(normal)
-                        } else {
-                            vel[i] - vel[j]
-                        },
-                        reduced_mass: mi * mj / (mi + mj),
-                        reduced_radius: ri * rj / sum,
-                    };
-                    let (mut force, tangential) = law.pair(&g, hist, dt);
-                    if C::DISTANT {
-                        force += normal * law.distant(0.0, g.reduced_radius);
-                    }
-                    *out = PairForce {
-                        force,
-                        arm: C::Arm::from_arm(normal.cross(tangential)),
-                    };
-                },
-            );
-        }
-        // Capillary stage.
-        self.wetting
-            .compute(&self.exec, &self.domain, &self.particles, &self.neighbours)?;
+        // One pass over the candidate pairs: contact forces, and the bridges' forces where the
+        // capillary stage has them (it drives the pass, `pair_pass`).
+        let pass = ContactPass {
+            particles: &self.particles,
+            law: &self.contact,
+            dt: self.dt,
+        };
+        self.wetting.compute(
+            &self.exec,
+            &self.domain,
+            &self.particles,
+            &self.neighbours,
+            &pass,
+            &mut self.pair_force,
+            &mut self.history,
+        )?;
         let non_finite = self.gather();
         // Wall reactions: summed per wall in particle order (deterministic).
         for (w, wall) in self.walls.iter().enumerate() {

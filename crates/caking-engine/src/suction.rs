@@ -42,6 +42,7 @@ use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
 use crate::neighbours::NeighbourList;
+use crate::pair_pass::PairPass;
 use crate::particles::Particles;
 use crate::vec3::Vec3;
 
@@ -249,12 +250,15 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
         Ok(())
     }
 
-    fn compute(
+    fn compute<P: PairPass>(
         &mut self,
         exec: &Exec,
         domain: &Domain,
         particles: &Particles,
         neighbours: &NeighbourList,
+        pass: &P,
+        force: &mut [P::Force],
+        history: &mut [P::History],
     ) -> Result<(), EngineError> {
         if let Formation::OnContact = self.params.formation {
             let mut new = Vec::new();
@@ -275,6 +279,7 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
             result?;
             self.unprepared = false;
         }
+        self.store.link(neighbours)?;
         let forms = self.cache.forms();
         let ruptured = self.store.evaluate(
             exec,
@@ -288,9 +293,10 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
                     s.force
                 })
             },
+            (&neighbours.pairs, pass, force, history),
         );
         self.store.mark_ruptured(&ruptured);
-        self.store.link(neighbours)
+        Ok(())
     }
 
     fn settle(&mut self) {
