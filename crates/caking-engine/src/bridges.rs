@@ -51,6 +51,11 @@ pub(crate) struct BridgeStore {
     slot: Vec<u32>,
     /// Per candidate pair of the linked neighbour list, its bridge or [`NO_BRIDGE`].
     bridge_at: Vec<u32>,
+    /// Per candidate pair of the linked neighbour list, the force on i of its live bridge
+    /// at the last evaluation, zero (+0.0) where it has none: the gather adds it to every
+    /// pair's contact force without a branch (adding +0.0 leaves a per-particle sum's bits
+    /// as they are, since such a sum, starting from +0.0, is never -0.0).
+    force_at: Vec<Vec3>,
     /// The build count ([`NeighbourList::builds`]) the link was made for, or [`UNLINKED`].
     linked_build: u64,
     /// Liquid of the bridges removed by [`BridgeStore::drop_ruptured`] [m^3].
@@ -71,6 +76,7 @@ impl Default for BridgeStore {
             eval: Vec::new(),
             slot: Vec::new(),
             bridge_at: Vec::new(),
+            force_at: Vec::new(),
             linked_build: UNLINKED,
             released: 0.0,
             ruptures: 0,
@@ -136,6 +142,8 @@ impl BridgeStore {
         let candidates = &neighbours.pairs;
         self.bridge_at.clear();
         self.bridge_at.resize(candidates.len(), NO_BRIDGE);
+        self.force_at.clear();
+        self.force_at.resize(candidates.len(), Vec3::ZERO);
         self.slot.clear();
         let mut k = 0;
         for (b, &p) in self.pairs.iter().enumerate() {
@@ -158,14 +166,11 @@ impl BridgeStore {
         Ok(())
     }
 
-    /// The force on i of the bridge of candidate pair `k` of the linked neighbour list, if
-    /// the pair has one (after this step's evaluation and [`BridgeStore::link`]).
+    /// The force on i of the bridge of candidate pair `k` of the linked neighbour list
+    /// after this step's evaluation: zero (+0.0) where the pair has no live bridge.
     #[inline(always)]
-    pub(crate) fn pair_force(&self, k: usize) -> Option<Vec3> {
-        match self.bridge_at[k] {
-            NO_BRIDGE => None,
-            b => Some(self.eval[b as usize].force),
-        }
+    pub(crate) fn pair_force(&self, k: usize) -> Vec3 {
+        self.force_at[k]
     }
 
     /// The bridge records.
@@ -230,17 +235,19 @@ impl BridgeStore {
         let (slot, form) = (&self.slot, &self.form);
         let position = &particles.position;
         exec.for_each_block_with(
-            pair_out,
-            history,
-            &mut self.records,
-            &mut self.eval,
+            (pair_out, history, &mut self.force_at[..]),
+            (&mut self.records[..], &mut self.eval[..]),
             |k| slot.partition_point(|&s| (s as usize) < k),
             #[inline(always)]
-            |k0, pair_out, history, b0, records, eval| {
+            |k0, (pair_out, history, force_at), b0, (records, eval)| {
                 // The next bridge of the block, and the candidate pair it belongs to.
                 let mut b = 0;
                 let mut next = slot.get(b0).map_or(usize::MAX, |&s| s as usize);
-                for (dk, (out, hist)) in pair_out.iter_mut().zip(history.iter_mut()).enumerate() {
+                let outputs = pair_out
+                    .iter_mut()
+                    .zip(history.iter_mut())
+                    .zip(force_at.iter_mut());
+                for (dk, ((out, hist), pair_bridge)) in outputs.enumerate() {
                     let k = k0 + dk;
                     let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
                     let d = domain.min_image(position[j] - position[i]);
@@ -273,8 +280,10 @@ impl BridgeStore {
                                 let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
                                 out.force -= normal * (damping * approach);
                             }
+                            *pair_bridge = out.force;
                         }
                         None => {
+                            // Its force at this pair goes to zero at `mark_ruptured`.
                             out.ruptured = true;
                             ruptured.lock().unwrap_or_else(|e| e.into_inner()).push(bridge);
                         }
@@ -296,6 +305,7 @@ impl BridgeStore {
             self.dead += 1;
             if linked {
                 self.bridge_at[self.slot[k] as usize] = NO_BRIDGE;
+                self.force_at[self.slot[k] as usize] = Vec3::ZERO;
             }
         }
     }

@@ -162,8 +162,11 @@ pub trait Wetting: Send + Sync {
         history: &mut [P::History],
     ) -> Result<(), EngineError>;
     /// The force on i of the bridge of candidate pair `k` of the neighbour list the last
-    /// [`Wetting::compute`] was given, if that pair has a bridge: every bridge is a
-    /// candidate pair, so the force gather adds it with the pair's contact force.
+    /// [`Wetting::compute`] was given: every bridge is a candidate pair, so the force
+    /// gather adds it with the pair's contact force. `None` where the stage has no
+    /// bridges at all ([`NoCapillary`]: the gather's addition compiles away); a stage
+    /// with bridges gives zero (+0.0) for a pair without one, so that the gather adds
+    /// without a branch and the sums keep their bits.
     fn pair_force(&self, k: usize) -> Option<Vec3>;
     /// Removes the bridges that ruptured since the last settle. Until then a ruptured
     /// bridge is dead where it stands (no force, not evaluated) and still listed by the
@@ -472,7 +475,7 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
 
     #[inline(always)]
     fn pair_force(&self, k: usize) -> Option<Vec3> {
-        self.store.pair_force(k)
+        Some(self.store.pair_force(k))
     }
 
     fn bridges(&self) -> &[Bridge] {

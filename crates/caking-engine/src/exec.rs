@@ -167,59 +167,51 @@ impl Exec {
         }
     }
 
-    /// Calls `f(k0, a, b, m0, c, d)` on blocks of two families of slices: `a`, `b` of equal
-    /// length n (items 0..n, blocks as [`Exec::for_each_mut2`]'s), and `c`, `d` of equal
-    /// length, whose items belong to the first family's in order: the block of items
-    /// k0..k1 gets the second family's `first_of(k0)..first_of(k1)` (`first_of`
-    /// non-decreasing, `first_of(0) = 0`, `first_of(n)` their length). The pass over the
-    /// candidate pairs uses it to write each pair's output and each of its bridges' in one
-    /// loop. Serial: one block, `f(0, a, b, 0, c, d)`.
+    /// Calls `f(k0, first, m0, second)` on blocks of two families of slices (each a slice
+    /// or a tuple of slices of equal length, [`Blocks`]): `first` of length n (items 0..n,
+    /// blocks as [`Exec::for_each_mut2`]'s), and `second`, whose items belong to the first
+    /// family's in order: the block of items k0..k1 gets the second family's
+    /// `first_of(k0)..first_of(k1)` (`first_of` non-decreasing, `first_of(0) = 0`,
+    /// `first_of(n)` its length). The pass over the candidate pairs uses it to write each
+    /// pair's outputs and each of its bridges' in one loop. Serial: one block,
+    /// `f(0, first, 0, second)`.
     #[inline]
-    #[allow(clippy::type_complexity)]
-    pub fn for_each_block_with<A, B, C, D, G, F>(
-        &self,
-        a: &mut [A],
-        b: &mut [B],
-        c: &mut [C],
-        d: &mut [D],
-        first_of: G,
-        f: F,
-    ) where
-        A: Send,
-        B: Send,
-        C: Send,
-        D: Send,
+    pub fn for_each_block_with<P, Q, G, F>(&self, first: P, second: Q, first_of: G, f: F)
+    where
+        P: Blocks,
+        Q: Blocks,
         G: Fn(usize) -> usize,
-        F: Fn(usize, &mut [A], &mut [B], usize, &mut [C], &mut [D]) + Sync + Send,
+        F: Fn(usize, P, usize, Q) + Sync + Send,
     {
-        debug_assert!(a.len() == b.len() && c.len() == d.len());
         match &self.pool {
-            Some(pool) if a.len() >= SERIAL_BELOW => {
-                let blocks = self.blocks(a.len());
+            Some(pool) if first.len() >= SERIAL_BELOW => {
+                let blocks = self.blocks(first.len());
                 let mut parts = Vec::with_capacity(self.threads);
-                let (mut rest_a, mut rest_b, mut rest_c, mut rest_d) = (a, b, c, d);
+                let (mut rest_p, mut rest_q) = (first, second);
                 let mut m0 = 0;
                 for w in blocks.windows(2) {
                     let m1 = if w[1] == blocks[self.threads] {
-                        m0 + rest_c.len()
+                        m0 + rest_q.len()
                     } else {
-                        first_of(w[1]).clamp(m0, m0 + rest_c.len())
+                        first_of(w[1]).clamp(m0, m0 + rest_q.len())
                     };
-                    let (head_a, tail_a) = rest_a.split_at_mut(w[1] - w[0]);
-                    let (head_b, tail_b) = rest_b.split_at_mut(w[1] - w[0]);
-                    let (head_c, tail_c) = rest_c.split_at_mut(m1 - m0);
-                    let (head_d, tail_d) = rest_d.split_at_mut(m1 - m0);
-                    parts.push(std::sync::Mutex::new((w[0], head_a, head_b, m0, head_c, head_d)));
-                    (rest_a, rest_b, rest_c, rest_d) = (tail_a, tail_b, tail_c, tail_d);
+                    let (head_p, tail_p) = rest_p.split_at(w[1] - w[0]);
+                    let (head_q, tail_q) = rest_q.split_at(m1 - m0);
+                    parts.push(std::sync::Mutex::new(Some((w[0], head_p, m0, head_q))));
+                    (rest_p, rest_q) = (tail_p, tail_q);
                     m0 = m1;
                 }
                 pool.broadcast(|ctx| {
-                    let mut part = parts[ctx.index()].lock().unwrap_or_else(|e| e.into_inner());
-                    let (k0, block_a, block_b, m0, block_c, block_d) = &mut *part;
-                    f(*k0, block_a, block_b, *m0, block_c, block_d);
+                    let part = parts[ctx.index()]
+                        .lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .take();
+                    if let Some((k0, block_p, m0, block_q)) = part {
+                        f(k0, block_p, m0, block_q);
+                    }
                 });
             }
-            _ => f(0, a, b, 0, c, d),
+            _ => f(0, first, 0, second),
         }
     }
 
@@ -279,5 +271,58 @@ impl Exec {
             }),
             _ => buffers.iter_mut().enumerate().for_each(|(c, buf)| run(c, buf)),
         }
+    }
+}
+
+/// A family of mutable slices of equal length that splits into blocks together: a slice,
+/// or a pair or triple of families ([`Exec::for_each_block_with`]).
+pub trait Blocks: Sized + Send {
+    /// The common length.
+    fn len(&self) -> usize;
+    /// Whether the family is empty.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+    /// The items 0..mid and mid.. of every member.
+    fn split_at(self, mid: usize) -> (Self, Self);
+}
+
+impl<T: Send> Blocks for &mut [T] {
+    #[inline]
+    fn len(&self) -> usize {
+        <[T]>::len(self)
+    }
+    #[inline]
+    fn split_at(self, mid: usize) -> (Self, Self) {
+        self.split_at_mut(mid)
+    }
+}
+
+impl<A: Blocks, B: Blocks> Blocks for (A, B) {
+    #[inline]
+    fn len(&self) -> usize {
+        debug_assert_eq!(self.0.len(), self.1.len());
+        self.0.len()
+    }
+    #[inline]
+    fn split_at(self, mid: usize) -> (Self, Self) {
+        let (a0, a1) = self.0.split_at(mid);
+        let (b0, b1) = self.1.split_at(mid);
+        ((a0, b0), (a1, b1))
+    }
+}
+
+impl<A: Blocks, B: Blocks, C: Blocks> Blocks for (A, B, C) {
+    #[inline]
+    fn len(&self) -> usize {
+        debug_assert!(self.0.len() == self.1.len() && self.0.len() == self.2.len());
+        self.0.len()
+    }
+    #[inline]
+    fn split_at(self, mid: usize) -> (Self, Self) {
+        let (a0, a1) = self.0.split_at(mid);
+        let (b0, b1) = self.1.split_at(mid);
+        let (c0, c1) = self.2.split_at(mid);
+        ((a0, b0, c0), (a1, b1, c1))
     }
 }

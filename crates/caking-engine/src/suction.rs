@@ -305,7 +305,7 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
 
     #[inline(always)]
     fn pair_force(&self, k: usize) -> Option<Vec3> {
-        self.store.pair_force(k)
+        Some(self.store.pair_force(k))
     }
 
     fn bridges(&self) -> &[Bridge] {

@@ -120,3 +120,57 @@ fn ruptures_inside_a_run_leave_the_state_of_one_step_at_a_time() {
         "{total} m^3 in bridges and released against {liquid} m^3 placed"
     );
 }
+
+/// Each particle's force after a step, summed again from the views: over its candidate
+/// pairs in the order the engine sums them, each pair's contact force, then the force of
+/// the pair's live bridge, if it has one (no gravity, walls or damping in this scene).
+fn forces_from_the_views(sim: &Wet) -> Vec<Vec3> {
+    let (list, w) = (sim.neighbours(), sim.wetting());
+    (0..sim.particles.len())
+        .map(|i| {
+            let mut f = Vec3::ZERO;
+            for &e in list.adjacency.of(i) {
+                let k = (e >> 1) as usize;
+                let contact = sim.pair_force()[k].force;
+                let bridge = w
+                    .last_pairs()
+                    .binary_search(&list.pairs[k])
+                    .ok()
+                    .map(|b| w.evaluations()[b].force);
+                if e & 1 == 0 {
+                    f += contact;
+                    if let Some(b) = bridge {
+                        f += b;
+                    }
+                } else {
+                    f -= contact;
+                    if let Some(b) = bridge {
+                        f -= b;
+                    }
+                }
+            }
+            f
+        })
+        .collect()
+}
+
+#[test]
+fn a_ruptured_bridge_adds_no_force_from_the_step_it_breaks() {
+    let mut sim = shaken_wet_lattice();
+    let mut steps_with_ruptures = 0;
+    for _ in 0..60 {
+        let before = sim.wetting().ruptures();
+        sim.advance().unwrap();
+        steps_with_ruptures += usize::from(sim.wetting().ruptures() > before);
+        let expected = forces_from_the_views(&sim);
+        assert!(
+            sim.particles.force == expected,
+            "step {}: the particles' forces are not the sum of the contacts and the live bridges",
+            sim.step()
+        );
+    }
+    assert!(
+        steps_with_ruptures >= 5,
+        "only {steps_with_ruptures} steps with ruptures"
+    );
+}
