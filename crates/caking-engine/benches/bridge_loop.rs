@@ -2,8 +2,10 @@
 //!
 //! A 1 000-sphere jittered lattice at porosity 0.5 (periodic), a bridge on every pair with
 //! gap <= 0.3 R (V* = 0.01, theta = 15 deg), each law prepared once per bridge; one
-//! iteration is one call of the capillary stage's `compute` (the loop over the bridges: pair
-//! gap, prepared force, evaluation record), on one thread. Its throughput is the number of
+//! iteration is one call of the capillary stage's `compute`, the step's pass over the
+//! candidate pairs with a contact stage that computes nothing ([`NoContact`]): every
+//! candidate pair's separation, and for each bridge its gap, prepared force and evaluation
+//! record, on one thread. Its throughput is the number of
 //! bridges, so `target/criterion/bridge_loop/<law>/new/estimates.json` divided by the
 //! `Elements` of `benchmark.json` is the time per bridge-step, the cost `cargo xtask
 //! validate` puts beside each law's accuracy. Run: `cargo bench -p caking-engine --bench
@@ -17,6 +19,8 @@ use std::f64::consts::PI;
 use caking_capillary::law::{AnyLaw, LawKind};
 use caking_engine::exec::Exec;
 use caking_engine::neighbours::NeighbourList;
+use caking_engine::pair_pass::PairPass;
+use caking_engine::Vec3;
 use caking_engine::{CapillaryParams, CapillaryStage, Domain, Formation, Particles, VolumeRule, Wetting};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 
@@ -27,6 +31,15 @@ const R: f64 = 2.285e-6;
 fn lattice(n: usize) -> (Particles, Domain) {
     let (spheres, domain) = common::jittered_lattice([n; 3], R, 1500.0);
     (Particles::new(&spheres).expect("valid"), domain)
+}
+
+/// A contact stage that computes nothing, so that the pass costs its bridges' part.
+struct NoContact;
+
+impl PairPass for NoContact {
+    type Force = ();
+    type History = ();
+    fn pair(&self, _: usize, _: usize, _: Vec3, _: f64, _: &mut (), _: &mut ()) {}
 }
 
 fn bench_bridge_loop(c: &mut Criterion) {
@@ -57,10 +70,19 @@ fn bench_bridge_loop(c: &mut Criterion) {
             stage.prepared_forms()
         );
         g.throughput(Throughput::Elements(bridges));
+        let (mut force, mut history) = (vec![(); neighbours.pairs.len()], vec![(); neighbours.pairs.len()]);
         g.bench_function(kind.name(), |b| {
             b.iter(|| {
                 stage
-                    .compute(&exec, &domain, &particles, &neighbours)
+                    .compute(
+                        &exec,
+                        &domain,
+                        &particles,
+                        &neighbours,
+                        &NoContact,
+                        &mut force,
+                        &mut history,
+                    )
                     .expect("bridge loop")
             })
         });
