@@ -2,14 +2,16 @@
 //! live bridges, the index of each bridge's shared prepared form, this step's evaluations
 //! and the link from the neighbour list's candidate pairs to the bridges.
 //!
-//! The store is structure of arrays: the bridge loop reads the pair list and the form
-//! indices (two flat arrays) and writes the evaluations; the bridge records
-//! ([`Bridge`]: volume, rupture gap) are the public view for observers and checkpoints.
+//! The store is structure of arrays: the step's pass over the candidate pairs
+//! ([`BridgeStore::evaluate`]) walks the bridges with a cursor on their slots (each
+//! bridge's candidate pair) and reads their form indices, and writes the evaluations and
+//! each pair's bridge force; the bridge records ([`Bridge`]: volume, rupture gap) are the
+//! public view for observers and checkpoints.
 //! Every array is kept sorted by (i, j) and parallel to the others, so the evaluations of
 //! the last step match [`BridgeStore::pairs`].
 //!
 //! A bridge that ruptures is marked dead where it stands ([`BridgeStore::mark_ruptured`]:
-//! unlinked, skipped by the bridge loop, force zero) and removed later, at
+//! its pair's force zero, skipped by the pass) and removed later, at
 //! [`BridgeStore::compact`]. Compaction moves every array behind the first dead bridge, so
 //! the engine does it once per `run`/`advance` and before a neighbour rebuild, not at every
 //! step with a rupture; the views ([`BridgeStore::records`], [`BridgeStore::pairs`],
@@ -17,10 +19,11 @@
 //! after a compaction.
 //!
 //! Every bridge is one of the neighbour list's candidate pairs (the list keeps the bridges'
-//! pairs, [`crate::neighbours::NeighbourList::build`]). The store links each candidate
-//! pair to its bridge ([`BridgeStore::link`]), so the force gather walks the candidate
-//! pairs of a particle once and adds each pair's bridge force with its contact force: no
-//! incidence lists of its own to rebuild when a bridge ruptures.
+//! pairs, [`crate::neighbours::NeighbourList::build`]). The store links each bridge to its
+//! candidate pair ([`BridgeStore::link`]) and keeps a bridge force per candidate pair, so
+//! the force gather walks the candidate pairs of a particle once and adds each pair's
+//! bridge force with its contact force: no incidence lists of its own to rebuild when a
+//! bridge ruptures.
 
 use crate::capillary::{Bridge, BridgeEval};
 use crate::domain::Domain;
@@ -35,8 +38,6 @@ use crate::vec3::Vec3;
 pub(crate) const UNPREPARED: u32 = u32::MAX;
 /// Marks a bridge that ruptured and waits for [`BridgeStore::compact`].
 const DEAD: u32 = u32::MAX - 1;
-/// Marks a candidate pair without a bridge.
-const NO_BRIDGE: u32 = u32::MAX;
 /// Marks a store not linked to any build of the neighbour list.
 const UNLINKED: u64 = u64::MAX;
 
@@ -49,8 +50,6 @@ pub(crate) struct BridgeStore {
     eval: Vec<BridgeEval>,
     /// Per bridge, the index of its pair in the linked neighbour list.
     slot: Vec<u32>,
-    /// Per candidate pair of the linked neighbour list, its bridge or [`NO_BRIDGE`].
-    bridge_at: Vec<u32>,
     /// Per candidate pair of the linked neighbour list, the force on i of its live bridge
     /// at the last evaluation, zero (+0.0) where it has none: the gather adds it to every
     /// pair's contact force without a branch (adding +0.0 leaves a per-particle sum's bits
@@ -75,7 +74,6 @@ impl Default for BridgeStore {
             form: Vec::new(),
             eval: Vec::new(),
             slot: Vec::new(),
-            bridge_at: Vec::new(),
             force_at: Vec::new(),
             linked_build: UNLINKED,
             released: 0.0,
@@ -140,13 +138,11 @@ impl BridgeStore {
             return Ok(());
         }
         let candidates = &neighbours.pairs;
-        self.bridge_at.clear();
-        self.bridge_at.resize(candidates.len(), NO_BRIDGE);
         self.force_at.clear();
         self.force_at.resize(candidates.len(), Vec3::ZERO);
         self.slot.clear();
         let mut k = 0;
-        for (b, &p) in self.pairs.iter().enumerate() {
+        for &p in &self.pairs {
             while k < candidates.len() && candidates[k] < p {
                 k += 1;
             }
@@ -158,9 +154,6 @@ impl BridgeStore {
                 )));
             }
             self.slot.push(k as u32);
-            if self.form[b] != DEAD {
-                self.bridge_at[k] = b as u32;
-            }
         }
         self.linked_build = neighbours.builds;
         Ok(())
@@ -294,9 +287,9 @@ impl BridgeStore {
         ruptured.into_inner().unwrap_or_else(|e| e.into_inner())
     }
 
-    /// Marks dead the bridges `ruptured` (those of the last evaluation): unlinked from
-    /// their candidate pair (the gather adds no force for them) and skipped by the next
-    /// evaluations, until [`BridgeStore::compact`] removes them.
+    /// Marks dead the bridges `ruptured` (those of the last evaluation): their candidate
+    /// pair's bridge force goes to zero (the gather adds none for them) and the next
+    /// evaluations skip them, until [`BridgeStore::compact`] removes them.
     pub(crate) fn mark_ruptured(&mut self, ruptured: &[usize]) {
         let linked = self.linked_build != UNLINKED;
         for &k in ruptured {
@@ -304,7 +297,6 @@ impl BridgeStore {
             self.form[k] = DEAD;
             self.dead += 1;
             if linked {
-                self.bridge_at[self.slot[k] as usize] = NO_BRIDGE;
                 self.force_at[self.slot[k] as usize] = Vec3::ZERO;
             }
         }
@@ -323,8 +315,8 @@ impl BridgeStore {
     /// evaluations), keeping the order of the rest, and counts their liquid as released.
     /// The forces of this step come from the evaluations; ruptured ones are zero.
     /// The link to the neighbour list stays valid (the candidate pairs did not change): the
-    /// bridges after the first ruptured one move down in runs (block copies), and only
-    /// their entries of the link are renumbered.
+    /// bridges after the first ruptured one move down in runs (block copies) with their
+    /// slots, and the dead bridges' pairs already hold zero force.
     fn drop_ruptured(&mut self) {
         let linked = self.linked_build != UNLINKED;
         let n = self.records.len();
@@ -337,9 +329,6 @@ impl BridgeStore {
             // k is ruptured: release it, then move the run of kept bridges after it.
             self.released += self.records[k].volume;
             self.ruptures += 1;
-            if linked {
-                self.bridge_at[self.slot[k] as usize] = NO_BRIDGE;
-            }
             let start = k + 1;
             let end = start
                 + self.eval[start..]
@@ -352,9 +341,6 @@ impl BridgeStore {
             self.eval.copy_within(start..end, w);
             if linked {
                 self.slot.copy_within(start..end, w);
-                for (b, &s) in self.slot[w..w + (end - start)].iter().enumerate() {
-                    self.bridge_at[s as usize] = (w + b) as u32;
-                }
             }
             w += end - start;
             k = end;
