@@ -352,3 +352,26 @@ fn figure_7s_own_speed_check_gives_the_speed_part() {
         9_150.0 / 9_300.0 - 1.0
     ));
 }
+
+/// The size study reaches figure 7's REV where it stops below it (the seed's 10 000
+/// spheres: that size on 3 packings and 20 000 on 2, in the study's protocol), so that the
+/// budget has a size part there; a figure 7 the study already covers leaves it as it is.
+#[test]
+fn the_size_study_reaches_figure_7s_rev() {
+    use caking_validation::studies::Job;
+    use caking_validation::studies_report::StudyConfig;
+    let quick = StudyConfig::quick();
+    assert_eq!(quick.clone().reaching(2500).sizes, quick.sizes);
+    assert_eq!(quick.clone().reaching(5000).sizes, quick.sizes);
+    let seed_rev = quick.clone().reaching(10_000);
+    assert_eq!(seed_rev.sizes[..quick.sizes.len()], quick.sizes[..]);
+    assert_eq!(seed_rev.sizes[quick.sizes.len()..], [(10_000, 3), (20_000, 2)]);
+    let count = |n: usize| {
+        seed_rev
+            .size_jobs()
+            .iter()
+            .filter(|j| matches!(j, Job::Rev(s) if s.particles == n))
+            .count()
+    };
+    assert_eq!((count(10_000), count(20_000)), (3, 2));
+}
