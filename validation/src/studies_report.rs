@@ -94,17 +94,6 @@ impl StudyConfig {
         }
     }
 
-    /// The size study reaching figure 7's REV of `particles` spheres, where the study
-    /// stops below it: that size on 3 packings and twice it on 2 are added, so that
-    /// figure 7's budget has a size part (twice its size against its size, in the study's
-    /// protocol). Unchanged where the study already runs a size at or above `particles`.
-    pub fn reaching(mut self, particles: usize) -> Self {
-        if self.sizes.iter().all(|&(n, _)| n < particles) {
-            self.sizes.extend([(particles, 3), (2 * particles, 2)]);
-        }
-        self
-    }
-
     fn spec(
         &self,
         particles: usize,
@@ -883,12 +872,7 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
     let full = options.full;
     let fig7_only = !options.runs("studies");
     let fig7 = Fig7Config::for_validate(options)?;
-    let studies = if full {
-        StudyConfig::full()
-    } else {
-        StudyConfig::from_study_campaigns()?
-    }
-    .reaching(fig7.particles);
+    let studies = StudyConfig::for_validate(full, fig7.particles)?;
     let f_jobs = fig7.jobs();
     let mut jobs = f_jobs.clone();
     if !fig7_only {

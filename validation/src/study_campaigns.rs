@@ -168,6 +168,29 @@ pub fn tensile_specs(jobs: Vec<Job>) -> Vec<RevSpec> {
 }
 
 impl StudyConfig {
+    /// The studies of `cargo xtask validate`: the quick ones from their campaign files, or
+    /// with `full` [`StudyConfig::full`], the size study reaching figure 7's REV of
+    /// `particles` spheres ([`StudyConfig::reaching`]).
+    pub fn for_validate(full: bool, particles: usize) -> Result<Self> {
+        let studies = if full {
+            Self::full()
+        } else {
+            Self::from_study_campaigns()?
+        };
+        Ok(studies.reaching(particles))
+    }
+
+    /// The size study reaching figure 7's REV of `particles` spheres, where the study
+    /// stops below it: that size on 3 packings and twice it on 2 are added, so that
+    /// figure 7's budget has a size part (twice its size against its size, in the study's
+    /// protocol). Unchanged where the study already runs a size at or above `particles`.
+    pub fn reaching(mut self, particles: usize) -> Self {
+        if self.sizes.iter().all(|&(n, _)| n < particles) {
+            self.sizes.extend([(particles, 3), (2 * particles, 2)]);
+        }
+        self
+    }
+
     /// The quick studies' settings from the built-in [`STUDY_CAMPAIGNS`] (a test checks
     /// that they give [`StudyConfig::quick`]).
     pub fn from_study_campaigns() -> Result<Self> {
