@@ -25,7 +25,7 @@
 //! bridge force with its contact force: no incidence lists of its own to rebuild when a
 //! bridge ruptures.
 
-use crate::capillary::{Bridge, BridgeEval};
+use crate::capillary::{normal_and_gap, Bridge, BridgeEval};
 use crate::domain::Domain;
 use crate::error::EngineError;
 use crate::exec::Exec;
@@ -195,18 +195,19 @@ impl BridgeStore {
         Ok(())
     }
 
-    /// The step's pass over the candidate pairs `pairs` (those of the linked neighbour list,
-    /// [`BridgeStore::link`] first), in parallel when worthwhile: each pair's minimum-image
-    /// separation d = x_j - x_i is computed once and given to the contact stage's `pass`
-    /// (writing the pair's `pair_out` and `history` element), and where the pair has a live
-    /// bridge, the bridge is evaluated with the same d, writing its own evaluation: the gap
-    /// s and unit normal n, then `force(form, max(s, 0), record)`, the attractive force
-    /// magnitude F [N] of the bridge's prepared form (which may update the record), or
-    /// `None` when it ruptured. The force on i is F n minus the viscous term `damping`
-    /// (n . (v_i - v_j)) n [N s/m]. A dead bridge keeps the evaluation of the step it
-    /// ruptured at. Returns the bridges that ruptured, for [`BridgeStore::mark_ruptured`]
-    /// (in no particular order; ruptures are rare, so they are collected under a lock
-    /// rather than found by a scan).
+    /// The step's pass over the candidate pairs of `neighbours`, in parallel when
+    /// worthwhile. It links the bridges to the pairs first ([`BridgeStore::link`]; an error
+    /// when a bridge is not a candidate pair). Then each pair's minimum-image separation
+    /// d = x_j - x_i is computed once and given to the contact stage's `pass` (writing the
+    /// pair's `pair_out` and `history` element), and where the pair has a live bridge, the
+    /// bridge is evaluated with the same d, writing its own evaluation: the gap s and unit
+    /// normal n ([`normal_and_gap`]), then `force(form, max(s, 0), record)`, the attractive
+    /// force magnitude F [N] of the bridge's prepared form (which may update the record),
+    /// or `None` when it ruptured. The force on i is F n minus the viscous term `damping`
+    /// (n . (v_i - v_j)) n [N s/m]. The bridges that ruptured are marked dead
+    /// ([`BridgeStore::mark_ruptured`]; they are collected under a lock taken only on a
+    /// rupture, rather than found by a scan); a dead bridge keeps the evaluation of the
+    /// step it ruptured at.
     #[inline(always)]
     #[allow(clippy::type_complexity)]
     pub(crate) fn evaluate<F, P>(
@@ -216,17 +217,17 @@ impl BridgeStore {
         particles: &Particles,
         damping: f64,
         force: F,
-        (pairs, pass, pair_out, history): (&[(u32, u32)], &P, &mut [P::Force], &mut [P::History]),
-    ) -> Vec<usize>
+        (neighbours, pass, pair_out, history): (&NeighbourList, &P, &mut [P::Force], &mut [P::History]),
+    ) -> Result<(), EngineError>
     where
         F: Fn(u32, f64, &mut Bridge) -> Option<f64> + Sync + Send,
         P: PairPass,
     {
-        debug_assert!(self.linked_build != UNLINKED && self.slot.len() == self.records.len());
+        self.link(neighbours)?;
         self.eval.resize(self.records.len(), BridgeEval::default());
         let ruptured = std::sync::Mutex::new(Vec::new());
         let (slot, form) = (&self.slot, &self.form);
-        let position = &particles.position;
+        let (pairs, position) = (&neighbours.pairs, &particles.position);
         exec.for_each_block_with(
             (pair_out, history, &mut self.force_at[..]),
             (&mut self.records[..], &mut self.eval[..]),
@@ -255,9 +256,7 @@ impl BridgeStore {
                     if form[bridge] == DEAD {
                         continue;
                     }
-                    let dist = dist2.sqrt();
-                    let normal = d * (1.0 / dist);
-                    let gap = dist - particles.radius[i] - particles.radius[j];
+                    let (normal, gap) = normal_and_gap(d, dist2, particles.radius[i], particles.radius[j]);
                     let out = &mut eval[bridge - b0];
                     *out = BridgeEval {
                         gap,
@@ -284,21 +283,20 @@ impl BridgeStore {
                 }
             },
         );
-        ruptured.into_inner().unwrap_or_else(|e| e.into_inner())
+        let ruptured = ruptured.into_inner().unwrap_or_else(|e| e.into_inner());
+        self.mark_ruptured(&ruptured);
+        Ok(())
     }
 
     /// Marks dead the bridges `ruptured` (those of the last evaluation): their candidate
     /// pair's bridge force goes to zero (the gather adds none for them) and the next
     /// evaluations skip them, until [`BridgeStore::compact`] removes them.
-    pub(crate) fn mark_ruptured(&mut self, ruptured: &[usize]) {
-        let linked = self.linked_build != UNLINKED;
+    fn mark_ruptured(&mut self, ruptured: &[usize]) {
         for &k in ruptured {
             debug_assert!(self.eval[k].ruptured && self.form[k] != DEAD);
             self.form[k] = DEAD;
             self.dead += 1;
-            if linked {
-                self.force_at[self.slot[k] as usize] = Vec3::ZERO;
-            }
+            self.force_at[self.slot[k] as usize] = Vec3::ZERO;
         }
     }
 

@@ -349,11 +349,20 @@ impl<L: BridgeLaw> CapillaryStage<L> {
     }
 }
 
+/// The unit normal from i to j and the gap s = |d| - R_i - R_j [m] of the pair (i, j).
 #[inline(always)]
 pub(crate) fn gap_of(domain: &Domain, particles: &Particles, i: usize, j: usize) -> (Vec3, f64) {
     let d = domain.min_image(particles.position[j] - particles.position[i]);
-    let dist = d.norm();
-    (d * (1.0 / dist), dist - particles.radius[i] - particles.radius[j])
+    normal_and_gap(d, d.norm2(), particles.radius[i], particles.radius[j])
+}
+
+/// The unit normal d / |d| and the gap |d| - R_i - R_j [m] of a pair at separation `d`
+/// (|d|^2 = `dist2`): the one definition of a bridge's gap, for the pair pass and for
+/// formation alike, so both see the same bits.
+#[inline(always)]
+pub(crate) fn normal_and_gap(d: Vec3, dist2: f64, ri: f64, rj: f64) -> (Vec3, f64) {
+    let dist = dist2.sqrt();
+    (d * (1.0 / dist), dist - ri - rj)
 }
 
 impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
@@ -454,19 +463,16 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
             result?;
             self.unprepared = false;
         }
-        self.store.link(neighbours)?;
         let forms = self.cache.forms();
-        let ruptured = self.store.evaluate(
+        self.store.evaluate(
             exec,
             domain,
             particles,
             self.params.viscous_damping,
             #[inline(always)]
             |form, gap, _| forms[form as usize].force(gap),
-            (&neighbours.pairs, pass, force, history),
-        );
-        self.store.mark_ruptured(&ruptured);
-        Ok(())
+            (neighbours, pass, force, history),
+        )
     }
 
     fn settle(&mut self) {

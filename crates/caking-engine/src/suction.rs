@@ -279,9 +279,8 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
             result?;
             self.unprepared = false;
         }
-        self.store.link(neighbours)?;
         let forms = self.cache.forms();
-        let ruptured = self.store.evaluate(
+        self.store.evaluate(
             exec,
             domain,
             particles,
@@ -293,10 +292,8 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
                     s.force
                 })
             },
-            (&neighbours.pairs, pass, force, history),
-        );
-        self.store.mark_ruptured(&ruptured);
-        Ok(())
+            (neighbours, pass, force, history),
+        )
     }
 
     fn settle(&mut self) {
