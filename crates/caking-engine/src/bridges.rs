@@ -29,6 +29,7 @@ use crate::capillary::{normal_and_gap, Bridge, BridgeEval};
 use crate::domain::Domain;
 use crate::error::EngineError;
 use crate::exec::Exec;
+use crate::lanes::LANES;
 use crate::neighbours::NeighbourList;
 use crate::pair_pass::PairPass;
 use crate::particles::Particles;
@@ -237,49 +238,74 @@ impl BridgeStore {
                 // The next bridge of the block, and the candidate pair it belongs to.
                 let mut b = 0;
                 let mut next = slot.get(b0).map_or(usize::MAX, |&s| s as usize);
-                let outputs = pair_out
-                    .iter_mut()
-                    .zip(history.iter_mut())
-                    .zip(force_at.iter_mut());
-                for (dk, ((out, hist), pair_bridge)) in outputs.enumerate() {
-                    let k = k0 + dk;
-                    let (i, j) = (pairs[k].0 as usize, pairs[k].1 as usize);
-                    let d = domain.min_image(position[j] - position[i]);
-                    let dist2 = d.norm2();
-                    pass.pair(i, j, d, dist2, out, hist);
-                    if k != next || b >= records.len() {
-                        continue;
+                // The pairs go four at a time to the contact stage (`PairPass::pair4`),
+                // the tail of the block one at a time; then the group's bridges.
+                let n = pair_out.len();
+                let mut dk = 0;
+                while dk < n {
+                    let m = (n - dk).min(LANES);
+                    let mut ij = [(0usize, 0usize); LANES];
+                    let mut d = [Vec3::ZERO; LANES];
+                    let mut dist2 = [0.0; LANES];
+                    for l in 0..m {
+                        let k = k0 + dk + l;
+                        ij[l] = (pairs[k].0 as usize, pairs[k].1 as usize);
+                        d[l] = domain.min_image(position[ij[l].1] - position[ij[l].0]);
+                        dist2[l] = d[l].norm2();
                     }
-                    let bridge = b0 + b;
-                    b += 1;
-                    next = slot.get(b0 + b).map_or(usize::MAX, |&s| s as usize);
-                    if form[bridge] == DEAD {
-                        continue;
-                    }
-                    let (normal, gap) = normal_and_gap(d, dist2, particles.radius[i], particles.radius[j]);
-                    let out = &mut eval[bridge - b0];
-                    *out = BridgeEval {
-                        gap,
-                        ..BridgeEval::default()
-                    };
-                    // Never NaN: a NaN gap gives 0 here, and the non-finite check of the
-                    // positions stops the step.
-                    match force(form[bridge], gap.max(0.0), &mut records[bridge - b0]) {
-                        Some(f) => {
-                            out.magnitude = f;
-                            out.force = normal * f;
-                            if damping > 0.0 {
-                                let approach = (particles.velocity[i] - particles.velocity[j]).dot(normal);
-                                out.force -= normal * (damping * approach);
+                    let group = (
+                        pair_out[dk..].first_chunk_mut::<LANES>(),
+                        history[dk..].first_chunk_mut::<LANES>(),
+                    );
+                    match group {
+                        (Some(out), Some(hist)) => pass.pair4(ij, d, dist2, out, hist),
+                        _ => {
+                            for l in 0..m {
+                                let (i, j) = ij[l];
+                                pass.pair(i, j, d[l], dist2[l], &mut pair_out[dk + l], &mut history[dk + l]);
                             }
-                            *pair_bridge = out.force;
-                        }
-                        None => {
-                            // Its force at this pair goes to zero at `mark_ruptured`.
-                            out.ruptured = true;
-                            ruptured.lock().unwrap_or_else(|e| e.into_inner()).push(bridge);
                         }
                     }
+                    for l in 0..m {
+                        let k = k0 + dk + l;
+                        if k != next || b >= records.len() {
+                            continue;
+                        }
+                        let bridge = b0 + b;
+                        b += 1;
+                        next = slot.get(b0 + b).map_or(usize::MAX, |&s| s as usize);
+                        if form[bridge] == DEAD {
+                            continue;
+                        }
+                        let (i, j) = ij[l];
+                        let (normal, gap) =
+                            normal_and_gap(d[l], dist2[l], particles.radius[i], particles.radius[j]);
+                        let out = &mut eval[bridge - b0];
+                        *out = BridgeEval {
+                            gap,
+                            ..BridgeEval::default()
+                        };
+                        // Never NaN: a NaN gap gives 0 here, and the non-finite check of
+                        // the positions stops the step.
+                        match force(form[bridge], gap.max(0.0), &mut records[bridge - b0]) {
+                            Some(f) => {
+                                out.magnitude = f;
+                                out.force = normal * f;
+                                if damping > 0.0 {
+                                    let approach =
+                                        (particles.velocity[i] - particles.velocity[j]).dot(normal);
+                                    out.force -= normal * (damping * approach);
+                                }
+                                force_at[dk + l] = out.force;
+                            }
+                            None => {
+                                // Its force at this pair goes to zero at `mark_ruptured`.
+                                out.ruptured = true;
+                                ruptured.lock().unwrap_or_else(|e| e.into_inner()).push(bridge);
+                            }
+                        }
+                    }
+                    dk += m;
                 }
             },
         );

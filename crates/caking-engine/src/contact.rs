@@ -11,6 +11,7 @@
 //! particle i; particle j receives the opposite.
 
 use crate::error::{require_non_negative, require_positive, EngineError};
+use crate::lanes::{gather, greater, Lanes, Vec3x4, LANES};
 use crate::vec3::Vec3;
 
 /// What a pair contributes, for one step.
@@ -29,6 +30,35 @@ pub struct PairGeometry {
     pub reduced_radius: f64,
 }
 
+/// The [`PairGeometry`] of four pairs, one per lane ([`crate::lanes`]).
+#[derive(Debug, Clone, Copy)]
+pub struct PairGeometry4 {
+    /// Unit normal from i to j.
+    pub normal: Vec3x4,
+    /// Overlap [m].
+    pub overlap: Lanes,
+    /// Relative velocity at the contact point [m/s].
+    pub relative_velocity: Vec3x4,
+    /// Reduced mass [kg].
+    pub reduced_mass: Lanes,
+    /// Effective radius [m].
+    pub reduced_radius: Lanes,
+}
+
+impl PairGeometry4 {
+    /// Lane `l`'s geometry.
+    #[inline(always)]
+    pub fn lane(&self, l: usize) -> PairGeometry {
+        PairGeometry {
+            normal: self.normal.lane(l),
+            overlap: self.overlap.as_array_ref()[l],
+            relative_velocity: self.relative_velocity.lane(l),
+            reduced_mass: self.reduced_mass.as_array_ref()[l],
+            reduced_radius: self.reduced_radius.as_array_ref()[l],
+        }
+    }
+}
+
 /// A normal force model.
 pub trait NormalModel: Send + Sync + Clone {
     /// Name in schedules (`linear`, `hertz`).
@@ -37,6 +67,24 @@ pub trait NormalModel: Send + Sync + Clone {
     /// dashpot pulls during unloading, as in the seed's eq. 5), and the tangent stiffness
     /// dF/d(delta) [N/m] at this overlap, for an overlap > 0.
     fn force(&self, overlap: f64, normal_speed: f64, reduced_mass: f64, reduced_radius: f64) -> (f64, f64);
+    /// [`NormalModel::force`] of four pairs, one per lane; by default lane by lane.
+    #[inline(always)]
+    fn force4(
+        &self,
+        overlap: Lanes,
+        normal_speed: Lanes,
+        reduced_mass: Lanes,
+        reduced_radius: Lanes,
+    ) -> (Lanes, Lanes) {
+        let (o, v, m, r) = (
+            overlap.to_array(),
+            normal_speed.to_array(),
+            reduced_mass.to_array(),
+            reduced_radius.to_array(),
+        );
+        let each = [0, 1, 2, 3].map(|l| self.force(o[l], v[l], m[l], r[l]));
+        (gather(|l| each[l].0), gather(|l| each[l].1))
+    }
     /// Elastic energy stored at `overlap` [J].
     fn energy(&self, overlap: f64, reduced_radius: f64) -> f64;
     /// Duration of an undamped contact pi sqrt(m*/k) [s] with the stiffness it has at a
@@ -78,6 +126,12 @@ impl NormalModel for LinearSpringDashpot {
         // shared with the tangential dashpot once both are inlined in the pair loop.
         let c = 2.0 * self.damping_ratio * self.stiffness.sqrt() * reduced_mass.sqrt();
         (self.stiffness * overlap + c * normal_speed, self.stiffness)
+    }
+    #[inline(always)]
+    fn force4(&self, overlap: Lanes, normal_speed: Lanes, reduced_mass: Lanes, _r: Lanes) -> (Lanes, Lanes) {
+        let c = Lanes::splat(2.0 * self.damping_ratio * self.stiffness.sqrt()) * reduced_mass.sqrt();
+        let k = Lanes::splat(self.stiffness);
+        (k * overlap + c * normal_speed, k)
     }
     fn energy(&self, overlap: f64, _r: f64) -> f64 {
         0.5 * self.stiffness * overlap * overlap
@@ -193,6 +247,38 @@ pub trait TangentialModel: Send + Sync + Clone {
         reduced_mass: f64,
         dt: f64,
     ) -> Vec3;
+    /// [`TangentialModel::force`] of four pairs, one per lane; by default lane by lane.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn force4(
+        &self,
+        history: &mut [Self::History; LANES],
+        normal: Vec3x4,
+        tangential_velocity: Vec3x4,
+        normal_force: Lanes,
+        normal_stiffness: Lanes,
+        reduced_mass: Lanes,
+        dt: f64,
+    ) -> Vec3x4 {
+        let (f, k, m) = (
+            normal_force.to_array(),
+            normal_stiffness.to_array(),
+            reduced_mass.to_array(),
+        );
+        let each = [0, 1, 2, 3].map(|l| {
+            let h = &mut history[l];
+            self.force(
+                h,
+                normal.lane(l),
+                tangential_velocity.lane(l),
+                f[l],
+                k[l],
+                m[l],
+                dt,
+            )
+        });
+        Vec3x4::gather(|l| each[l])
+    }
     /// Elastic energy in the tangential spring [J].
     fn energy(&self, history: &Self::History, normal_stiffness: f64) -> f64;
     /// K_t / K_n, where the model has a tangential spring.
@@ -219,6 +305,25 @@ impl TangentialModel for Off {
     #[allow(clippy::too_many_arguments)]
     fn force(&self, _: &mut (), _: Vec3, _: Vec3, _: f64, _: f64, _: f64, _: f64) -> Vec3 {
         Vec3::ZERO
+    }
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn force4(
+        &self,
+        _: &mut [(); LANES],
+        _: Vec3x4,
+        _: Vec3x4,
+        _: Lanes,
+        _: Lanes,
+        _: Lanes,
+        _: f64,
+    ) -> Vec3x4 {
+        let zero = Lanes::splat(0.0);
+        Vec3x4 {
+            x: zero,
+            y: zero,
+            z: zero,
+        }
     }
     fn energy(&self, _: &(), _: f64) -> f64 {
         0.0
@@ -297,6 +402,38 @@ impl TangentialModel for Coulomb {
         *history = d;
         f
     }
+    /// [`Coulomb::force`]'s operations on four pairs at once, each branch a selection.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn force4(
+        &self,
+        history: &mut [Vec3; LANES],
+        normal: Vec3x4,
+        tangential_velocity: Vec3x4,
+        normal_force: Lanes,
+        normal_stiffness: Lanes,
+        reduced_mass: Lanes,
+        dt: f64,
+    ) -> Vec3x4 {
+        let zero = Lanes::splat(0.0);
+        let stored = Vec3x4::gather(|l| history[l]);
+        let old = stored.norm2();
+        let d = stored - normal * normal.dot(stored);
+        let new = d.norm2();
+        let d = Vec3x4::select(greater(new, zero), d * (old / new).sqrt(), d);
+        let d = d + tangential_velocity * Lanes::splat(dt);
+        let kt = Lanes::splat(self.stiffness_ratio) * normal_stiffness;
+        let ct = Lanes::splat(2.0 * self.damping_ratio) * kt.sqrt() * reduced_mass.sqrt();
+        let f = -(d * kt) - tangential_velocity * ct;
+        let limit = Lanes::splat(self.friction) * select_max(normal_force, zero);
+        let mag2 = f.norm2();
+        let sliding = greater(mag2, limit * limit);
+        let slid = f * (limit / mag2.sqrt());
+        let f = Vec3x4::select(sliding, slid, f);
+        let d = Vec3x4::select(sliding, -(slid / kt), d);
+        *history = d.lanes();
+        f
+    }
     fn energy(&self, history: &Vec3, normal_stiffness: f64) -> f64 {
         0.5 * self.stiffness_ratio * normal_stiffness * history.norm2()
     }
@@ -319,6 +456,21 @@ pub trait ContactLaw: Send + Sync + Clone {
     /// Force on i [N] (normal + tangential) and the tangential part [N] (for torques) of a
     /// touching pair (`geometry.overlap > 0`); updates the history.
     fn pair(&self, geometry: &PairGeometry, history: &mut Self::History, dt: f64) -> (Vec3, Vec3);
+    /// Whether [`ContactLaw::pair4`] computes four pairs with vector operations (a
+    /// compile-time constant: the contact pass runs such a law four pairs at a time).
+    const BATCHED: bool = false;
+    /// [`ContactLaw::pair`] of four pairs, one per lane (the caller keeps the lanes that
+    /// touch); by default lane by lane.
+    #[inline(always)]
+    fn pair4(
+        &self,
+        geometry: &PairGeometry4,
+        history: &mut [Self::History; LANES],
+        dt: f64,
+    ) -> (Vec3x4, Vec3x4) {
+        let each = [0, 1, 2, 3].map(|l| self.pair(&geometry.lane(l), &mut history[l], dt));
+        (Vec3x4::gather(|l| each[l].0), Vec3x4::gather(|l| each[l].1))
+    }
     /// Normal force magnitude on a touching sphere-wall pair [N] (walls are frictionless).
     fn wall(&self, overlap: f64, normal_speed: f64, mass: f64, radius: f64) -> f64;
     /// Elastic energy of a touching pair [J].
@@ -454,6 +606,19 @@ impl<N: NormalModel, T: TangentialModel> ContactLaw for Composed<N, T> {
             .force(history, g.normal, vt, fn_mag, kn, g.reduced_mass, dt);
         (ft - g.normal * fn_mag, ft)
     }
+    const BATCHED: bool = true;
+    #[inline(always)]
+    fn pair4(&self, g: &PairGeometry4, history: &mut [T::History; LANES], dt: f64) -> (Vec3x4, Vec3x4) {
+        let vn = g.relative_velocity.dot(g.normal);
+        let (fn_mag, kn) = self
+            .normal
+            .force4(g.overlap, vn, g.reduced_mass, g.reduced_radius);
+        let vt = g.relative_velocity - g.normal * vn;
+        let ft = self
+            .tangential
+            .force4(history, g.normal, vt, fn_mag, kn, g.reduced_mass, dt);
+        (ft - g.normal * fn_mag, ft)
+    }
     #[inline]
     fn wall(&self, overlap: f64, normal_speed: f64, mass: f64, radius: f64) -> f64 {
         self.normal.force(overlap, normal_speed, mass, radius).0
@@ -505,4 +670,11 @@ pub struct ContactMode {
     pub omega: f64,
     /// Damping ratio [-].
     pub damping_ratio: f64,
+}
+
+/// `f64::max(x, zero)` per lane for `zero` = 0: x where x > 0, else 0 (a NaN lane gives 0,
+/// as `max` does).
+#[inline(always)]
+fn select_max(x: Lanes, zero: Lanes) -> Lanes {
+    crate::lanes::select(greater(x, zero), x, zero)
 }

@@ -33,6 +33,7 @@ pub mod contact;
 pub mod dynamics;
 pub mod error;
 pub mod exec;
+pub mod lanes;
 pub mod neighbours;
 pub mod observe;
 pub mod pair_pass;

@@ -10,9 +10,10 @@
 //! pass that computed every bridge's separation again (its minimum image, its square root
 //! and the loads of both centres).
 
-use crate::contact::{ContactLaw, PairGeometry, TorqueArm};
+use crate::contact::{ContactLaw, PairGeometry, PairGeometry4, TorqueArm};
 use crate::domain::Domain;
 use crate::exec::Exec;
+use crate::lanes::{gather, Lanes, Vec3x4, LANES};
 use crate::particles::Particles;
 use crate::sim::PairForce;
 use crate::vec3::Vec3;
@@ -34,6 +35,22 @@ pub trait PairPass: Sync {
         force: &mut Self::Force,
         history: &mut Self::History,
     );
+
+    /// [`PairPass::pair`] of four consecutive pairs `ij` with separations `d` and their
+    /// squares `dist2`; by default pair by pair.
+    #[inline(always)]
+    fn pair4(
+        &self,
+        ij: [(usize, usize); LANES],
+        d: [Vec3; LANES],
+        dist2: [f64; LANES],
+        force: &mut [Self::Force; LANES],
+        history: &mut [Self::History; LANES],
+    ) {
+        for (l, (f, h)) in force.iter_mut().zip(history.iter_mut()).enumerate() {
+            self.pair(ij[l].0, ij[l].1, d[l], dist2[l], f, h);
+        }
+    }
 }
 
 /// Runs `pass` over the candidate pairs `pairs`, each writing its own `force` and `history`
@@ -114,5 +131,180 @@ impl<C: ContactLaw> PairPass for ContactPass<'_, C> {
             force,
             arm: C::Arm::from_arm(normal.cross(tangential)),
         };
+    }
+
+    /// Four pairs with the vector form of the law ([`ContactLaw::pair4`]) where it has one
+    /// and some of them touch: every lane is computed, and a lane that does not touch
+    /// keeps the result of [`ContactPass::pair`] for it (zero force, a cleared history).
+    #[inline(always)]
+    fn pair4(
+        &self,
+        ij: [(usize, usize); LANES],
+        d: [Vec3; LANES],
+        dist2: [f64; LANES],
+        out: &mut [Self::Force; LANES],
+        hist: &mut [Self::History; LANES],
+    ) {
+        let (particles, law) = (self.particles, self.law);
+        let radius = &particles.radius;
+        let (ri, rj) = (gather(|l| radius[ij[l].0]), gather(|l| radius[ij[l].1]));
+        let sum = ri + rj;
+        let reach = sum.to_array();
+        let touching: [bool; LANES] = std::array::from_fn(|l| dist2[l] < reach[l] * reach[l]);
+        if C::DISTANT || !C::BATCHED || !touching.iter().any(|&t| t) {
+            for (l, (f, h)) in out.iter_mut().zip(hist.iter_mut()).enumerate() {
+                self.pair(ij[l].0, ij[l].1, d[l], dist2[l], f, h);
+            }
+            return;
+        }
+        let (vel, ang, mass) = (&particles.velocity, &particles.angular_velocity, &particles.mass);
+        let dist = Lanes::new(dist2).sqrt();
+        let normal = Vec3x4::gather(|l| d[l]) * (Lanes::splat(1.0) / dist);
+        let relative = Vec3x4::gather(|l| vel[ij[l].0]) - Vec3x4::gather(|l| vel[ij[l].1]);
+        let (mi, mj) = (gather(|l| mass[ij[l].0]), gather(|l| mass[ij[l].1]));
+        let g = PairGeometry4 {
+            normal,
+            overlap: sum - dist,
+            relative_velocity: if <C::Arm as TorqueArm>::ON {
+                let spin = Vec3x4::gather(|l| ang[ij[l].0]) * ri + Vec3x4::gather(|l| ang[ij[l].1]) * rj;
+                relative + spin.cross(normal)
+            } else {
+                relative
+            },
+            reduced_mass: mi * mj / (mi + mj),
+            reduced_radius: ri * rj / sum,
+        };
+        let mut updated = *hist;
+        let (force, tangential) = law.pair4(&g, &mut updated, self.dt);
+        let (force, arm) = (force.lanes(), normal.cross(tangential).lanes());
+        for l in 0..LANES {
+            if touching[l] {
+                out[l] = PairForce {
+                    force: force[l],
+                    arm: C::Arm::from_arm(arm[l]),
+                };
+                hist[l] = updated[l];
+            } else {
+                out[l] = PairForce::<C::Arm>::default();
+                hist[l] = C::History::default();
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{Composed, Coulomb, Hertz, LinearSpringDashpot, Off};
+    use crate::particles::Sphere;
+    use rstest::rstest;
+
+    const R: f64 = 2.285e-6;
+
+    /// Eight spheres in pairs (0, 1), (2, 3), ...: overlapping, just apart, exactly at
+    /// contact and far, with polydisperse radii, spins and velocities.
+    fn particles() -> Particles {
+        let spheres: Vec<Sphere> = (0..16)
+            .map(|p| {
+                let t = p as f64;
+                let radius = R * (1.0 + 0.13 * (t * 0.7).sin());
+                let mut s = Sphere::at_rest(Vec3::new(t * 1e-5, 0.0, 0.0), radius, 1500.0);
+                s.velocity = Vec3::new((t * 1.3).sin(), (t * 0.4).cos(), -0.2 * t) * 1e-2;
+                s.angular_velocity = Vec3::new((t * 2.1).cos(), 0.3 * t, (t * 0.9).sin()) * 1e3;
+                s
+            })
+            .collect();
+        Particles::new(&spheres).unwrap()
+    }
+
+    /// Separations of four pairs: `kind` picks which touch (bit l set: lane l overlaps).
+    fn separations(p: &Particles, ij: [(usize, usize); LANES], kind: u32, depth: f64) -> [Vec3; LANES] {
+        std::array::from_fn(|l| {
+            let (i, j) = ij[l];
+            let sum = p.radius[i] + p.radius[j];
+            let gap = if kind >> l & 1 == 1 {
+                -depth * sum
+            } else {
+                0.05 * sum * l as f64
+            };
+            let dir = Vec3::new(0.6, -0.48 + 0.1 * l as f64, 0.64);
+            dir * ((sum + gap) / dir.norm())
+        })
+    }
+
+    /// The bits of everything a pass wrote (`{:?}` of an f64 names its bits, the sign of a
+    /// zero included).
+    fn bits<T: std::fmt::Debug>(v: &T) -> String {
+        format!("{v:?}")
+    }
+
+    /// `pair4` writes, for each of four pairs, exactly what `pair` writes: for every mix of
+    /// touching and separated lanes, at three depths (one at exact contact), from a history
+    /// that sticks and from one that slides.
+    fn check<C: ContactLaw>(law: C, stored: impl Fn(usize, bool) -> C::History) {
+        let p = particles();
+        let pass = ContactPass {
+            particles: &p,
+            law: &law,
+            dt: 2.5e-9,
+        };
+        let ij = [(0, 1), (2, 3), (4, 9), (6, 15)];
+        for kind in 0..16u32 {
+            for depth in [1e-4, 3e-3, 0.0] {
+                for slide in [false, true] {
+                    let d = separations(&p, ij, kind, depth);
+                    let dist2 = d.map(|v| v.norm2());
+                    let mut out4 = [PairForce::<C::Arm>::default(); LANES];
+                    let mut hist4: [C::History; LANES] = std::array::from_fn(|l| stored(l, slide));
+                    let (mut out1, mut hist1) = (out4, hist4);
+                    pass.pair4(ij, d, dist2, &mut out4, &mut hist4);
+                    for l in 0..LANES {
+                        pass.pair(ij[l].0, ij[l].1, d[l], dist2[l], &mut out1[l], &mut hist1[l]);
+                    }
+                    let case = format!("touching lanes {kind:04b}, depth {depth}, sliding {slide}");
+                    assert_eq!(bits(&out4), bits(&out1), "{case}");
+                    assert_eq!(bits(&hist4), bits(&hist1), "{case}");
+                }
+            }
+        }
+    }
+
+    /// A stored tangential displacement: none in lane 0, else one that sticks or slides.
+    fn displacement(l: usize, slide: bool) -> Vec3 {
+        let scale = if slide { 1e-6 } else { 1e-12 };
+        Vec3::new(0.3 * l as f64, -0.7, 0.1 + l as f64) * (scale * l.min(1) as f64)
+    }
+
+    #[rstest]
+    #[case::linear_coulomb(100.0, 0.3)]
+    #[case::linear_coulomb_stiff(1e4, 0.5)]
+    #[case::linear_coulomb_frictionless_limit(100.0, 0.0)]
+    fn the_batched_linear_coulomb_pass_has_the_bits_of_the_pair_pass(
+        #[case] stiffness: f64,
+        #[case] mu: f64,
+    ) {
+        let law = Composed {
+            normal: LinearSpringDashpot::new(stiffness, 1.0).unwrap(),
+            tangential: Coulomb::new(mu, 2.0 / 7.0, 1.0).unwrap(),
+        };
+        check(law, displacement);
+    }
+
+    #[test]
+    fn the_batched_hertz_coulomb_pass_has_the_bits_of_the_pair_pass() {
+        let law = Composed {
+            normal: Hertz::new(1e9, 0.3).unwrap(),
+            tangential: Coulomb::new(0.3, 2.0 / 7.0, 1.0).unwrap(),
+        };
+        check(law, displacement);
+    }
+
+    #[test]
+    fn the_batched_frictionless_pass_has_the_bits_of_the_pair_pass() {
+        let law = Composed {
+            normal: LinearSpringDashpot::new(100.0, 1.0).unwrap(),
+            tangential: Off,
+        };
+        check(law, |_, _| ());
     }
 }
