@@ -328,18 +328,18 @@ pub fn washino_force(
 /// for the gap's part. [`washino_force`] is this, so the bits are the same by construction.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WashinoBridge {
-    r_eff: f64,
-    volume: f64,
-    contact_angle: f64,
+    pub(crate) r_eff: f64,
+    pub(crate) volume: f64,
+    pub(crate) contact_angle: f64,
     /// 2 V [m^3].
-    two_volume: f64,
+    pub(crate) two_volume: f64,
     /// pi R_eff [m].
-    pi_r_eff: f64,
+    pub(crate) pi_r_eff: f64,
     /// 2 pi R_eff gamma [N].
-    scale: f64,
-    cos_theta: f64,
+    pub(crate) scale: f64,
+    pub(crate) cos_theta: f64,
     /// The force at s <= 0 [N].
-    touching: f64,
+    pub(crate) touching: f64,
 }
 
 impl WashinoBridge {

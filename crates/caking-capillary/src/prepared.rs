@@ -33,7 +33,10 @@ use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use crate::error::CapillaryError;
+
+mod batched;
 use crate::law::BridgeInput;
+pub use batched::LANES;
 
 /// The fixed inputs of one bridge: everything [`BridgeInput`] holds but the gap, in SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]

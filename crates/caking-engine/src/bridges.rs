@@ -25,11 +25,11 @@
 //! bridge force with its contact force: no incidence lists of its own to rebuild when a
 //! bridge ruptures.
 
-use crate::capillary::{normal_and_gap, Bridge, BridgeEval};
+use crate::capillary::{normal_and_gap, normal_and_gap4, Bridge, BridgeEval};
 use crate::domain::Domain;
 use crate::error::EngineError;
 use crate::exec::Exec;
-use crate::lanes::LANES;
+use crate::lanes::{gather, LANES};
 use crate::neighbours::NeighbourList;
 use crate::pair_pass::PairPass;
 use crate::particles::Particles;
@@ -211,24 +211,25 @@ impl BridgeStore {
     /// step it ruptured at.
     #[inline(always)]
     #[allow(clippy::type_complexity)]
-    pub(crate) fn evaluate<F, P>(
+    pub(crate) fn evaluate<F, F4, P>(
         &mut self,
         exec: &Exec,
         domain: &Domain,
         particles: &Particles,
         damping: f64,
-        force: F,
+        (force, force4): (F, F4),
         (neighbours, pass, pair_out, history): (&NeighbourList, &P, &mut [P::Force], &mut [P::History]),
     ) -> Result<(), EngineError>
     where
         F: Fn(u32, f64, &mut Bridge) -> Option<f64> + Sync + Send,
+        F4: Fn(u32, [f64; LANES]) -> Option<[Option<f64>; LANES]> + Sync + Send,
         P: PairPass,
     {
         self.link(neighbours)?;
         self.eval.resize(self.records.len(), BridgeEval::default());
         let ruptured = std::sync::Mutex::new(Vec::new());
         let (slot, form) = (&self.slot, &self.form);
-        let (pairs, position) = (&neighbours.pairs, &particles.position);
+        let (pairs, position, radius) = (&neighbours.pairs, &particles.position, &particles.radius);
         exec.for_each_block_with(
             (pair_out, history, &mut self.force_at[..]),
             (&mut self.records[..], &mut self.eval[..]),
@@ -266,28 +267,71 @@ impl BridgeStore {
                             }
                         }
                     }
-                    for l in 0..m {
-                        let k = k0 + dk + l;
-                        if k != next || b >= records.len() {
+                    // The group's live bridges, lane by lane.
+                    let mut lane_bridge = [usize::MAX; LANES];
+                    for (l, slot_of_lane) in lane_bridge.iter_mut().enumerate().take(m) {
+                        if k0 + dk + l != next || b >= records.len() {
                             continue;
                         }
                         let bridge = b0 + b;
                         b += 1;
                         next = slot.get(b0 + b).map_or(usize::MAX, |&s| s as usize);
-                        if form[bridge] == DEAD {
+                        if form[bridge] != DEAD {
+                            *slot_of_lane = bridge;
+                        }
+                    }
+                    let mut live = lane_bridge.iter().filter(|&&x| x != usize::MAX);
+                    let shared = live.next().map(|&first| form[first]).filter(|&f| {
+                        let (mut same, mut count) = (true, 1);
+                        for &x in live {
+                            same &= form[x] == f;
+                            count += 1;
+                        }
+                        same && count > 1
+                    });
+                    // Four bridges of one form at once, where the form has a vector
+                    // evaluation (`force4`); else bridge by bridge.
+                    let batched = match shared {
+                        Some(f) if m == LANES => {
+                            let (ri, rj) = (gather(|l| radius[ij[l].0]), gather(|l| radius[ij[l].1]));
+                            let (normal, gap) = normal_and_gap4(d, dist2, ri, rj);
+                            let gap = gap.to_array();
+                            // A lane without a live bridge asks at gap 0 (its answer unused).
+                            let ask = std::array::from_fn(|l| {
+                                if lane_bridge[l] == usize::MAX {
+                                    0.0
+                                } else {
+                                    gap[l].max(0.0)
+                                }
+                            });
+                            force4(f, ask).map(|r| (normal.lanes(), gap, r))
+                        }
+                        _ => None,
+                    };
+                    for (l, &bridge) in lane_bridge.iter().enumerate() {
+                        if bridge == usize::MAX {
                             continue;
                         }
                         let (i, j) = ij[l];
-                        let (normal, gap) =
-                            normal_and_gap(d[l], dist2[l], particles.radius[i], particles.radius[j]);
+                        let (normal, gap, result) = match &batched {
+                            Some((normal, gap, result)) => (normal[l], gap[l], result[l]),
+                            None => {
+                                let (normal, gap) = normal_and_gap(d[l], dist2[l], radius[i], radius[j]);
+                                // Never NaN: a NaN gap gives 0 here, and the non-finite check
+                                // of the positions stops the step.
+                                (
+                                    normal,
+                                    gap,
+                                    force(form[bridge], gap.max(0.0), &mut records[bridge - b0]),
+                                )
+                            }
+                        };
                         let out = &mut eval[bridge - b0];
                         *out = BridgeEval {
                             gap,
                             ..BridgeEval::default()
                         };
-                        // Never NaN: a NaN gap gives 0 here, and the non-finite check of
-                        // the positions stops the step.
-                        match force(form[bridge], gap.max(0.0), &mut records[bridge - b0]) {
+                        match result {
                             Some(f) => {
                                 out.magnitude = f;
                                 out.force = normal * f;

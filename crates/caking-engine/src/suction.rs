@@ -285,13 +285,17 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
             domain,
             particles,
             self.params.viscous_damping,
-            #[inline(always)]
-            |form, gap, b| {
-                forms[form as usize].at(gap).map(|s| {
-                    b.volume = s.volume;
-                    s.force
-                })
-            },
+            (
+                #[inline(always)]
+                |form, gap, b| {
+                    forms[form as usize].at(gap).map(|s| {
+                        b.volume = s.volume;
+                        s.force
+                    })
+                },
+                // Each bridge's volume follows its gap: one bridge at a time.
+                |_, _| None,
+            ),
             (neighbours, pass, force, history),
         )
     }

@@ -1,0 +1,170 @@
+//! Four bridges of one prepared form at once ([`Prepared::force4`]): the washino form and
+//! the interpolants (toroidal, exact Young-Laplace) in vector operations (`wide::f64x4`),
+//! each lane with the bits [`Prepared::force`] gives at its gap.
+//!
+//! A lane does the scalar evaluation's operations in its order; the vector add, multiply,
+//! divide and square root round as the scalar ones do (IEEE 754, no fused multiply-add),
+//! the sine is the scalar one lane by lane, and each branch of the scalar code is taken
+//! lane by lane on the vector results.
+
+use super::{Form, Interpolant, Prepared, DEGREE};
+use crate::closed_form::WashinoBridge;
+use wide::{f64x4, CmpGt, CmpLt};
+
+/// The number of bridges [`Prepared::force4`] evaluates at once.
+pub const LANES: usize = 4;
+
+impl Prepared {
+    /// [`Prepared::force`] at four finite, non-negative gaps [m], one per lane (0 for a lane
+    /// whose answer is not wanted: the cheapest to evaluate), where the
+    /// form has a vector evaluation (washino, an interpolant, zero); `None` where it has
+    /// none (the caller evaluates lane by lane). A lane's answer is `None` once its bridge
+    /// has ruptured, as [`Prepared::force`]'s.
+    #[inline(always)]
+    pub fn force4(&self, gap: [f64; LANES]) -> Option<[Option<f64>; LANES]> {
+        let rupture = self.rupture_gap;
+        match &self.form {
+            Form::Zero => Some(gap.map(|s| (s <= rupture).then_some(0.0))),
+            Form::Washino { bridge, bound } => {
+                let f = washino4(bridge, gap);
+                Some(std::array::from_fn(|l| {
+                    // The rules of `closed_form::checked` after the store's own test.
+                    if gap[l] > rupture || gap[l] >= rupture || rupture.is_nan() {
+                        return None;
+                    }
+                    Some(if f[l] > 0.0 && f[l] <= *bound { f[l] } else { 0.0 })
+                }))
+            }
+            Form::Interpolated(i) => {
+                let v = interpolated4(i, gap);
+                Some(std::array::from_fn(|l| {
+                    (gap[l] <= rupture).then(|| if gap[l] < i.lower() { 0.0 } else { v[l] })
+                }))
+            }
+            _ => None,
+        }
+    }
+}
+
+/// [`WashinoBridge::force`] at four gaps: the vector form where the gap is positive and the
+/// prefactor finite, the scalar one in the lanes where it is not (contact, or a gap so
+/// small that the prefactor overflows).
+#[inline(always)]
+fn washino4(bridge: &WashinoBridge, gap: [f64; LANES]) -> [f64; LANES] {
+    let s = f64x4::splat;
+    let g = f64x4::new(gap);
+    let prefactor = s(-1.0) + (s(1.0) + s(bridge.two_volume) / (s(bridge.pi_r_eff) * g * g)).sqrt();
+    let d_sp_sp = s(0.5) * g * prefactor;
+    let ratio = g / (s(2.0) * d_sp_sp);
+    let alpha = (g / s(bridge.r_eff) * prefactor).sqrt().to_array();
+    // The sine only where the vector value is kept (a gap of 0 stands for a lane without
+    // a bridge, and takes the touching value).
+    let kept: [bool; LANES] = std::array::from_fn(|l| gap[l] > 0.0);
+    let sin_alpha: [f64; LANES] = std::array::from_fn(|l| if kept[l] { alpha[l].sin() } else { 0.0 });
+    let sin_alpha_theta = if bridge.contact_angle == 0.0 {
+        sin_alpha
+    } else {
+        std::array::from_fn(|l| {
+            if kept[l] {
+                (alpha[l] + bridge.contact_angle).sin()
+            } else {
+                0.0
+            }
+        })
+    };
+    let value = s(bridge.scale)
+        * (s(bridge.cos_theta) / (s(1.0) + ratio) + f64x4::new(sin_alpha) * f64x4::new(sin_alpha_theta));
+    let (value, prefactor) = (value.to_array(), prefactor.to_array());
+    std::array::from_fn(|l| {
+        if kept[l] && prefactor[l].is_finite() {
+            value[l]
+        } else {
+            bridge.force(gap[l])
+        }
+    })
+}
+
+/// [`Interpolant::value`] at four gaps.
+#[inline(always)]
+fn interpolated4(i: &Interpolant, gap: [f64; LANES]) -> [f64; LANES] {
+    let s = f64x4::splat;
+    let g = f64x4::new(gap);
+    let x = (s(i.hi) - g) * s(i.inv_width);
+    // f64::clamp(x, 0, 1): below 0 gives 0, above 1 gives 1, NaN stays NaN.
+    let x = x.cmp_lt(s(0.0)).blend(s(0.0), x);
+    let x = x.cmp_gt(s(1.0)).blend(s(1.0), x);
+    let t = x.sqrt() * s(i.pieces as f64);
+    let piece: [usize; LANES] = t.to_array().map(|t| (t as usize).min(i.pieces - 1));
+    let u = s(2.0) * (t - f64x4::new(piece.map(|p| p as f64))) - s(1.0);
+    let c = |k: usize| f64x4::new(piece.map(|p| i.coefficients[p * (DEGREE + 1) + k]));
+    // Interpolant::scaled's Estrin scheme, lane by lane.
+    let u2 = u * u;
+    let u4 = u2 * u2;
+    let u8 = u4 * u4;
+    let q0 = (c(0) + c(1) * u) + (c(2) + c(3) * u) * u2;
+    let q1 = (c(4) + c(5) * u) + (c(6) + c(7) * u) * u2;
+    let q2 = (c(8) + c(9) * u) + (c(10) + c(11) * u) * u2;
+    let scaled = (q0 + q1 * u4) + (q2 + c(12) * u4) * u8;
+    let decay = s(1.0) + g * (s(i.c1) + s(i.c2) * g);
+    (scaled / decay).to_array()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::law::{AnyLaw, BridgeLaw, LawKind};
+    use crate::prepared::BridgeSpec;
+    use rstest::rstest;
+
+    const R: f64 = 2.285e-6;
+
+    /// Gaps across a bridge's whole range: contact, tiny gaps, the middle, within 1e-9 of
+    /// rupture, at it and beyond.
+    fn gaps(rupture: f64) -> Vec<f64> {
+        let mut g = vec![
+            0.0,
+            1e-300,
+            1e-18,
+            1e-12,
+            rupture * (1.0 - 1e-9),
+            rupture,
+            rupture * 1.01,
+        ];
+        g.extend((1..40).map(|k| rupture * k as f64 / 40.0));
+        g
+    }
+
+    /// Every lane of `force4` answers what `force` answers at its gap, to the bit, for the
+    /// forms that have a vector evaluation (the others answer `None`).
+    #[rstest]
+    fn four_bridges_at_once_have_the_bits_of_one_at_a_time(
+        #[values("washino", "toroidal", "young-laplace")] law: &str,
+        #[values(1e-5, 2.56e-3, 0.1)] volume_star: f64,
+        #[values(0.0, 0.35)] contact_angle: f64,
+    ) {
+        let kind: LawKind = law.parse().unwrap();
+        let law = AnyLaw::new(kind);
+        let spec = BridgeSpec {
+            radius1: R,
+            radius2: 1.1 * R,
+            volume: volume_star * R * R * R,
+            contact_angle,
+            surface_tension: 0.072,
+        };
+        let prepared = law.prepare(&spec).unwrap();
+        let g = gaps(prepared.rupture_gap().min(R));
+        for group in g.chunks_exact(LANES) {
+            let four: [f64; LANES] = group.try_into().unwrap();
+            let got = prepared.force4(four).expect("a form with a vector evaluation");
+            for l in 0..LANES {
+                let want = prepared.force(four[l]);
+                assert_eq!(
+                    got[l].map(f64::to_bits),
+                    want.map(f64::to_bits),
+                    "gap {:e} m",
+                    four[l]
+                );
+            }
+        }
+    }
+}
