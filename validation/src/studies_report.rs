@@ -16,9 +16,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result};
 
-use crate::fig7::{
-    figure7_section, Fig7Config, DEFAULT_DT, DEFAULT_PARTICLES, DEFAULT_VELOCITY, NU_REF, SEEDS,
-};
+use crate::fig7::{figure7_section, Fig7Config, DEFAULT_DT, DEFAULT_VELOCITY, NU_REF, SEEDS};
 use crate::fig7_budget::StudyStrengths;
 use crate::plot::{line_plot, Curve, PlotSpec};
 use crate::report::{Check, Report};
@@ -225,7 +223,7 @@ pub(crate) fn pct(x: f64) -> String {
 pub fn studies_section(
     out: &Path,
     report: &mut Report,
-    cfg: &StudyConfig,
+    (cfg, fig7): (&StudyConfig, &Fig7Config),
     outcomes: &[Outcome],
 ) -> Result<()> {
     let dir = out.join("studies");
@@ -724,7 +722,8 @@ pub fn studies_section(
         CRITERION,
     )
     .map(|k| &size_rows[k]);
-    let default_size = size_rows.iter().find(|r| r.0 == DEFAULT_PARTICLES);
+    // The size judged is figure 7's (the default's, or the seed's REV with `--seed-rev`).
+    let default_size = size_rows.iter().find(|r| r.0 == fig7.particles);
     let default_dt_run = dt_runs.iter().find(|r| r.spec.dt == DEFAULT_DT);
     md.push_str("### The defaults of `cargo xtask validate` and why\n\n");
     md.push_str(&format!(
@@ -798,13 +797,14 @@ pub fn studies_section(
             .map(|r| format!("{} at {}", pct(r.2 / largest.2 - 1.0), r.0))
             .collect();
         md.push_str(&format!(
-            "- **Size {DEFAULT_PARTICLES} particles, {} packings per saturation.** The cheapest size whose mean \
-             strength is within 2 % of the mean at {} particles is {}. The default's mean differs by {} \
+            "- **Size {} particles (figure 7's), {} packings per saturation.** The cheapest size whose mean \
+             strength is within 2 % of the mean at {} particles is {}. Its mean differs by {} \
              (standard errors {:.1} % and {:.1} % of the two means){}. One packing scatters by {:.1} % (std) \
              at {} particles and {:.1} % at {}, so one packing per saturation does not resolve the smaller \
              gains of figure 7; {} packings per saturation is what the budget holds. A {}-particle run costs \
              {:.1} times a {}-particle one.\n",
-            crate::fig7::DEFAULT_SEEDS,
+            fig7.particles,
+            fig7.seeds.len(),
             largest.0,
             size_choice.map_or("none".into(), |r| format!("{} particles", r.0)),
             pct(d.2 / largest.2 - 1.0),
@@ -819,7 +819,7 @@ pub fn studies_section(
             d.0,
             100.0 * largest.3 / largest.2,
             largest.0,
-            crate::fig7::DEFAULT_SEEDS,
+            fig7.seeds.len(),
             largest.0,
             largest.5 / d.5,
             d.0
@@ -845,8 +845,8 @@ pub fn studies_section(
     if let (Some(d), Some(c)) = (default_size, size_choice) {
         checks.push(Check::new(
             format!(
-                "studies: default size {DEFAULT_PARTICLES} is at least the cheapest size within 2 % of {} particles",
-                largest.0
+                "studies: figure 7's size {} is at least the cheapest size within 2 % of {} particles",
+                fig7.particles, largest.0
             ),
             d.0 >= c.0,
             format!(
@@ -964,7 +964,7 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
     figure7_section(out, report, &fig7, &outcomes[..f_jobs.len()], strengths.as_ref())?;
     crate::failure_plane::sections(&out.join("fig7"), report, &fig7, &outcomes[..f_jobs.len()])?;
     if !fig7_only {
-        studies_section(out, report, &studies, &outcomes[f_jobs.len()..])?;
+        studies_section(out, report, (&studies, &fig7), &outcomes[f_jobs.len()..])?;
     }
     report.section(
         "Cost of the REV runs",

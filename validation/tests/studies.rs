@@ -20,7 +20,7 @@ use caking_engine::{
 };
 use caking_packing::Packing;
 use caking_scene::seed::rev_tensile;
-use caking_validation::fig7::NU_REF;
+use caking_validation::fig7::{Fig7Config, NU_REF};
 use caking_validation::fig7_budget::{Measured, StudyStrengths};
 use caking_validation::report::Report;
 use caking_validation::studies::{
@@ -398,7 +398,12 @@ fn studies_section_writes_tables_plots_and_defaults() {
     let outcomes = run_jobs(&jobs, 2, false).unwrap();
     let dir = std::env::temp_dir().join(format!("caking-studies-test-{}", std::process::id()));
     let mut report = Report::default();
-    studies_section(&dir, &mut report, &cfg, &outcomes).unwrap();
+    // Figure 7 at the study's smaller size: the size check judges it.
+    let fig7 = Fig7Config {
+        particles: 40,
+        ..Fig7Config::quick()
+    };
+    studies_section(&dir, &mut report, (&cfg, &fig7), &outcomes).unwrap();
     // Figure 7's budget reads each study's tensile runs, in the order of its jobs.
     let strengths = StudyStrengths::from_outcomes(&cfg.split(&outcomes).unwrap());
     let jobs_of = |m: &[Measured]| m.iter().map(|m| Job::Rev(m.spec.clone())).collect::<Vec<_>>();
@@ -431,5 +436,6 @@ fn studies_section_writes_tables_plots_and_defaults() {
     assert!(md.contains("### Wall speed") && md.contains("### The defaults"));
     // The default speed (0.1 m/s) and step are in this study, so their checks are made.
     assert!(md.contains("studies: default speed") && md.contains("studies: default dt"));
+    assert!(md.contains("studies: figure 7's size 40 is at least the cheapest size"));
     let _ = std::fs::remove_dir_all(&dir);
 }
