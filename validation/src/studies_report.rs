@@ -722,8 +722,7 @@ pub fn studies_section(
         CRITERION,
     )
     .map(|k| &size_rows[k]);
-    // The size judged is figure 7's (the default's, or the seed's REV with `--seed-rev`).
-    let default_size = size_rows.iter().find(|r| r.0 == fig7.particles);
+    let default_size = size_rows.iter().find(|r| r.0 == fig7.particles); // figure 7's size
     let default_dt_run = dt_runs.iter().find(|r| r.spec.dt == DEFAULT_DT);
     md.push_str("### The defaults of `cargo xtask validate` and why\n\n");
     md.push_str(&format!(
@@ -789,6 +788,7 @@ pub fn studies_section(
          saturation. That is a model difference, not a numerical error, so it does not enter the 2 %.\n",
     );
     if let Some(d) = default_size {
+        let (n7, k7) = (fig7.particles, fig7.seeds.len());
         let se_d = d.3 / (d.1 as f64).sqrt();
         let se_l = largest.3 / (largest.1 as f64).sqrt();
         let smaller: Vec<String> = size_rows
@@ -797,14 +797,12 @@ pub fn studies_section(
             .map(|r| format!("{} at {}", pct(r.2 / largest.2 - 1.0), r.0))
             .collect();
         md.push_str(&format!(
-            "- **Size {} particles (figure 7's), {} packings per saturation.** The cheapest size whose mean \
+            "- **Size {n7} particles (figure 7's), {k7} packings per saturation.** The cheapest size whose mean \
              strength is within 2 % of the mean at {} particles is {}. Its mean differs by {} \
              (standard errors {:.1} % and {:.1} % of the two means){}. One packing scatters by {:.1} % (std) \
              at {} particles and {:.1} % at {}, so one packing per saturation does not resolve the smaller \
-             gains of figure 7; {} packings per saturation is what the budget holds. A {}-particle run costs \
+             gains of figure 7; {k7} packings per saturation is what the budget holds. A {}-particle run costs \
              {:.1} times a {}-particle one.\n",
-            fig7.particles,
-            fig7.seeds.len(),
             largest.0,
             size_choice.map_or("none".into(), |r| format!("{} particles", r.0)),
             pct(d.2 / largest.2 - 1.0),
@@ -819,7 +817,6 @@ pub fn studies_section(
             d.0,
             100.0 * largest.3 / largest.2,
             largest.0,
-            fig7.seeds.len(),
             largest.0,
             largest.5 / d.5,
             d.0
@@ -850,7 +847,7 @@ pub fn studies_section(
             ),
             d.0 >= c.0,
             format!(
-                "cheapest within 2 %: {} particles; default mean {}",
+                "cheapest within 2 %: {} particles; its mean {}",
                 c.0,
                 pct(d.2 / largest.2 - 1.0)
             ),
