@@ -205,7 +205,10 @@ impl BridgeStore {
     /// normal n ([`normal_and_gap`]), then `force(form, max(s, 0), record)`, the attractive
     /// force magnitude F [N] of the bridge's prepared form (which may update the record),
     /// or `None` when it ruptured. The force on i is F n minus the viscous term `damping`
-    /// (n . (v_i - v_j)) n [N s/m]. The bridges that ruptured are marked dead
+    /// (n . (v_i - v_j)) n [N s/m]. The pairs go four at a time ([`PairPass::pair4`]), and
+    /// where the live bridges of a group of four share one form, `force4(form, gaps)` may
+    /// evaluate them together (`None`: that form has no vector evaluation, so `force` is
+    /// called per bridge); both give the same bits. The bridges that ruptured are marked dead
     /// ([`BridgeStore::mark_ruptured`]; they are collected under a lock taken only on a
     /// rupture, rather than found by a scan); a dead bridge keeps the evaluation of the
     /// step it ruptured at.
