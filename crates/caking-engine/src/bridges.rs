@@ -25,13 +25,13 @@
 //! bridge force with its contact force: no incidence lists of its own to rebuild when a
 //! bridge ruptures.
 
-use crate::capillary::{normal_and_gap, normal_and_gap4, Bridge, BridgeEval};
+use crate::capillary::{normal_and_gap, Bridge, BridgeEval};
 use crate::domain::Domain;
 use crate::error::EngineError;
 use crate::exec::Exec;
-use crate::lanes::{gather, LANES};
+use crate::lanes::LANES;
 use crate::neighbours::NeighbourList;
-use crate::pair_pass::PairPass;
+use crate::pair_pass::{PairGroup, PairPass};
 use crate::particles::Particles;
 use crate::vec3::Vec3;
 
@@ -257,12 +257,13 @@ impl BridgeStore {
                         d[l] = domain.min_image(position[ij[l].1] - position[ij[l].0]);
                         dist2[l] = d[l].norm2();
                     }
-                    let group = (
+                    let group = (m == LANES).then(|| PairGroup::new(ij, d, dist2, radius));
+                    let chunks = (
                         pair_out[dk..].first_chunk_mut::<LANES>(),
                         history[dk..].first_chunk_mut::<LANES>(),
                     );
-                    match group {
-                        (Some(out), Some(hist)) => pass.pair4(ij, d, dist2, out, hist),
+                    match (&group, chunks) {
+                        (Some(g), (Some(out), Some(hist))) => pass.pair4(g, out, hist),
                         _ => {
                             for l in 0..m {
                                 let (i, j) = ij[l];
@@ -271,7 +272,7 @@ impl BridgeStore {
                         }
                     }
                     // The group's live bridges, lane by lane.
-                    let mut lane_bridge = [usize::MAX; LANES];
+                    let mut lane_bridge = [None; LANES];
                     for (l, slot_of_lane) in lane_bridge.iter_mut().enumerate().take(m) {
                         if k0 + dk + l != next || b >= records.len() {
                             continue;
@@ -280,41 +281,30 @@ impl BridgeStore {
                         b += 1;
                         next = slot.get(b0 + b).map_or(usize::MAX, |&s| s as usize);
                         if form[bridge] != DEAD {
-                            *slot_of_lane = bridge;
+                            *slot_of_lane = Some(bridge);
                         }
                     }
-                    let mut live = lane_bridge.iter().filter(|&&x| x != usize::MAX);
-                    let shared = live.next().map(|&first| form[first]).filter(|&f| {
-                        let (mut same, mut count) = (true, 1);
-                        for &x in live {
-                            same &= form[x] == f;
-                            count += 1;
-                        }
-                        same && count > 1
-                    });
-                    // Four bridges of one form at once, where the form has a vector
-                    // evaluation (`force4`); else bridge by bridge.
-                    let batched = match shared {
-                        Some(f) if m == LANES => {
-                            let (ri, rj) = (gather(|l| radius[ij[l].0]), gather(|l| radius[ij[l].1]));
-                            let (normal, gap) = normal_and_gap4(d, dist2, ri, rj);
-                            let gap = gap.to_array();
+                    // Two or more bridges of one form go together where the form has a
+                    // vector evaluation (`force4`); else bridge by bridge.
+                    let live = lane_bridge.iter().flatten().count();
+                    let shared = lane_bridge
+                        .iter()
+                        .flatten()
+                        .next()
+                        .map(|&first| form[first])
+                        .filter(|&f| live > 1 && lane_bridge.iter().flatten().all(|&x| form[x] == f));
+                    let batched = match (shared, &group) {
+                        (Some(f), Some(g)) => {
+                            let gap = g.gap().to_array();
                             // A lane without a live bridge asks at gap 0 (its answer unused).
-                            let ask = std::array::from_fn(|l| {
-                                if lane_bridge[l] == usize::MAX {
-                                    0.0
-                                } else {
-                                    gap[l].max(0.0)
-                                }
-                            });
-                            force4(f, ask).map(|r| (normal.lanes(), gap, r))
+                            let ask =
+                                std::array::from_fn(|l| lane_bridge[l].map_or(0.0, |_| gap[l].max(0.0)));
+                            force4(f, ask).map(|r| (g.normal.lanes(), gap, r))
                         }
                         _ => None,
                     };
-                    for (l, &bridge) in lane_bridge.iter().enumerate() {
-                        if bridge == usize::MAX {
-                            continue;
-                        }
+                    for (l, bridge) in lane_bridge.iter().enumerate() {
+                        let Some(&bridge) = bridge.as_ref() else { continue };
                         let (i, j) = ij[l];
                         let (normal, gap, result) = match &batched {
                             Some((normal, gap, result)) => (normal[l], gap[l], result[l]),

@@ -31,7 +31,6 @@ use crate::bridges::{BridgeStore, UNPREPARED};
 use crate::domain::Domain;
 use crate::error::{require_non_negative, require_positive, EngineError};
 use crate::exec::Exec;
-use crate::lanes::{Lanes, Vec3x4, LANES};
 use crate::neighbours::NeighbourList;
 use crate::pair_pass::{each_pair, PairPass};
 use crate::particles::Particles;
@@ -366,21 +365,6 @@ pub(crate) fn normal_and_gap(d: Vec3, dist2: f64, ri: f64, rj: f64) -> (Vec3, f6
     (d * (1.0 / dist), dist - ri - rj)
 }
 
-/// [`normal_and_gap`] of four pairs, one per lane, with its operations (the same bits).
-#[inline(always)]
-pub(crate) fn normal_and_gap4(
-    d: [Vec3; LANES],
-    dist2: [f64; LANES],
-    ri: Lanes,
-    rj: Lanes,
-) -> (Vec3x4, Lanes) {
-    let dist = Lanes::new(dist2).sqrt();
-    (
-        Vec3x4::gather(|l| d[l]) * (Lanes::splat(1.0) / dist),
-        dist - ri - rj,
-    )
-}
-
 impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
     fn describe(&self) -> Option<String> {
         let formation = match self.params.formation {
@@ -557,32 +541,4 @@ pub(crate) fn check_restored(bridges: &[Bridge], n: usize) -> Result<(), EngineE
         });
     }
     Ok(())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The four-lane normal and gap are [`normal_and_gap`]'s bits, lane by lane.
-    #[test]
-    fn the_four_lane_normal_and_gap_have_the_bits_of_one_pair() {
-        let d: [Vec3; LANES] = std::array::from_fn(|l| {
-            Vec3::new(
-                4.1e-6 + l as f64 * 1e-7,
-                -1.3e-6 * l as f64,
-                0.7e-6 / (l + 1) as f64,
-            )
-        });
-        let dist2 = d.map(|v| v.norm2());
-        let (ri, rj) = ([2.285e-6, 2.0e-6, 2.5e-6, 1e-6], [2.285e-6, 2.4e-6, 1.9e-6, 3e-6]);
-        let (normal, gap) = normal_and_gap4(d, dist2, Lanes::new(ri), Lanes::new(rj));
-        for l in 0..LANES {
-            let (n, s) = normal_and_gap(d[l], dist2[l], ri[l], rj[l]);
-            assert_eq!(
-                normal.lane(l).to_array().map(f64::to_bits),
-                n.to_array().map(f64::to_bits)
-            );
-            assert_eq!(gap.to_array()[l].to_bits(), s.to_bits());
-        }
-    }
 }

@@ -11,7 +11,7 @@
 //! particle i; particle j receives the opposite.
 
 use crate::error::{require_non_negative, require_positive, EngineError};
-use crate::lanes::{gather, greater, Lanes, Vec3x4, LANES};
+use crate::lanes::{gather, greater, positive_part, Lanes, Vec3x4, LANES};
 use crate::vec3::Vec3;
 
 /// What a pair contributes, for one step.
@@ -45,20 +45,6 @@ pub struct PairGeometry4 {
     pub reduced_radius: Lanes,
 }
 
-impl PairGeometry4 {
-    /// Lane `l`'s geometry.
-    #[inline(always)]
-    pub fn lane(&self, l: usize) -> PairGeometry {
-        PairGeometry {
-            normal: self.normal.lane(l),
-            overlap: self.overlap.as_array_ref()[l],
-            relative_velocity: self.relative_velocity.lane(l),
-            reduced_mass: self.reduced_mass.as_array_ref()[l],
-            reduced_radius: self.reduced_radius.as_array_ref()[l],
-        }
-    }
-}
-
 /// A normal force model.
 pub trait NormalModel: Send + Sync + Clone {
     /// Name in schedules (`linear`, `hertz`).
@@ -67,7 +53,8 @@ pub trait NormalModel: Send + Sync + Clone {
     /// dashpot pulls during unloading, as in the seed's eq. 5), and the tangent stiffness
     /// dF/d(delta) [N/m] at this overlap, for an overlap > 0.
     fn force(&self, overlap: f64, normal_speed: f64, reduced_mass: f64, reduced_radius: f64) -> (f64, f64);
-    /// [`NormalModel::force`] of four pairs, one per lane; by default lane by lane.
+    /// [`NormalModel::force`] of four pairs, one per lane, with its operations in its order
+    /// (the same bits lane by lane); by default lane by lane.
     #[inline(always)]
     fn force4(
         &self,
@@ -82,7 +69,7 @@ pub trait NormalModel: Send + Sync + Clone {
             reduced_mass.to_array(),
             reduced_radius.to_array(),
         );
-        let each = [0, 1, 2, 3].map(|l| self.force(o[l], v[l], m[l], r[l]));
+        let each: [(f64, f64); LANES] = std::array::from_fn(|l| self.force(o[l], v[l], m[l], r[l]));
         (gather(|l| each[l].0), gather(|l| each[l].1))
     }
     /// Elastic energy stored at `overlap` [J].
@@ -179,6 +166,22 @@ impl NormalModel for Hertz {
             k,
         )
     }
+    #[inline]
+    fn force4(
+        &self,
+        overlap: Lanes,
+        normal_speed: Lanes,
+        reduced_mass: Lanes,
+        reduced_radius: Lanes,
+    ) -> (Lanes, Lanes) {
+        let root = (reduced_radius * overlap).sqrt();
+        let k = Lanes::splat(2.0 * self.effective_modulus) * root;
+        let c = Lanes::splat(2.0 * self.damping_ratio) * (k * reduced_mass).sqrt();
+        (
+            Lanes::splat(4.0 / 3.0 * self.effective_modulus) * root * overlap + c * normal_speed,
+            k,
+        )
+    }
     fn energy(&self, overlap: f64, reduced_radius: f64) -> f64 {
         8.0 / 15.0 * self.effective_modulus * reduced_radius.sqrt() * overlap.powf(2.5)
     }
@@ -247,8 +250,8 @@ pub trait TangentialModel: Send + Sync + Clone {
         reduced_mass: f64,
         dt: f64,
     ) -> Vec3;
-    /// [`TangentialModel::force`] of four pairs, one per lane; by default lane by lane.
-    #[inline(always)]
+    /// [`TangentialModel::force`] of four pairs, one per lane, with its operations in its
+    /// order (the same bits lane by lane; each branch a per-lane selection).
     #[allow(clippy::too_many_arguments)]
     fn force4(
         &self,
@@ -259,26 +262,7 @@ pub trait TangentialModel: Send + Sync + Clone {
         normal_stiffness: Lanes,
         reduced_mass: Lanes,
         dt: f64,
-    ) -> Vec3x4 {
-        let (f, k, m) = (
-            normal_force.to_array(),
-            normal_stiffness.to_array(),
-            reduced_mass.to_array(),
-        );
-        let each = [0, 1, 2, 3].map(|l| {
-            let h = &mut history[l];
-            self.force(
-                h,
-                normal.lane(l),
-                tangential_velocity.lane(l),
-                f[l],
-                k[l],
-                m[l],
-                dt,
-            )
-        });
-        Vec3x4::gather(|l| each[l])
-    }
+    ) -> Vec3x4;
     /// Elastic energy in the tangential spring [J].
     fn energy(&self, history: &Self::History, normal_stiffness: f64) -> f64;
     /// K_t / K_n, where the model has a tangential spring.
@@ -425,7 +409,7 @@ impl TangentialModel for Coulomb {
         let kt = Lanes::splat(self.stiffness_ratio) * normal_stiffness;
         let ct = Lanes::splat(2.0 * self.damping_ratio) * kt.sqrt() * reduced_mass.sqrt();
         let f = -(d * kt) - tangential_velocity * ct;
-        let limit = Lanes::splat(self.friction) * select_max(normal_force, zero);
+        let limit = Lanes::splat(self.friction) * positive_part(normal_force);
         let mag2 = f.norm2();
         let sliding = greater(mag2, limit * limit);
         let slid = f * (limit / mag2.sqrt());
@@ -456,21 +440,14 @@ pub trait ContactLaw: Send + Sync + Clone {
     /// Force on i [N] (normal + tangential) and the tangential part [N] (for torques) of a
     /// touching pair (`geometry.overlap > 0`); updates the history.
     fn pair(&self, geometry: &PairGeometry, history: &mut Self::History, dt: f64) -> (Vec3, Vec3);
-    /// Whether [`ContactLaw::pair4`] computes four pairs with vector operations (a
-    /// compile-time constant: the contact pass runs such a law four pairs at a time).
-    const BATCHED: bool = false;
-    /// [`ContactLaw::pair`] of four pairs, one per lane (the caller keeps the lanes that
-    /// touch); by default lane by lane.
-    #[inline(always)]
+    /// [`ContactLaw::pair`] of four pairs, one per lane, with its operations in its order
+    /// (the caller keeps the lanes that touch).
     fn pair4(
         &self,
         geometry: &PairGeometry4,
         history: &mut [Self::History; LANES],
         dt: f64,
-    ) -> (Vec3x4, Vec3x4) {
-        let each = [0, 1, 2, 3].map(|l| self.pair(&geometry.lane(l), &mut history[l], dt));
-        (Vec3x4::gather(|l| each[l].0), Vec3x4::gather(|l| each[l].1))
-    }
+    ) -> (Vec3x4, Vec3x4);
     /// Normal force magnitude on a touching sphere-wall pair [N] (walls are frictionless).
     fn wall(&self, overlap: f64, normal_speed: f64, mass: f64, radius: f64) -> f64;
     /// Elastic energy of a touching pair [J].
@@ -555,6 +532,10 @@ impl<L: ContactLaw> ContactLaw for WithVdw<L> {
     fn pair(&self, g: &PairGeometry, history: &mut Self::History, dt: f64) -> (Vec3, Vec3) {
         self.contact.pair(g, history, dt)
     }
+    #[inline(always)]
+    fn pair4(&self, g: &PairGeometry4, history: &mut [Self::History; LANES], dt: f64) -> (Vec3x4, Vec3x4) {
+        self.contact.pair4(g, history, dt)
+    }
     #[inline]
     fn wall(&self, overlap: f64, normal_speed: f64, mass: f64, radius: f64) -> f64 {
         self.contact.wall(overlap, normal_speed, mass, radius)
@@ -606,7 +587,6 @@ impl<N: NormalModel, T: TangentialModel> ContactLaw for Composed<N, T> {
             .force(history, g.normal, vt, fn_mag, kn, g.reduced_mass, dt);
         (ft - g.normal * fn_mag, ft)
     }
-    const BATCHED: bool = true;
     #[inline(always)]
     fn pair4(&self, g: &PairGeometry4, history: &mut [T::History; LANES], dt: f64) -> (Vec3x4, Vec3x4) {
         let vn = g.relative_velocity.dot(g.normal);
@@ -670,11 +650,4 @@ pub struct ContactMode {
     pub omega: f64,
     /// Damping ratio [-].
     pub damping_ratio: f64,
-}
-
-/// `f64::max(x, zero)` per lane for `zero` = 0: x where x > 0, else 0 (a NaN lane gives 0,
-/// as `max` does).
-#[inline(always)]
-fn select_max(x: Lanes, zero: Lanes) -> Lanes {
-    crate::lanes::select(greater(x, zero), x, zero)
 }

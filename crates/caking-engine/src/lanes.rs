@@ -10,13 +10,14 @@
 
 use crate::vec3::Vec3;
 use std::ops::{Add, Div, Mul, Neg, Sub};
-use wide::{CmpGt, CmpLt};
+use wide::CmpGt;
 
 /// One `f64` per lane.
 pub type Lanes = wide::f64x4;
 
-/// The number of lanes.
-pub const LANES: usize = 4;
+/// The number of lanes: caking-capillary's, whose prepared forms answer four bridges at
+/// once ([`caking_capillary::Prepared::force4`]).
+pub const LANES: usize = caking_capillary::prepared::LANES;
 
 /// Per-lane choice of a mask (all bits set or none, from a comparison) between two values.
 #[inline(always)]
@@ -31,16 +32,18 @@ pub fn negate(x: Lanes) -> Lanes {
     x ^ Lanes::splat(-0.0)
 }
 
+/// `f64::max(x, 0.0)` per lane: x where x > 0, else +0 (a NaN lane gives 0, as `max`
+/// does).
+#[inline(always)]
+pub fn positive_part(x: Lanes) -> Lanes {
+    let zero = Lanes::splat(0.0);
+    select(greater(x, zero), x, zero)
+}
+
 /// Lanes where `a > b`.
 #[inline(always)]
 pub fn greater(a: Lanes, b: Lanes) -> Lanes {
     a.cmp_gt(b)
-}
-
-/// Lanes where `a < b`.
-#[inline(always)]
-pub fn less(a: Lanes, b: Lanes) -> Lanes {
-    a.cmp_lt(b)
 }
 
 /// The lanes of `f(l)` for l = 0..4.
@@ -226,10 +229,9 @@ mod tests {
             select(mask, a, Lanes::splat(-1.0)).to_array(),
             [-1.0, -1.0, 2.0, 3.0]
         );
-        let mask = less(a, Lanes::splat(1.5));
         assert_eq!(
-            select(mask, a, Lanes::splat(-1.0)).to_array(),
-            [0.0, 1.0, -1.0, -1.0]
+            positive_part(gather(|l| l as f64 - 1.5)).to_array(),
+            [0.0, 0.0, 0.5, 1.5]
         );
     }
 }

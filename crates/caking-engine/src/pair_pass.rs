@@ -36,20 +36,63 @@ pub trait PairPass: Sync {
         history: &mut Self::History,
     );
 
-    /// [`PairPass::pair`] of four consecutive pairs `ij` with separations `d` and their
-    /// squares `dist2`; by default pair by pair.
+    /// [`PairPass::pair`] of the four consecutive pairs of `group`; by default pair by pair.
     #[inline(always)]
     fn pair4(
         &self,
-        ij: [(usize, usize); LANES],
-        d: [Vec3; LANES],
-        dist2: [f64; LANES],
+        group: &PairGroup,
         force: &mut [Self::Force; LANES],
         history: &mut [Self::History; LANES],
     ) {
         for (l, (f, h)) in force.iter_mut().zip(history.iter_mut()).enumerate() {
-            self.pair(ij[l].0, ij[l].1, d[l], dist2[l], f, h);
+            let (i, j) = group.ij[l];
+            self.pair(i, j, group.d[l], group.dist2[l], f, h);
         }
+    }
+}
+
+/// Four consecutive candidate pairs, as the pass hands them to [`PairPass::pair4`]: their
+/// indices, separations d = x_j - x_i and squares |d|^2, and per lane the radii, |d| and
+/// the unit normal d / |d| (computed as [`crate::capillary::normal_and_gap`] does, so the
+/// contact stage and the bridges share them, with that function's bits).
+#[derive(Debug, Clone, Copy)]
+pub struct PairGroup {
+    /// (i, j) of each pair.
+    pub ij: [(usize, usize); LANES],
+    /// Minimum-image separations [m].
+    pub d: [Vec3; LANES],
+    /// Their squares [m^2].
+    pub dist2: [f64; LANES],
+    /// R_i [m].
+    pub ri: Lanes,
+    /// R_j [m].
+    pub rj: Lanes,
+    /// |d| [m].
+    pub dist: Lanes,
+    /// d / |d|, as d (1 / |d|).
+    pub normal: Vec3x4,
+}
+
+impl PairGroup {
+    /// The group of pairs `ij` at separations `d` (squares `dist2`), radii from `radius`.
+    #[inline(always)]
+    pub fn new(ij: [(usize, usize); LANES], d: [Vec3; LANES], dist2: [f64; LANES], radius: &[f64]) -> Self {
+        let dist = Lanes::new(dist2).sqrt();
+        PairGroup {
+            ri: gather(|l| radius[ij[l].0]),
+            rj: gather(|l| radius[ij[l].1]),
+            normal: Vec3x4::gather(|l| d[l]) * (Lanes::splat(1.0) / dist),
+            dist,
+            ij,
+            d,
+            dist2,
+        }
+    }
+
+    /// The surface gap |d| - R_i - R_j of each pair [m].
+    #[inline(always)]
+    pub fn gap(&self) -> Lanes {
+        self.dist - self.ri - self.rj
     }
 }
 
@@ -133,60 +176,60 @@ impl<C: ContactLaw> PairPass for ContactPass<'_, C> {
         };
     }
 
-    /// Four pairs with the vector form of the law ([`ContactLaw::pair4`]) where it has one
-    /// and some of them touch: every lane is computed, and a lane that does not touch
-    /// keeps the result of [`ContactPass::pair`] for it (zero force, a cleared history).
+    /// Four pairs with the vector form of the law ([`ContactLaw::pair4`]) where some of
+    /// them touch: every lane is computed and the touching ones are kept; the other lanes
+    /// take [`ContactPass::pair`] (zero force, a cleared history, a distant force).
     #[inline(always)]
-    fn pair4(
-        &self,
-        ij: [(usize, usize); LANES],
-        d: [Vec3; LANES],
-        dist2: [f64; LANES],
-        out: &mut [Self::Force; LANES],
-        hist: &mut [Self::History; LANES],
-    ) {
+    fn pair4(&self, g: &PairGroup, out: &mut [Self::Force; LANES], hist: &mut [Self::History; LANES]) {
         let (particles, law) = (self.particles, self.law);
-        let radius = &particles.radius;
-        let (ri, rj) = (gather(|l| radius[ij[l].0]), gather(|l| radius[ij[l].1]));
-        let sum = ri + rj;
+        let sum = g.ri + g.rj;
         let reach = sum.to_array();
-        let touching: [bool; LANES] = std::array::from_fn(|l| dist2[l] < reach[l] * reach[l]);
-        if C::DISTANT || !C::BATCHED || !touching.iter().any(|&t| t) {
-            for (l, (f, h)) in out.iter_mut().zip(hist.iter_mut()).enumerate() {
-                self.pair(ij[l].0, ij[l].1, d[l], dist2[l], f, h);
-            }
-            return;
-        }
-        let (vel, ang, mass) = (&particles.velocity, &particles.angular_velocity, &particles.mass);
-        let dist = Lanes::new(dist2).sqrt();
-        let normal = Vec3x4::gather(|l| d[l]) * (Lanes::splat(1.0) / dist);
-        let relative = Vec3x4::gather(|l| vel[ij[l].0]) - Vec3x4::gather(|l| vel[ij[l].1]);
-        let (mi, mj) = (gather(|l| mass[ij[l].0]), gather(|l| mass[ij[l].1]));
-        let g = PairGeometry4 {
-            normal,
-            overlap: sum - dist,
-            relative_velocity: if <C::Arm as TorqueArm>::ON {
-                let spin = Vec3x4::gather(|l| ang[ij[l].0]) * ri + Vec3x4::gather(|l| ang[ij[l].1]) * rj;
-                relative + spin.cross(normal)
-            } else {
-                relative
-            },
-            reduced_mass: mi * mj / (mi + mj),
-            reduced_radius: ri * rj / sum,
-        };
-        let mut updated = *hist;
-        let (force, tangential) = law.pair4(&g, &mut updated, self.dt);
-        let (force, arm) = (force.lanes(), normal.cross(tangential).lanes());
+        let touching: [bool; LANES] = std::array::from_fn(|l| g.dist2[l] < reach[l] * reach[l]);
+        let vector = touching.iter().any(|&t| t).then(|| {
+            let (vel, ang, mass) = (&particles.velocity, &particles.angular_velocity, &particles.mass);
+            let (i, j) = (|l: usize| g.ij[l].0, |l: usize| g.ij[l].1);
+            let relative = Vec3x4::gather(|l| vel[i(l)]) - Vec3x4::gather(|l| vel[j(l)]);
+            let (mi, mj) = (gather(|l| mass[i(l)]), gather(|l| mass[j(l)]));
+            let geometry = PairGeometry4 {
+                normal: g.normal,
+                overlap: sum - g.dist,
+                relative_velocity: if <C::Arm as TorqueArm>::ON {
+                    let spin = Vec3x4::gather(|l| ang[i(l)]) * g.ri + Vec3x4::gather(|l| ang[j(l)]) * g.rj;
+                    relative + spin.cross(g.normal)
+                } else {
+                    relative
+                },
+                reduced_mass: mi * mj / (mi + mj),
+                reduced_radius: g.ri * g.rj / sum,
+            };
+            let mut updated = *hist;
+            let (force, tangential) = law.pair4(&geometry, &mut updated, self.dt);
+            let arm = g.normal.cross(tangential).lanes();
+            (force.lanes(), arm, updated, geometry.reduced_radius.to_array())
+        });
+        let normal = g.normal.lanes();
         for l in 0..LANES {
-            if touching[l] {
-                out[l] = PairForce {
-                    force: force[l],
-                    arm: C::Arm::from_arm(arm[l]),
-                };
-                hist[l] = updated[l];
-            } else {
-                out[l] = PairForce::<C::Arm>::default();
-                hist[l] = C::History::default();
+            match &vector {
+                Some((force, arm, updated, reduced_radius)) if touching[l] => {
+                    let mut force = force[l];
+                    if C::DISTANT {
+                        force += normal[l] * law.distant(0.0, reduced_radius[l]);
+                    }
+                    out[l] = PairForce {
+                        force,
+                        arm: C::Arm::from_arm(arm[l]),
+                    };
+                    hist[l] = updated[l];
+                }
+                // What `pair` writes for a pair apart, without its tests again.
+                Some(_) if !C::DISTANT => {
+                    out[l] = PairForce::<C::Arm>::default();
+                    hist[l] = C::History::default();
+                }
+                _ => {
+                    let (i, j) = g.ij[l];
+                    self.pair(i, j, g.d[l], g.dist2[l], &mut out[l], &mut hist[l]);
+                }
             }
         }
     }
@@ -195,7 +238,7 @@ impl<C: ContactLaw> PairPass for ContactPass<'_, C> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contact::{Composed, Coulomb, Hertz, LinearSpringDashpot, Off};
+    use crate::contact::{Composed, Coulomb, Hertz, LinearSpringDashpot, Off, VanDerWaals, WithVdw};
     use crate::particles::Sphere;
     use rstest::rstest;
 
@@ -257,7 +300,7 @@ mod tests {
                     let mut out4 = [PairForce::<C::Arm>::default(); LANES];
                     let mut hist4: [C::History; LANES] = std::array::from_fn(|l| stored(l, slide));
                     let (mut out1, mut hist1) = (out4, hist4);
-                    pass.pair4(ij, d, dist2, &mut out4, &mut hist4);
+                    pass.pair4(&PairGroup::new(ij, d, dist2, &p.radius), &mut out4, &mut hist4);
                     for l in 0..LANES {
                         pass.pair(ij[l].0, ij[l].1, d[l], dist2[l], &mut out1[l], &mut hist1[l]);
                     }
@@ -297,6 +340,33 @@ mod tests {
             tangential: Coulomb::new(0.3, 2.0 / 7.0, 1.0).unwrap(),
         };
         check(law, displacement);
+    }
+
+    #[test]
+    fn the_batched_pass_with_van_der_waals_has_the_bits_of_the_pair_pass() {
+        let law = WithVdw {
+            contact: Composed {
+                normal: LinearSpringDashpot::new(100.0, 1.0).unwrap(),
+                tangential: Coulomb::new(0.3, 2.0 / 7.0, 1.0).unwrap(),
+            },
+            // A range that reaches some of the separated lanes and not others.
+            vdw: VanDerWaals::new(1e-20, 4e-10, 5e-7).unwrap(),
+        };
+        check(law, displacement);
+    }
+
+    /// The group's normal and gap are [`crate::capillary::normal_and_gap`]'s, lane by lane.
+    #[test]
+    fn the_group_normal_and_gap_have_the_bits_of_one_pair() {
+        let p = particles();
+        let ij = [(0, 1), (2, 3), (4, 9), (6, 15)];
+        let d = separations(&p, ij, 0b0101, 3e-3);
+        let group = PairGroup::new(ij, d, d.map(|v| v.norm2()), &p.radius);
+        for (l, &(i, j)) in ij.iter().enumerate() {
+            let (n, s) = crate::capillary::normal_and_gap(d[l], d[l].norm2(), p.radius[i], p.radius[j]);
+            assert_eq!(bits(&group.normal.lane(l)), bits(&n));
+            assert_eq!(group.gap().to_array()[l].to_bits(), s.to_bits());
+        }
     }
 
     #[test]

@@ -28,8 +28,8 @@ impl Prepared {
             Form::Washino { bridge, bound } => {
                 let f = washino4(bridge, gap);
                 Some(std::array::from_fn(|l| {
-                    // The rules of `closed_form::checked` after the store's own test.
-                    if gap[l] > rupture || gap[l] >= rupture || rupture.is_nan() {
+                    // The rules of `closed_form::checked` (which include `force`'s own test).
+                    if gap[l] >= rupture || rupture.is_nan() {
                         return None;
                     }
                     Some(if f[l] > 0.0 && f[l] <= *bound { f[l] } else { 0.0 })
