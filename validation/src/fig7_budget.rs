@@ -11,7 +11,7 @@
 //! step (speed) below figure 7's nearest to half of it (in ratio); the source also gives the
 //! change to the study's most refined run. Size: the mean over the
 //! packings of the largest size the study ran against the mean at figure 7's size. Law: the
-//! tabulated exact Young-Laplace bridge against the seed's toroidal law, at the saturation the
+//! exact Young-Laplace bridge itself against the seed's toroidal law, at the saturation the
 //! law study ran nearest to the row's (in ratio, the lower on a tie). The studies run on their
 //! own REVs (size, packing, saturation), not on figure 7's: every part names its study and the
 //! settings it was measured at ([`Part::source`]). A study that did not run, or did not run
@@ -333,7 +333,7 @@ fn size_part(runs: &[Measured], particles: usize) -> Part {
     )
 }
 
-/// The law part at `saturation`: the tabulated exact bridge against the toroidal law, at the
+/// The law part at `saturation`: the exact Young-Laplace bridge against the toroidal law, at the
 /// saturation the study ran both nearest to `saturation` (in ratio, the lower on a tie).
 fn law_part(runs: &[Measured], saturation: f64) -> Part {
     let mut pairs: Vec<(&Measured, &Measured)> = runs
@@ -341,7 +341,7 @@ fn law_part(runs: &[Measured], saturation: f64) -> Part {
         .filter(|t| t.spec.law == Law::Toroidal)
         .filter_map(|t| {
             runs.iter()
-                .find(|x| x.spec.law == Law::Tabulated && same(x.spec.saturation, t.spec.saturation))
+                .find(|x| x.spec.law == Law::YoungLaplace && same(x.spec.saturation, t.spec.saturation))
                 .map(|x| (t, x))
         })
         .collect();
@@ -349,7 +349,7 @@ fn law_part(runs: &[Measured], saturation: f64) -> Part {
     let away = |p: &&(&Measured, &Measured)| (p.0.spec.saturation / saturation).ln().abs();
     let Some((toroidal, exact)) = pairs.iter().min_by(|a, b| away(a).total_cmp(&away(b))) else {
         return Part::absent(format!(
-            "{} ran no saturation with both the toroidal and the tabulated law",
+            "{} ran no saturation with both the toroidal and the young-laplace law",
             Study::Law.title()
         ));
     };
@@ -367,7 +367,7 @@ fn law_part(runs: &[Measured], saturation: f64) -> Part {
         Study::Law,
         toroidal.strength,
         exact.strength,
-        format!("tabulated exact Young-Laplace bridge against the toroidal law {at}"),
+        format!("exact Young-Laplace bridge against the toroidal law {at}"),
         &toroidal.spec,
     )
 }

@@ -7,6 +7,7 @@ pub mod bridge_figures;
 pub mod failure_plane;
 pub mod fig7;
 pub mod fig7_budget;
+mod law_study;
 pub mod peers;
 pub mod plot;
 pub mod report;

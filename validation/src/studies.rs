@@ -48,11 +48,14 @@ pub fn porosity() -> f64 {
     seed_packing_table().porosity
 }
 
-/// The bridge law of a run (the three of the bridge-law study).
+/// The bridge law of a run (the four of the bridge-law study).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Law {
     /// The seed's toroidal model, boundary force (seed eqs. 1-4).
     Toroidal,
+    /// The exact Young-Laplace bridge itself ([`caking_capillary::exact`]), each bridge's
+    /// force from its prepared interpolant of the exact solution.
+    YoungLaplace,
     /// The exact Young-Laplace bridge, tabulated and interpolated
     /// ([`caking_capillary::tabulated`]).
     Tabulated,
@@ -61,13 +64,20 @@ pub enum Law {
 }
 
 impl Law {
-    /// The three laws, in the order the report lists them.
-    pub const ALL: [Law; 3] = [Law::Toroidal, Law::Tabulated, Law::WillettNumeric];
+    /// The four laws, in the order the report lists them (the toroidal law first: the
+    /// others are compared with it).
+    pub const ALL: [Law; 4] = [
+        Law::Toroidal,
+        Law::YoungLaplace,
+        Law::Tabulated,
+        Law::WillettNumeric,
+    ];
 
     /// Name as in [`caking_capillary::LawKind`].
     pub fn name(self) -> &'static str {
         match self {
             Law::Toroidal => "toroidal",
+            Law::YoungLaplace => "young-laplace",
             Law::Tabulated => "tabulated",
             Law::WillettNumeric => "willett-numeric",
         }

@@ -5,7 +5,8 @@
 //!   the inertial number of each (on a small REV, since a run costs 1 / v);
 //! - time step: fractions of the critical step pi sqrt(m*/K); strength, and the energy
 //!   error of a conservative free REV ([`crate::studies::EnergySpec`]);
-//! - bridge law: toroidal (seed), exact-tabulated, Willett numeric on the same REV;
+//! - bridge law: toroidal (seed), exact Young-Laplace, its table, Willett numeric on the same
+//!   REV ([`crate::law_study`]);
 //! - REV size: several packings per size, mean and scatter of the strength.
 //!
 //! [`rev_sections`] runs figure 7 and the studies in one pool of workers, so that both
@@ -519,80 +520,7 @@ pub fn studies_section(
         ));
     }
 
-    // Bridge law.
-    let mut t = Table::new(&[
-        "law_index",
-        "saturation",
-        "peak_stress_pa",
-        "relative_to_toroidal",
-        "coordination",
-        "mean_bridge_force_n",
-        "ruptured_at_once",
-        "wall_time_s",
-    ]);
-    md.push_str(&format!(
-        "### Bridge law\n\n{} particles (packing {}), {} m/s, dt = {:e} s, the same packing and \
-         liquid for each law (law index into {:?}). `ruptured at once`: pairs within 0.3 R beyond \
-         the law's rupture gap for the bridge volume.\n\n\
-         | law | saturation [%] | strength [Pa] | vs toroidal | k at peak | F at peak [N] | ruptured at once | wall time [s] |\n\
-         |---|---|---|---|---|---|---|---|\n",
-        cfg.particles,
-        cfg.seed,
-        DEFAULT_VELOCITY,
-        DEFAULT_DT,
-        Law::ALL.iter().map(|l| l.name()).collect::<Vec<_>>()
-    ));
-    let n_sat = cfg.law_saturations.len();
-    let mut law_curves = Vec::new();
-    for (li, law) in Law::ALL.iter().enumerate() {
-        let mut pts = Vec::new();
-        for (si, &nu) in cfg.law_saturations.iter().enumerate() {
-            let r = laws[li * n_sat + si];
-            let tor = laws[si].strength();
-            let pk = r.curve.peak_sample();
-            t.push(vec![
-                li as f64,
-                nu,
-                r.strength(),
-                r.strength() / tor - 1.0,
-                pk.coordination,
-                pk.mean_bridge_force,
-                r.liquid.ruptured_at_once as f64,
-                r.wall_time_s,
-            ]);
-            md.push_str(&format!(
-                "| {} | {:.2} | {} | {} | {:.2} | {} | {} | {:.1} |\n",
-                law.name(),
-                100.0 * nu,
-                significant(r.strength(), 4),
-                pct(r.strength() / tor - 1.0),
-                pk.coordination,
-                significant(pk.mean_bridge_force, 4),
-                r.liquid.ruptured_at_once,
-                r.wall_time_s
-            ));
-            pts.push((100.0 * nu, r.strength() / 1e3));
-        }
-        law_curves.push(Curve {
-            label: law.name().into(),
-            points: pts,
-            dashed: false,
-            colour: li,
-        });
-    }
-    t.write_csv(&dir.join("laws.csv"))?;
-    line_plot(
-        &dir.join("laws.svg"),
-        &PlotSpec {
-            title: "Bridge law: strength against saturation, same REV",
-            x_label: "saturation degree [%]",
-            y_label: "strength [kPa]",
-            x_log: false,
-            y_log: false,
-        },
-        &law_curves,
-    )?;
-    md.push_str("\n![laws](studies/laws.svg)\n\n");
+    crate::law_study::law_section(cfg, &laws, &dir, &mut md, &mut checks)?;
 
     // REV size.
     let mut t = Table::new(&[
@@ -781,12 +709,7 @@ pub fn studies_section(
             .find(|e| e.spec.dt == DEFAULT_DT)
             .map_or(f64::NAN, |e| e.max_relative_error),
     ));
-    md.push_str(
-        "- **Bridge law: toroidal.** It is the seed's model, so figure 7 keeps it. The table shows what \
-         the choice moves: the two laws close to the exact bridge (tabulated exact, Willett numeric) agree \
-         with each other and give a stronger REV than the toroidal approximation, more so at high \
-         saturation. That is a model difference, not a numerical error, so it does not enter the 2 %.\n",
-    );
+    md.push_str(&crate::law_study::law_choice(cfg, &laws));
     if let Some(d) = default_size {
         let (n7, k7) = (fig7.particles, fig7.seeds.len());
         let se_d = d.3 / (d.1 as f64).sqrt();

@@ -80,9 +80,10 @@ fn a_changed_study_campaign_is_refused_by_validate() {
         // The laws in another order than the study's.
         (
             2,
-            "values = [\"toroidal\", \"tabulated\", \"willett-numeric\"]",
-            "values = [\"tabulated\", \"toroidal\", \"willett-numeric\"]",
-            "run 1",
+            "values = [\"toroidal\", \"young-laplace\", \"tabulated\", \"willett-numeric\"]",
+            "values = [\"toroidal\", \"tabulated\", \"young-laplace\", \"willett-numeric\"]",
+            // The first three runs (toroidal) are the study's; the fourth is not.
+            "run 4",
         ),
         // A packing that is not figure 7's third.
         (

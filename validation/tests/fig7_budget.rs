@@ -66,6 +66,7 @@ fn studies() -> StudyStrengths {
     let mut law = Vec::new();
     for (l, strengths) in [
         (Law::Toroidal, [11_000.0, 13_000.0, 16_000.0]),
+        (Law::YoungLaplace, [11_550.0, 14_050.0, 19_100.0]),
         (Law::Tabulated, [11_500.0, 14_000.0, 19_000.0]),
         (Law::WillettNumeric, [11_600.0, 14_100.0, 19_200.0]),
     ] {
@@ -124,12 +125,13 @@ fn each_part_is_the_relative_change_between_the_runs_its_source_names() {
     let speed = 9_150.0 / 9_300.0 - 1.0;
     // Size: the mean of the three largest REVs against the three at 2 500 particles.
     let size = (13_800.0 + 14_100.0 + 14_200.0) / (14_000.0 + 14_300.0 + 13_900.0) - 1.0;
-    // Law, by figure 7's multiple: the nearest saturation the study ran (1 for 2 on the tie
-    // of ratio 2 with 4, 4 for 8, 20 for 12).
+    // Law, by figure 7's multiple: the exact law (not its table) against the toroidal one at
+    // the nearest saturation the study ran (1 for 2 on the tie of ratio 2 with 4, 4 for 8,
+    // 20 for 12).
     let law = |m: f64| match nearest_measured(m) {
-        1 => 11_500.0 / 11_000.0 - 1.0,
-        4 => 14_000.0 / 13_000.0 - 1.0,
-        _ => 19_000.0 / 16_000.0 - 1.0,
+        1 => 11_550.0 / 11_000.0 - 1.0,
+        4 => 14_050.0 / 13_000.0 - 1.0,
+        _ => 19_100.0 / 16_000.0 - 1.0,
     };
     for (row, m) in b.iter().zip(MULTIPLES) {
         assert_eq!(row.saturation, m * NU_REF);
@@ -181,7 +183,7 @@ fn each_part_is_the_relative_change_between_the_runs_its_source_names() {
         };
         assert!(
             source(Study::Law).contains(&format!(
-                "tabulated exact Young-Laplace bridge against the toroidal law {at}; 1000 particles"
+                "exact Young-Laplace bridge against the toroidal law {at}; 1000 particles"
             )),
             "{}",
             source(Study::Law)

@@ -7,6 +7,7 @@
 //! the studies' runs in their order).
 
 use caking_capillary::closed_form::WillettNumeric;
+use caking_capillary::exact::YoungLaplace;
 use caking_capillary::tabulated::TabulatedExact;
 use caking_capillary::toroidal::Toroidal;
 use caking_capillary::BridgeLaw;
@@ -150,6 +151,7 @@ fn by_hand<L: BridgeLaw>(
 /// studies, which call [`run_rev_on`], give the numbers they gave before.
 #[rstest]
 #[case(Law::Toroidal)]
+#[case(Law::YoungLaplace)]
 #[case(Law::Tabulated)]
 #[case(Law::WillettNumeric)]
 fn the_runner_gives_the_bits_of_the_protocol_sequenced_by_hand(#[case] law: Law) {
@@ -162,6 +164,11 @@ fn the_runner_gives_the_bits_of_the_protocol_sequenced_by_hand(#[case] law: Law)
     let theirs = match law {
         Law::Toroidal => by_hand(
             build_rev(&packing, Toroidal::boundary(), s.saturation, s.dt, false),
+            &packing,
+            &s,
+        ),
+        Law::YoungLaplace => by_hand(
+            build_rev(&packing, YoungLaplace::default(), s.saturation, s.dt, false),
             &packing,
             &s,
         ),
@@ -328,9 +335,10 @@ fn energy_error_of_the_conservative_rev_falls_with_the_step() {
     );
 }
 
-/// The two other laws of the bridge-law study run on the same tiny REV and give a finite,
+/// The three other laws of the bridge-law study run on the same tiny REV and give a finite,
 /// positive strength different from the toroidal one.
 #[rstest]
+#[case(Law::YoungLaplace)]
 #[case(Law::Tabulated)]
 #[case(Law::WillettNumeric)]
 fn other_laws_run_on_the_same_rev(#[case] law: Law) {
@@ -394,7 +402,7 @@ fn studies_section_writes_tables_plots_and_defaults() {
         sizes: vec![(40, 2), (60, 2)],
     };
     let jobs = cfg.jobs();
-    assert_eq!(jobs.len(), 3 + 3 + 2 + 3 * 2 + 4);
+    assert_eq!(jobs.len(), 3 + 3 + 2 + Law::ALL.len() * 2 + 4);
     let outcomes = run_jobs(&jobs, 2, false).unwrap();
     let dir = std::env::temp_dir().join(format!("caking-studies-test-{}", std::process::id()));
     let mut report = Report::default();
