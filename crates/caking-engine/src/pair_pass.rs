@@ -185,28 +185,35 @@ impl<C: ContactLaw> PairPass for ContactPass<'_, C> {
         let sum = g.ri + g.rj;
         let reach = sum.to_array();
         let touching: [bool; LANES] = std::array::from_fn(|l| g.dist2[l] < reach[l] * reach[l]);
-        let vector = touching.iter().any(|&t| t).then(|| {
-            let (vel, ang, mass) = (&particles.velocity, &particles.angular_velocity, &particles.mass);
-            let (i, j) = (|l: usize| g.ij[l].0, |l: usize| g.ij[l].1);
-            let relative = Vec3x4::gather(|l| vel[i(l)]) - Vec3x4::gather(|l| vel[j(l)]);
-            let (mi, mj) = (gather(|l| mass[i(l)]), gather(|l| mass[j(l)]));
-            let geometry = PairGeometry4 {
-                normal: g.normal,
-                overlap: sum - g.dist,
-                relative_velocity: if <C::Arm as TorqueArm>::ON {
-                    let spin = Vec3x4::gather(|l| ang[i(l)]) * g.ri + Vec3x4::gather(|l| ang[j(l)]) * g.rj;
-                    relative + spin.cross(g.normal)
-                } else {
-                    relative
-                },
-                reduced_mass: mi * mj / (mi + mj),
-                reduced_radius: g.ri * g.rj / sum,
-            };
-            let mut updated = *hist;
-            let (force, tangential) = law.pair4(&geometry, &mut updated, self.dt);
-            let arm = g.normal.cross(tangential).lanes();
-            (force.lanes(), arm, updated, geometry.reduced_radius.to_array())
-        });
+        // Inlined always: left to itself, the compiler keeps this closure out of line in the
+        // parallel pass (not in the one-thread one), and the four lanes' geometry then goes
+        // through memory.
+        let vector = touching.iter().any(|&t| t).then(
+            #[inline(always)]
+            || {
+                let (vel, ang, mass) = (&particles.velocity, &particles.angular_velocity, &particles.mass);
+                let (i, j) = (|l: usize| g.ij[l].0, |l: usize| g.ij[l].1);
+                let relative = Vec3x4::gather(|l| vel[i(l)]) - Vec3x4::gather(|l| vel[j(l)]);
+                let (mi, mj) = (gather(|l| mass[i(l)]), gather(|l| mass[j(l)]));
+                let geometry = PairGeometry4 {
+                    normal: g.normal,
+                    overlap: sum - g.dist,
+                    relative_velocity: if <C::Arm as TorqueArm>::ON {
+                        let spin =
+                            Vec3x4::gather(|l| ang[i(l)]) * g.ri + Vec3x4::gather(|l| ang[j(l)]) * g.rj;
+                        relative + spin.cross(g.normal)
+                    } else {
+                        relative
+                    },
+                    reduced_mass: mi * mj / (mi + mj),
+                    reduced_radius: g.ri * g.rj / sum,
+                };
+                let mut updated = *hist;
+                let (force, tangential) = law.pair4(&geometry, &mut updated, self.dt);
+                let arm = g.normal.cross(tangential).lanes();
+                (force.lanes(), arm, updated, geometry.reduced_radius.to_array())
+            },
+        );
         let normal = g.normal.lanes();
         for l in 0..LANES {
             match &vector {
