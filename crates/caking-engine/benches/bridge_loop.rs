@@ -9,12 +9,16 @@
 //! bridges, so `target/criterion/bridge_loop/<law>/new/estimates.json` divided by the
 //! `Elements` of `benchmark.json` is the time per bridge-step, the cost `cargo xtask
 //! validate` puts beside each law's accuracy. Run: `cargo bench -p caking-engine --bench
-//! bridge_loop`.
+//! bridge_loop`. Each law is measured for 1 s after 0.5 s of warm-up, 20 samples (as the
+//! per-call bench of the laws): one iteration is about a millisecond, so that is still
+//! hundreds of iterations per law, and validate, which runs this bench, spends about
+//! 30 s on it instead of the two minutes of criterion's defaults.
 
 // criterion's macros generate undocumented functions.
 #![allow(missing_docs)]
 
 use std::f64::consts::PI;
+use std::time::Duration;
 
 use caking_capillary::law::{AnyLaw, LawKind};
 use caking_engine::exec::Exec;
@@ -90,5 +94,12 @@ fn bench_bridge_loop(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_bridge_loop);
+criterion_group! {
+    name = benches;
+    config = Criterion::default()
+        .measurement_time(Duration::from_secs(1))
+        .warm_up_time(Duration::from_millis(500))
+        .sample_size(20);
+    targets = bench_bridge_loop
+}
 criterion_main!(benches);
