@@ -12,17 +12,31 @@ use crate::report::{Check, Report};
 use crate::studies::{mean_std, Job, Outcome, Rest, RevOutcome};
 use crate::table::{significant, Table};
 
-/// The figure-7 runs again with the REV resting free ([`Rest::FreeLayers`]): every
-/// saturation on the first [`Fig7Config::free_rest_seeds`] packings, seed-major.
+/// The runs of the rest comparison: every saturation on the first
+/// [`Fig7Config::free_rest_seeds`] packings, seed-major, resting free ([`Rest::FreeLayers`]);
+/// on figure 7's REV these are figure 7's runs again resting free, on a REV of its own
+/// ([`Fig7Config::rest_rev`]) the runs between fixed layers come first, then the same free.
 pub fn free_rest_jobs(cfg: &Fig7Config) -> Vec<Job> {
-    let mut jobs = Vec::new();
-    for &seed in cfg.seeds.iter().take(cfg.free_rest_seeds) {
-        for m in MULTIPLES {
-            let mut spec = cfg.spec(m * NU_REF, seed, cfg.velocity);
-            spec.rest = Rest::FreeLayers;
-            jobs.push(Job::Rev(spec));
+    let specs = |rest: Rest| {
+        let mut jobs = Vec::new();
+        for &seed in cfg.seeds.iter().take(cfg.free_rest_seeds) {
+            for m in MULTIPLES {
+                let mut spec = cfg.spec(m * NU_REF, seed, cfg.velocity);
+                if let Some(r) = &cfg.rest_rev {
+                    (spec.particles, spec.velocity) = (r.particles, r.velocity);
+                    spec.max_displacement_ratio = r.max_displacement_ratio;
+                }
+                spec.rest = rest;
+                jobs.push(Job::Rev(spec));
+            }
         }
-    }
+        jobs
+    };
+    let mut jobs = match cfg.rest_rev {
+        Some(_) => specs(Rest::FixedLayers),
+        None => Vec::new(),
+    };
+    jobs.extend(specs(Rest::FreeLayers));
     jobs
 }
 
@@ -64,16 +78,32 @@ pub fn sections(dir: &Path, report: &mut Report, cfg: &Fig7Config, outcomes: &[O
     let (main, rest) = runs.split_at(main_runs);
     let free_seeds = cfg.free_rest_seeds.min(seeds);
     let free_runs = free_seeds * MULTIPLES.len();
-    let free = rest
-        .get(1..1 + free_runs)
+    // Seed-major: each fixed run paired with its free run; figure 7's own first packings'
+    // runs, or the runs between fixed layers on the comparison's own REV.
+    let (fixed, free) = match &cfg.rest_rev {
+        None => (main.get(..free_runs), rest.get(1..1 + free_runs)),
+        Some(_) => (
+            rest.get(1..1 + free_runs),
+            rest.get(1 + free_runs..1 + 2 * free_runs),
+        ),
+    };
+    let (fixed, free) = fixed
+        .zip(free)
         .context("figure 7 runs every saturation resting free")?;
     decomposition_section(dir, report, main, seeds)?;
     if free_seeds == 0 {
         // `--fig7-free-rest 0`: no free runs, no protocol comparison.
         return Ok(());
     }
-    // Seed-major: the first packings' fixed runs come first, each paired with its free run.
-    rest_section(dir, report, &main[..free_runs], free, free_seeds)
+    let rev = match &cfg.rest_rev {
+        None => format!("figure 7's REV ({} particles)", cfg.particles),
+        Some(r) => format!(
+            "a REV of its own: {} particles at {} m/s, not figure 7's {} (a free rest of figure 7's REV \
+             costs as much as its run again)",
+            r.particles, r.velocity, cfg.particles
+        ),
+    };
+    rest_section(dir, report, fixed, free, (free_seeds, &rev))
 }
 
 /// The Rumpf decomposition of figure 7's runs (`main`: seed-major, as
@@ -191,7 +221,7 @@ pub fn rest_section(
     report: &mut Report,
     fixed: &[&RevOutcome],
     free: &[&RevOutcome],
-    seeds: usize,
+    (seeds, rev): (usize, &str),
 ) -> Result<()> {
     let mut table = Table::new(&[
         "saturation",
@@ -268,7 +298,7 @@ pub fn rest_section(
             "`fixed`: the REV rests between its two boundary layers, held while it rests (the seed's REV \"placed between two walls\"; \
 the shipped scene and figure 7). Its capillary contraction pulls on the layers, so the pull starts in tension. \
 `free`: the same REV rests with nothing held (no fix_layers phase) and the layers are fixed only when the pull starts. \
-Same packings ({seeds} per saturation, each free run paired with its fixed one), liquid, law and pull. Free over fixed strength: {lo:.3} to {hi:.3} (means over the packings).\n\n{md}\nSeries: `fig7/rest.csv`.\n"
+Same packings ({seeds} per saturation, each free run paired with its fixed one), liquid, law and pull, on {rev}. Free over fixed strength: {lo:.3} to {hi:.3} (means over the packings).\n\n{md}\nSeries: `fig7/rest.csv`.\n"
         ),
     );
     Ok(())

@@ -74,6 +74,35 @@ pub struct Fig7Config {
     /// Packings (the first of `seeds`) run again resting free, each compared with its own
     /// run between fixed layers ([`crate::failure_plane`]).
     pub free_rest_seeds: usize,
+    /// Where that comparison runs: `None` on figure 7's own REV (the free runs paired with
+    /// figure 7's), else on a REV of its own, run both ways.
+    pub rest_rev: Option<RestRev>,
+}
+
+/// A REV of its own for the comparison of the rests ([`crate::failure_plane`]), where
+/// figure 7's is too dear to run a second time: every saturation on the first
+/// [`Fig7Config::free_rest_seeds`] packings, between fixed layers and free, at this size,
+/// speed and end of the pull (the law, time step and softened end are figure 7's).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RestRev {
+    /// Particles.
+    pub particles: usize,
+    /// Top-layer speed [m/s].
+    pub velocity: f64,
+    /// End of each pull, displacement over R.
+    pub max_displacement_ratio: f64,
+}
+
+impl RestRev {
+    /// The default figure's REV: [`DEFAULT_PARTICLES`] at [`DEFAULT_VELOCITY`] to
+    /// [`MAX_DISPLACEMENT_RATIO`], the settings the studies justify for that size.
+    pub fn default_figure() -> Self {
+        RestRev {
+            particles: DEFAULT_PARTICLES,
+            velocity: DEFAULT_VELOCITY,
+            max_displacement_ratio: MAX_DISPLACEMENT_RATIO,
+        }
+    }
 }
 
 impl Fig7Config {
@@ -90,6 +119,7 @@ impl Fig7Config {
             check_saturation: 4.0 * NU_REF,
             max_displacement_ratio: MAX_DISPLACEMENT_RATIO,
             free_rest_seeds: DEFAULT_SEEDS,
+            rest_rev: None,
         }
     }
 
@@ -128,7 +158,9 @@ impl Fig7Config {
     }
 
     /// The seed's REV (`cargo xtask validate --seed-rev`): [`SEED_PARTICLES`] particles, three
-    /// packings, 0.025 m/s checked against 0.0125 m/s, pulls to 1 R, no free-rest reruns. The
+    /// packings, 0.025 m/s checked against 0.0125 m/s, pulls to 1 R; the rests compared on
+    /// the default figure's 2 500-sphere REV ([`RestRev::default_figure`], two packings: a
+    /// free rest of the 10 000-sphere REV costs about 4.5 min per packing). The
     /// 43.8 R tall REV needs the slower speed (0.05 m/s is 2.38 % above 0.025 m/s) and the
     /// longer pull (four curves had not softened to 80 % by 0.6 R). Measured 2026-12-17 on
     /// the 2-core machine, `--only fig7`: 44 of 44 checks passed, 871 s of runs, 0.025 m/s
@@ -142,7 +174,8 @@ impl Fig7Config {
             check_velocity: 0.0125,
             check_saturation: 4.0 * NU_REF,
             max_displacement_ratio: 1.0,
-            free_rest_seeds: 0,
+            free_rest_seeds: DEFAULT_SEEDS,
+            rest_rev: Some(RestRev::default_figure()),
         }
     }
 
@@ -160,6 +193,7 @@ impl Fig7Config {
             check_saturation: 4.0 * NU_REF,
             max_displacement_ratio: MAX_DISPLACEMENT_RATIO,
             free_rest_seeds: 1,
+            rest_rev: None,
         }
     }
 
@@ -251,6 +285,7 @@ impl Fig7Config {
             check_saturation: 4.0 * NU_REF,
             max_displacement_ratio: tensile.displacement_radii,
             free_rest_seeds: runs.len() / n,
+            rest_rev: None,
         };
         let mut specs = crate::study_campaigns::tensile_specs(cfg.jobs());
         specs.truncate(runs.len());

@@ -7,7 +7,7 @@
 use std::f64::consts::PI;
 
 use caking_validation::fig7::{
-    curve_table, figure7_section, radius, run_rev_on, seed_packing, Fig7Config, MULTIPLES, NU_REF,
+    curve_table, figure7_section, radius, run_rev_on, seed_packing, Fig7Config, RestRev, MULTIPLES, NU_REF,
 };
 use caking_validation::report::Report;
 use caking_validation::studies::{run_jobs, Law, Rest, RevSpec};
@@ -82,12 +82,9 @@ fn read_table(path: &std::path::Path, header: &str) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The section on 40-particle REVs (two packings): `strength.csv` has exactly the columns
-/// the report promises and one row per saturation holding the mean over the packings; every curve
-/// and the per-packing table are written; the section and its checks are in the report.
-#[test]
-fn figure7_section_writes_the_issue_columns_and_seed_means() {
-    let cfg = Fig7Config {
+/// Figure 7 on 40-particle REVs, two packings, both resting free on figure 7's REV.
+fn tiny_figure() -> Fig7Config {
+    Fig7Config {
         particles: 40,
         velocity: 0.2,
         dt: 2.5e-9,
@@ -96,7 +93,16 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
         check_saturation: 4.0 * NU_REF,
         max_displacement_ratio: 0.4,
         free_rest_seeds: 2,
-    };
+        rest_rev: None,
+    }
+}
+
+/// The section on 40-particle REVs (two packings): `strength.csv` has exactly the columns
+/// the report promises and one row per saturation holding the mean over the packings; every curve
+/// and the per-packing table are written; the section and its checks are in the report.
+#[test]
+fn figure7_section_writes_the_issue_columns_and_seed_means() {
+    let cfg = tiny_figure();
     let jobs = cfg.jobs();
     // Six saturations on two packings, the speed check, the six again resting free.
     assert_eq!(jobs.len(), 2 * MULTIPLES.len() + 1 + 2 * MULTIPLES.len());
@@ -207,5 +213,70 @@ fn figure7_section_writes_the_issue_columns_and_seed_means() {
     );
     assert_eq!(md.matches(&line).count(), MULTIPLES.len(), "{line}\n{md}");
     assert!(!md.contains("NaN"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Where figure 7's REV is too dear to run twice, the rests are compared on a REV of their
+/// own ([`Fig7Config::rest_rev`]): its runs between fixed layers and free, at its own size
+/// and speed, are what `rest.csv` holds (not figure 7's runs), and the report names that
+/// REV.
+#[test]
+fn the_rests_compare_on_their_own_rev_where_figure_7_names_one() {
+    let cfg = Fig7Config {
+        max_displacement_ratio: 0.3,
+        free_rest_seeds: 1,
+        rest_rev: Some(RestRev {
+            particles: 30,
+            velocity: 0.25,
+            max_displacement_ratio: 0.25,
+        }),
+        ..tiny_figure()
+    };
+    let jobs = cfg.jobs();
+    let n = MULTIPLES.len();
+    // Six saturations on two packings, the speed check, then the first packing's six between
+    // fixed layers and the same six free, on the comparison's REV.
+    assert_eq!(jobs.len(), 2 * n + 1 + 2 * n);
+    let outcomes = run_jobs(&jobs, 2, false).unwrap();
+    let (fixed, free) = (&outcomes[2 * n + 1..3 * n + 1], &outcomes[3 * n + 1..]);
+    for (m, (a, b)) in fixed.iter().zip(free).enumerate() {
+        let (a, b) = (a.rev().unwrap(), b.rev().unwrap());
+        for (r, rest) in [(a, Rest::FixedLayers), (b, Rest::FreeLayers)] {
+            assert_eq!(
+                (
+                    r.spec.particles,
+                    r.spec.seed,
+                    r.spec.velocity,
+                    r.spec.max_displacement_ratio,
+                    r.spec.rest
+                ),
+                (30, 5, 0.25, 0.25, rest)
+            );
+            assert_eq!(r.spec.saturation, MULTIPLES[m] * NU_REF);
+            assert_eq!((r.spec.dt, r.spec.law), (cfg.dt, Law::Toroidal));
+        }
+    }
+    let dir = std::env::temp_dir().join(format!("caking-fig7-rest-rev-test-{}", std::process::id()));
+    let mut report = Report::default();
+    caking_validation::failure_plane::sections(&dir.join("fig7"), &mut report, &cfg, &outcomes).unwrap();
+    let rest = read_table(
+        &dir.join("fig7/rest.csv"),
+        "saturation,fixed_start_pa,fixed_strength_pa,fixed_coordination,\
+         free_start_pa,free_strength_pa,free_coordination,free_over_fixed",
+    );
+    assert_eq!(rest.len(), n);
+    for (m, row) in rest.iter().enumerate() {
+        // One packing: each cell is that packing's own run, printed in full precision.
+        let (a, b) = (fixed[m].rev().unwrap(), free[m].rev().unwrap());
+        assert_eq!(row[2], a.strength(), "{row:?}");
+        assert_eq!(row[5], b.strength(), "{row:?}");
+        assert_eq!(row[7], b.strength() / a.strength(), "{row:?}");
+    }
+    report.write(&dir.join("REPORT.md"), "test").unwrap();
+    let md = std::fs::read_to_string(dir.join("REPORT.md")).unwrap();
+    assert!(
+        md.contains("on a REV of its own: 30 particles at 0.25 m/s, not figure 7's 40"),
+        "{md}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -168,7 +168,7 @@ fn the_runner_gives_the_bits_of_the_protocol_sequenced_by_hand(#[case] law: Law)
             &s,
         ),
         Law::YoungLaplace => by_hand(
-            build_rev(&packing, YoungLaplace::default(), s.saturation, s.dt, false),
+            build_rev(&packing, YoungLaplace, s.saturation, s.dt, false),
             &packing,
             &s,
         ),

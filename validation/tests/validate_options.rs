@@ -72,10 +72,11 @@ fn the_seed_rev_preset_is_the_seeds_rev() {
 
 /// `--seed-rev` gives the settings of the measured run it records
 /// (`--fig7-particles 10000 --fig7-seeds 3 --fig7-velocity 0.025 --fig7-displacement 1.0
-/// --fig7-free-rest 0`), and the overrides still apply on top of it.
+/// --fig7-free-rest 2`) with the rests compared on the default figure's REV, and the
+/// overrides still apply on top of it.
 #[test]
 fn the_seed_rev_preset_equals_its_measured_flags() {
-    use caking_validation::fig7::Fig7Config;
+    use caking_validation::fig7::{Fig7Config, RestRev};
     let config = |a: &[&str]| Fig7Config::for_validate(&ValidateOptions::parse(&args(a)).unwrap()).unwrap();
     let flags = config(&[
         "--fig7-particles",
@@ -87,9 +88,15 @@ fn the_seed_rev_preset_equals_its_measured_flags() {
         "--fig7-displacement",
         "1.0",
         "--fig7-free-rest",
-        "0",
+        "2",
     ]);
-    assert_eq!(config(&["--seed-rev"]), flags);
+    assert_eq!(
+        config(&["--seed-rev"]),
+        Fig7Config {
+            rest_rev: Some(RestRev::default_figure()),
+            ..flags
+        }
+    );
     assert_eq!(config(&["--seed-rev"]), Fig7Config::seed_rev());
     assert_eq!(
         config(&["--seed-rev", "--fig7-free-rest", "1"]).free_rest_seeds,
