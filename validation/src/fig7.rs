@@ -36,12 +36,13 @@ pub const SEEDS: [u64; 5] = [20261214, 20261215, 20261216, 20261217, 20261218];
 pub const DEFAULT_VELOCITY: f64 = 0.1;
 /// The default time step [s] (0.041 of the critical step); see [`crate::studies_report`].
 pub const DEFAULT_DT: f64 = 2.5e-9;
-/// The default REV size: the smallest whose mean strength is within 2 % of the largest
-/// size's (1 000 particles are 8.5 % stronger than 5 000); see [`crate::studies_report`].
-/// At the seed's [`SEED_PARTICLES`] these defaults do not hold: there 0.1 m/s is 2.95 %
-/// above 0.05 m/s and five of eighteen curves have not softened to 80 % of their peak by
-/// 0.6 R (`--fig7-particles 10000 --fig7-seeds 3`, 2026-12-17); [`Fig7Config::seed_rev`]
-/// gives the settings that do.
+/// The REV size of the quick figure ([`Fig7Config::quick`], `cargo xtask validate --quick`)
+/// and of the comparison of the rests: the smallest whose mean strength is within 2 % of the
+/// 5 000-sphere one (1 000 particles are 8.5 % stronger than 5 000); see
+/// [`crate::studies_report`]. At the seed's [`SEED_PARTICLES`], validate's figure 7, these
+/// settings do not hold: there 0.1 m/s is 2.95 % above 0.05 m/s and five of eighteen curves
+/// have not softened to 80 % of their peak by 0.6 R (`--fig7-particles 10000 --fig7-seeds
+/// 3`, 2026-12-17); [`Fig7Config::seed_rev`] gives the settings that do.
 pub const DEFAULT_PARTICLES: usize = 2500;
 /// The seed's REV: 10 000 spheres.
 pub const SEED_PARTICLES: usize = 10_000;
@@ -106,7 +107,7 @@ impl RestRev {
 }
 
 impl Fig7Config {
-    /// The study of `cargo xtask validate`: [`DEFAULT_PARTICLES`] particles at
+    /// The quick figure (`cargo xtask validate --quick`, about 6 min in all): [`DEFAULT_PARTICLES`] particles at
     /// [`DEFAULT_VELOCITY`] and [`DEFAULT_DT`], [`DEFAULT_SEEDS`] packings, checked against
     /// half the speed; every packing also resting free.
     pub fn quick() -> Self {
@@ -123,14 +124,14 @@ impl Fig7Config {
         }
     }
 
-    /// The figure 7 of `cargo xtask validate` with `options`: `--full`'s, `--seed-rev`'s or
-    /// the campaign file's ([`Fig7Config::from_fig7_campaign`]), then the `--fig7-*`
-    /// overrides.
+    /// The figure 7 of `cargo xtask validate` with `options`: `--full`'s, `--quick`'s or
+    /// the campaign file's ([`Fig7Config::from_fig7_campaign`], the seed's REV, which
+    /// `--seed-rev` also names), then the `--fig7-*` overrides.
     pub fn for_validate(options: &crate::ValidateOptions) -> Result<Self> {
         let mut fig7 = if options.full {
             Fig7Config::full()
-        } else if options.seed_rev {
-            Fig7Config::seed_rev()
+        } else if options.quick {
+            Fig7Config::quick()
         } else {
             Fig7Config::from_fig7_campaign()?
         };
@@ -157,7 +158,8 @@ impl Fig7Config {
         Ok(fig7)
     }
 
-    /// The seed's REV (`cargo xtask validate --seed-rev`): [`SEED_PARTICLES`] particles, three
+    /// The seed's REV, validate's figure 7 (`cargo xtask validate`, the campaign file's, a
+    /// test checks): [`SEED_PARTICLES`] particles, three
     /// packings, 0.025 m/s checked against 0.0125 m/s, pulls to 1 R; the rests compared on
     /// the default figure's 2 500-sphere REV ([`RestRev::default_figure`], two packings: a
     /// free rest of the 10 000-sphere REV costs about 4.5 min per packing). The
@@ -238,8 +240,8 @@ pub const FIG7_CAMPAIGN: &str = include_str!("../../campaigns/fig7.toml");
 pub const FIG7_CAMPAIGN_NAME: &str = "campaigns/fig7.toml";
 
 impl Fig7Config {
-    /// The quick figure 7 of `cargo xtask validate`: [`Fig7Config::from_campaign`] on the
-    /// built-in [`FIG7_CAMPAIGN`] (a test checks that it gives [`Fig7Config::quick`]).
+    /// The figure 7 of `cargo xtask validate`: [`Fig7Config::from_campaign`] on the
+    /// built-in [`FIG7_CAMPAIGN`] (a test checks that it gives [`Fig7Config::seed_rev`]).
     pub fn from_fig7_campaign() -> Result<Self> {
         Self::from_campaign(Path::new(FIG7_CAMPAIGN_NAME), FIG7_CAMPAIGN)
     }
@@ -250,7 +252,10 @@ impl Fig7Config {
     /// [`Fig7Config::jobs`]' tensile runs (the seeds crossed with [`MULTIPLES`] x [`NU_REF`],
     /// the toroidal law, one thread, the sampling of [`crate::studies::sample_every`], the
     /// softened end), on generated packings of the seed's spheres; an error names the run
-    /// that differs.
+    /// that differs. The rests are compared on the file's REV up to [`DEFAULT_PARTICLES`],
+    /// on every packing; above that size on the default figure's REV
+    /// ([`RestRev::default_figure`]), on [`DEFAULT_SEEDS`] packings, since a free rest of the
+    /// larger REV costs as much as its run again.
     pub fn from_campaign(name: &Path, text: &str) -> Result<Self> {
         let c = Campaign::from_text(name, text)?;
         let runs = c.expand()?;
@@ -286,6 +291,15 @@ impl Fig7Config {
             max_displacement_ratio: tensile.displacement_radii,
             free_rest_seeds: runs.len() / n,
             rest_rev: None,
+        };
+        let cfg = if cfg.particles > DEFAULT_PARTICLES {
+            Fig7Config {
+                free_rest_seeds: DEFAULT_SEEDS.min(cfg.seeds.len()),
+                rest_rev: Some(RestRev::default_figure()),
+                ..cfg
+            }
+        } else {
+            cfg
         };
         let mut specs = crate::study_campaigns::tensile_specs(cfg.jobs());
         specs.truncate(runs.len());
@@ -630,8 +644,8 @@ pub fn figure7_section(
         "{} particles (R = {} um, porosity {}, periodic in x and y, open in z, box height {:.1} R), \
          {n_seeds} packings (seeds {:?}), each at every saturation; top layer pulled at {} m/s \
          (layers of one diameter; inertial number {:.1e} at nu = 2.56 %), dt = {:e} s ({:.3} of the \
-         critical step), toroidal bridges within 0.3 R, K_n = 100 N/m, friction 0.3. These settings \
-         are the defaults chosen from the accuracy/cost studies (next section). Strength = peak of \
+         critical step), toroidal bridges within 0.3 R, K_n = 100 N/m, friction 0.3. The step and size \
+         are judged by the accuracy/cost studies (next section), the speed by its check below. Strength = peak of \
          the cross-section stress (the seed's measure); Rumpf with k = 2 N_b / N and the mean bridge \
          force at the peak, porosity {:.4} (the box's). Nothing is tuned. The table gives the mean over \
          the packings; std is the sample standard deviation between packings and `range` their \

@@ -52,8 +52,11 @@ pub fn workspace_root() -> PathBuf {
 pub struct ValidateOptions {
     /// Run the slow, paper-speed campaign.
     pub full: bool,
-    /// Figure 7 on the seed's 10 000-sphere REV ([`fig7::Fig7Config::seed_rev`]).
+    /// Figure 7 on the seed's 10 000-sphere REV ([`fig7::Fig7Config::seed_rev`]): the
+    /// default, named for scripts that asked for it before it was.
     pub seed_rev: bool,
+    /// The quick figure 7 on 2 500 spheres ([`fig7::Fig7Config::quick`]).
+    pub quick: bool,
     /// Do not run the criterion bench; use the estimates already under target/criterion.
     pub no_bench: bool,
     /// Run only these sections (`--only bridges,accuracy,peers,fig7,studies`); empty: all.
@@ -80,6 +83,7 @@ impl ValidateOptions {
             match a.as_str() {
                 "--full" => o.full = true,
                 "--seed-rev" => o.seed_rev = true,
+                "--quick" => o.quick = true,
                 "--no-bench" => o.no_bench = true,
                 "--only" => {
                     let list = args
@@ -119,14 +123,25 @@ impl ValidateOptions {
                     })?)
                 }
                 other => bail!(
-                    "unknown option '{other}' for validate (known: --full, --no-bench, --only LIST, \
+                    "unknown option '{other}' for validate (known: --full, --quick, --no-bench, --only LIST, \
                      --seed-rev, --fig7-particles N, --fig7-velocity V, --fig7-seeds K, --fig7-displacement R, \
                      --fig7-free-rest K)"
                 ),
             }
         }
-        if o.full && o.seed_rev {
-            bail!("--seed-rev and --full each choose figure 7's settings: give one");
+        let presets: Vec<&str> = [
+            (o.full, "--full"),
+            (o.seed_rev, "--seed-rev"),
+            (o.quick, "--quick"),
+        ]
+        .into_iter()
+        .filter_map(|(given, name)| given.then_some(name))
+        .collect();
+        if presets.len() > 1 {
+            bail!(
+                "{} each choose figure 7's settings: give one",
+                presets.join(" and ")
+            );
         }
         Ok(o)
     }

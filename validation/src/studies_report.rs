@@ -785,9 +785,9 @@ pub fn studies_section(
 }
 
 /// Figure 7 and the four studies, all runs in one pool of [`default_workers`] threads:
-/// the quick defaults, or with `full` the paper-speed campaign ([`Fig7Config::full`],
-/// [`StudyConfig::full`]), with the figure-7 overrides of `options`; without the
-/// `studies` section in `--only`, figure 7 alone.
+/// validate's figure 7 (or `--quick`'s) and studies, or with `full` the paper-speed
+/// campaign ([`Fig7Config::full`], [`StudyConfig::full`]), with the figure-7 overrides of
+/// `options`; without the `studies` section in `--only`, figure 7 alone.
 pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOptions) -> Result<()> {
     let full = options.full;
     let fig7_only = !options.runs("studies");
@@ -807,9 +807,8 @@ pub fn rev_sections(out: &Path, report: &mut Report, options: &crate::ValidateOp
     }
     let cost: f64 = unique.iter().map(|j| j.estimated_cost()).sum();
     let longest = unique.iter().map(|j| j.estimated_cost()).fold(0.0, f64::max);
-    // About 1e6 particle-steps/s per core when quiet (1 000-particle runs of ~8 000 steps in 7-9 s),
-    // three to four times less under a load of 5-6 (the cost section reports the rate measured).
-    let rate = 1e6;
+    // Per run on 2 workers, quiet: 4.47e6 (2026-12-18); the cost section reports the rate measured.
+    let rate = 4e6;
     eprintln!(
         "[validate] figure 7{}: {} runs, about {:.2e} particle-steps: ~{:.0} min on {workers} workers \
          at {rate:.1e} particle-steps/s each (longest run ~{:.0} min)",

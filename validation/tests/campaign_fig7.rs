@@ -1,9 +1,9 @@
 //! `campaigns/fig7.toml` is figure 7 as `cargo xtask validate` runs it: its runs are, in
-//! order, the scenes of `Fig7Config::quick()`'s figure-7 jobs (the settings, value for
+//! order, the scenes of `Fig7Config::seed_rev()`'s figure-7 jobs (the settings, value for
 //! value), and a campaign run (its scene through the experiment runner, as `caking run`
 //! runs it) gives the bits of validate's run on the same settings (checked on small REVs:
-//! the 2 500-sphere runs belong to `cargo xtask validate`, which reads its quick figure 7
-//! from the file through `Fig7Config::from_campaign`).
+//! the 10 000-sphere runs belong to `cargo xtask validate`, which reads its figure 7 from
+//! the file through `Fig7Config::from_campaign`).
 
 use std::path::Path;
 
@@ -37,7 +37,7 @@ fn specs(cfg: &Fig7Config) -> Vec<RevSpec> {
 #[test]
 fn the_fig7_campaign_holds_the_settings_of_validate_s_figure_7() {
     let (_, runs) = load(&std::fs::read_to_string(FIG7).unwrap());
-    let cfg = Fig7Config::quick();
+    let cfg = Fig7Config::seed_rev();
     let specs = specs(&cfg);
     assert_eq!(runs.len(), specs.len());
     let any = seed_packing(40, 1).unwrap();
@@ -57,7 +57,7 @@ fn the_fig7_campaign_holds_the_settings_of_validate_s_figure_7() {
         want.domain = run.scene.domain.clone();
         assert_eq!(run.scene, want, "run {}", run.number);
     }
-    // `cargo xtask validate` reads its quick figure 7 from the built-in copy of the file.
+    // `cargo xtask validate` reads its figure 7 from the built-in copy of the file.
     assert_eq!(FIG7_CAMPAIGN, std::fs::read_to_string(FIG7).unwrap());
     let from_file = Fig7Config::from_fig7_campaign().unwrap();
     assert_eq!(from_file, cfg);
@@ -69,27 +69,50 @@ fn the_fig7_campaign_holds_the_settings_of_validate_s_figure_7() {
     assert_eq!(nu, MULTIPLES.map(|m| m * NU_REF));
 }
 
-/// The campaign with 60 particles and a pull to 0.15 R, against validate's run of the same
-/// settings on validate's packing (explicit spheres): the same curve, bit for bit.
+/// The campaign with 60 particles pulled at 0.1 m/s (one sample per 0.002 R: 18 steps) to
+/// 0.15 R, against validate's run of the same settings on validate's packing (explicit
+/// spheres): the same curve, bit for bit. The file, read as validate reads it, gives those
+/// settings, the rests compared on its own REV (a REV that small is no dearer than the
+/// default one).
 #[test]
 fn a_fig7_campaign_run_gives_the_bits_of_validate_s_run() {
     let text = std::fs::read_to_string(FIG7).unwrap();
-    let small = text
-        .replace(
-            "\"particles.packing.count\" = 2500",
+    let mut small = text.clone();
+    for (from, to) in [
+        (
+            "\"particles.packing.count\" = 10000",
             "\"particles.packing.count\" = 60",
-        )
-        .replace(
-            "\"phase[tensile].displacement_radii\" = 0.6",
+        ),
+        (
+            "\"phase[tensile].velocity\" = 0.025",
+            "\"phase[tensile].velocity\" = 0.1",
+        ),
+        (
+            "\"phase[tensile].sample_every\" = 73",
+            "\"phase[tensile].sample_every\" = 18",
+        ),
+        (
+            "\"phase[tensile].displacement_radii\" = 1.0",
             "\"phase[tensile].displacement_radii\" = 0.15",
-        );
-    assert_ne!(small, text);
+        ),
+    ] {
+        assert!(small.contains(from), "{from}");
+        small = small.replace(from, to);
+    }
     let (c, runs) = load(&small);
     let cfg = Fig7Config {
         particles: 60,
+        velocity: 0.1,
+        check_velocity: 0.05,
         max_displacement_ratio: 0.15,
-        ..Fig7Config::quick()
+        free_rest_seeds: 3,
+        rest_rev: None,
+        ..Fig7Config::seed_rev()
     };
+    assert_eq!(
+        Fig7Config::from_campaign(Path::new(FIG7_CAMPAIGN_NAME), &small).unwrap(),
+        cfg
+    );
     let specs = specs(&cfg);
     for k in [0, 11] {
         let (run, spec) = (&runs[k], &specs[k]);

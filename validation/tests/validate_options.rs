@@ -51,6 +51,7 @@ fn only_and_fig7_overrides_parse() {
 #[case(&["--fig7-free-rest", "-1"], "'-1'")]
 #[case(&["--fig7-free-rest", "6"], "'6'")]
 #[case(&["--full", "--seed-rev"], "--seed-rev")]
+#[case(&["--quick", "--full"], "--quick")]
 #[case(&["--fast"], "--fast")]
 fn bad_options_name_themselves(#[case] a: &[&str], #[case] named: &str) {
     let e = ValidateOptions::parse(&args(a)).unwrap_err().to_string();
@@ -70,15 +71,18 @@ fn the_seed_rev_preset_is_the_seeds_rev() {
     assert_eq!(c.spec(NU_REF, c.seeds[0], c.velocity).law, Law::Toroidal);
 }
 
-/// `--seed-rev` gives the settings of the measured run it records
-/// (`--fig7-particles 10000 --fig7-seeds 3 --fig7-velocity 0.025 --fig7-displacement 1.0
-/// --fig7-free-rest 2`) with the rests compared on the default figure's REV, and the
-/// overrides still apply on top of it.
+/// Validate's figure 7 is the seed's REV: without options (from the campaign file),
+/// with `--seed-rev` (the flag that chose it before it was the default) and with the flags
+/// of the measured run it records (`--fig7-particles 10000 --fig7-seeds 3 --fig7-velocity
+/// 0.025 --fig7-displacement 1.0 --fig7-free-rest 2` on `--quick`'s figure, plus the rests
+/// compared on the default figure's REV). `--quick` is the 2 500-sphere figure, and the
+/// overrides still apply on top of either.
 #[test]
-fn the_seed_rev_preset_equals_its_measured_flags() {
+fn validate_s_figure_7_is_the_seed_rev_and_quick_the_small_one() {
     use caking_validation::fig7::{Fig7Config, RestRev};
     let config = |a: &[&str]| Fig7Config::for_validate(&ValidateOptions::parse(&args(a)).unwrap()).unwrap();
     let flags = config(&[
+        "--quick",
         "--fig7-particles",
         "10000",
         "--fig7-seeds",
@@ -90,16 +94,17 @@ fn the_seed_rev_preset_equals_its_measured_flags() {
         "--fig7-free-rest",
         "2",
     ]);
+    let seed_rev = Fig7Config::seed_rev();
     assert_eq!(
-        config(&["--seed-rev"]),
+        seed_rev,
         Fig7Config {
             rest_rev: Some(RestRev::default_figure()),
             ..flags
         }
     );
-    assert_eq!(config(&["--seed-rev"]), Fig7Config::seed_rev());
-    assert_eq!(
-        config(&["--seed-rev", "--fig7-free-rest", "1"]).free_rest_seeds,
-        1
-    );
+    assert_eq!(config(&[]), seed_rev);
+    assert_eq!(config(&["--seed-rev"]), seed_rev);
+    assert_eq!(config(&["--quick"]), Fig7Config::quick());
+    assert_eq!(config(&["--fig7-free-rest", "1"]).free_rest_seeds, 1);
+    assert_eq!(config(&["--quick", "--fig7-seeds", "1"]).seeds.len(), 1);
 }

@@ -12,7 +12,7 @@ fn main() -> anyhow::Result<()> {
         Some("bench") => bench::main(&args[1..]),
         Some("tidy") => tidy::main(&args[1..]),
         _ => {
-            eprintln!("usage: cargo xtask <validate [--full | --seed-rev] [--no-bench] [--only bridges,accuracy,peers,fig7,studies] [--fig7-particles N] [--fig7-velocity V] [--fig7-seeds K] [--fig7-displacement R] [--fig7-free-rest K] | reference [--case NAME] [--check] | bench [--peers] | tidy>");
+            eprintln!("usage: cargo xtask <validate [--full | --quick | --seed-rev] [--no-bench] [--only bridges,accuracy,peers,fig7,studies] [--fig7-particles N] [--fig7-velocity V] [--fig7-seeds K] [--fig7-displacement R] [--fig7-free-rest K] | reference [--case NAME] [--check] | bench [--peers] | tidy>");
             std::process::exit(2);
         }
     }
