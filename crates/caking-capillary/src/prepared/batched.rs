@@ -96,7 +96,13 @@ fn interpolated4(i: &Interpolant, gap: [f64; LANES]) -> [f64; LANES] {
     let t = x.sqrt() * s(i.pieces as f64);
     let piece: [usize; LANES] = t.to_array().map(|t| (t as usize).min(i.pieces - 1));
     let u = s(2.0) * (t - f64x4::new(piece.map(|p| p as f64))) - s(1.0);
-    let c = |k: usize| f64x4::new(piece.map(|p| i.coefficients[p * (DEGREE + 1) + k]));
+    // Each lane's piece as a fixed-size row: one bounds check per lane, none per coefficient.
+    let rows: [&[f64; DEGREE + 1]; LANES] = piece.map(|p| {
+        i.coefficients[p * (DEGREE + 1)..]
+            .first_chunk()
+            .expect("every piece has DEGREE + 1 coefficients")
+    });
+    let c = |k: usize| f64x4::new(rows.map(|row| row[k]));
     // Interpolant::scaled's Estrin scheme, lane by lane.
     let u2 = u * u;
     let u4 = u2 * u2;
