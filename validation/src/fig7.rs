@@ -107,9 +107,10 @@ impl RestRev {
 }
 
 impl Fig7Config {
-    /// The quick figure (`cargo xtask validate --quick`, about 6 min in all): [`DEFAULT_PARTICLES`] particles at
-    /// [`DEFAULT_VELOCITY`] and [`DEFAULT_DT`], [`DEFAULT_SEEDS`] packings, checked against
-    /// half the speed; every packing also resting free.
+    /// The quick figure (`cargo xtask validate --quick`, 195 s in all on 2026-12-18):
+    /// [`DEFAULT_PARTICLES`] particles at [`DEFAULT_VELOCITY`] and [`DEFAULT_DT`],
+    /// [`DEFAULT_SEEDS`] packings, checked against half the speed; every packing also
+    /// resting free.
     pub fn quick() -> Self {
         Fig7Config {
             particles: DEFAULT_PARTICLES,
@@ -158,9 +159,9 @@ impl Fig7Config {
         Ok(fig7)
     }
 
-    /// The seed's REV, validate's figure 7 (`cargo xtask validate`, the campaign file's, a
-    /// test checks): [`SEED_PARTICLES`] particles, three
-    /// packings, 0.025 m/s checked against 0.0125 m/s, pulls to 1 R; the rests compared on
+    /// The seed's REV, validate's figure 7 (`cargo xtask validate`; the campaign file's, a
+    /// test checks): [`SEED_PARTICLES`] particles, three packings, 0.025 m/s checked
+    /// against 0.0125 m/s, pulls to 1 R; the rests compared on
     /// the default figure's 2 500-sphere REV ([`RestRev::default_figure`], two packings: a
     /// free rest of the 10 000-sphere REV costs about 4.5 min per packing). The
     /// 43.8 R tall REV needs the slower speed (0.05 m/s is 2.38 % above 0.025 m/s) and the
