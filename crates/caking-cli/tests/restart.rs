@@ -122,6 +122,8 @@ fn killed_and_interrupted_tensile_test_resumes_with_the_same_bits() {
         assert!(a.len() > 500, "{name}");
         assert!(a == b, "{name} differs after the restarts");
     }
+    // Passed: the folder goes (a failing test leaves it to look at).
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -153,6 +155,7 @@ fn sigint_reports_the_checkpoint() {
     assert!(stderr.contains("--restart"), "{stderr}");
     let ck = std::fs::read_to_string(out.join("checkpoint.txt")).unwrap();
     assert!(ck.starts_with("caking-checkpoint 1\n") && ck.contains("\ncaking-phases 1\n"));
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -193,4 +196,5 @@ fn a_run_over_another_runs_files_is_refused_unless_forced() {
     let o = run(&scene, &out, &["--force"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(manifest_status(&out), "complete");
+    let _ = std::fs::remove_dir_all(&dir);
 }

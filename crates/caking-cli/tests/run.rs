@@ -181,6 +181,8 @@ fn checkpoint_and_restart_reproduce_the_uninterrupted_run() {
     // The last row (step 3000) is the same text, i.e. the same bits.
     assert_eq!(full.lines().last(), resumed.lines().last());
     assert!(resumed.lines().last().is_some_and(|l| l.starts_with("3000,")));
+    // Passed: the folder goes (a failing test leaves it to look at).
+    let _ = std::fs::remove_dir_all(&base);
 }
 
 /// A short version of a shipped scene: few steps, or for a phased scene a tiny REV with a
