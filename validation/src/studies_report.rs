@@ -744,20 +744,20 @@ pub fn studies_section(
             largest.5 / d.5,
             d.0
         ));
-        let combined = default_speed.map_or(0.0, |r| r.strength() / s0 - 1.0)
+        let speed_term = default_speed
+            .filter(|_| fig7.velocity == DEFAULT_VELOCITY)
+            .map(|r| r.strength() / s0 - 1.0);
+        let combined = speed_term.unwrap_or(0.0)
             + default_dt_run.map_or(0.0, |r| r.strength() / extrapolated.unwrap_or(sf) - 1.0)
             + (d.2 / largest.2 - 1.0);
         md.push_str(&format!(
-            "- **Together.** Each setting is within 2 % on its own. If the three departures simply added \
+            "- **Together.** Each setting is within 2 % on its own. If the departures simply added \
              (speed {}, time step {} from the extrapolation, size {}), the default figure-7 strength \
              would lie {} from the converged value; the size and seed terms are themselves uncertain by their \
              standard errors (about 1-2 %). Halving the step (next row of the time-step table) shrinks the time-step term but \
              doubles the cost of every run, which the 15-minute budget does not hold.\n",
-            default_speed.map_or("-".into(), |r| pct(r.strength() / s0 - 1.0)),
-            match (default_dt_run, extrapolated) {
-                (Some(r), Some(x)) => pct(r.strength() / x - 1.0),
-                _ => "-".into(),
-            },
+            speed_term.map_or(format!("at figure 7's {} m/s: its own check, not added", fig7.velocity), pct),
+            default_dt_run.zip(extrapolated).map_or("-".into(), |(r, x)| pct(r.strength() / x - 1.0)),
             pct(d.2 / largest.2 - 1.0),
             pct(combined)
         ));

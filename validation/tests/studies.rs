@@ -445,5 +445,23 @@ fn studies_section_writes_tables_plots_and_defaults() {
     // The default speed (0.1 m/s) and step are in this study, so their checks are made.
     assert!(md.contains("studies: default speed") && md.contains("studies: default dt"));
     assert!(md.contains("studies: figure 7's size 40 is at least the cheapest size"));
+    // At the speed study's default speed, its departure is the speed term of the defaults' sum.
+    assert!(["+", "-"]
+        .iter()
+        .any(|sign| md.contains(&format!("If the departures simply added (speed {sign}"))));
+    // A figure 7 at another speed (the seed REV's 0.025 m/s) has its own speed check: the
+    // speed study's departure at 0.1 m/s is not its term.
+    let slower = Fig7Config {
+        velocity: 0.025,
+        ..fig7.clone()
+    };
+    let mut report = Report::default();
+    studies_section(&dir, &mut report, (&cfg, &slower), &outcomes).unwrap();
+    report.write(&report_path, "test").unwrap();
+    let md = std::fs::read_to_string(&report_path).unwrap();
+    assert!(
+        md.contains("(speed at figure 7's 0.025 m/s: its own check, not added, time step"),
+        "{md}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
