@@ -48,7 +48,7 @@ impl<'a> LawRuns<'a> {
     }
 }
 
-/// Largest |x| of `xs`, as a signed percentage of the x it comes from.
+/// The element of `xs` largest in magnitude, as a signed percentage.
 fn largest(xs: &[f64]) -> String {
     xs.iter()
         .copied()
