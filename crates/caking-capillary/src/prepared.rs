@@ -33,9 +33,9 @@ use std::collections::HashMap;
 use std::f64::consts::PI;
 
 use crate::error::CapillaryError;
+use crate::law::BridgeInput;
 
 mod batched;
-use crate::law::BridgeInput;
 pub use batched::LANES;
 
 /// The fixed inputs of one bridge: everything [`BridgeInput`] holds but the gap, in SI units.

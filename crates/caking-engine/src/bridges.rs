@@ -271,8 +271,10 @@ impl BridgeStore {
                             }
                         }
                     }
-                    // The group's live bridges, lane by lane.
+                    // The group's live bridges, lane by lane, and the form they share, if
+                    // they all have one.
                     let mut lane_bridge = [None; LANES];
+                    let (mut live, mut shared) = (0, None);
                     for (l, slot_of_lane) in lane_bridge.iter_mut().enumerate().take(m) {
                         if k0 + dk + l != next || b >= records.len() {
                             continue;
@@ -282,42 +284,45 @@ impl BridgeStore {
                         next = slot.get(b0 + b).map_or(usize::MAX, |&s| s as usize);
                         if form[bridge] != DEAD {
                             *slot_of_lane = Some(bridge);
+                            shared = match (live, shared) {
+                                (0, _) => Some(form[bridge]),
+                                (_, Some(f)) if f == form[bridge] => Some(f),
+                                _ => None,
+                            };
+                            live += 1;
                         }
                     }
+                    if live == 0 {
+                        dk += m;
+                        continue;
+                    }
+                    // The group's normals and gaps (the bits of `normal_and_gap`), for every
+                    // lane of a full group; the tail's pairs take `normal_and_gap` below.
+                    let geometry = group.as_ref().map(|g| (g.normal.lanes(), g.gap().to_array()));
                     // Two or more bridges of one form go together where the form has a
                     // vector evaluation (`force4`); else bridge by bridge.
-                    let live = lane_bridge.iter().flatten().count();
-                    let shared = lane_bridge
-                        .iter()
-                        .flatten()
-                        .next()
-                        .map(|&first| form[first])
-                        .filter(|&f| live > 1 && lane_bridge.iter().flatten().all(|&x| form[x] == f));
-                    let batched = match (shared, &group) {
-                        (Some(f), Some(g)) => {
-                            let gap = g.gap().to_array();
+                    let batched = match (shared.filter(|_| live > 1), &geometry) {
+                        (Some(f), Some((_, gap))) => {
                             // A lane without a live bridge asks at gap 0 (its answer unused).
-                            let ask =
-                                std::array::from_fn(|l| lane_bridge[l].map_or(0.0, |_| gap[l].max(0.0)));
-                            force4(f, ask).map(|r| (g.normal.lanes(), gap, r))
+                            force4(
+                                f,
+                                std::array::from_fn(|l| lane_bridge[l].map_or(0.0, |_| gap[l].max(0.0))),
+                            )
                         }
                         _ => None,
                     };
                     for (l, bridge) in lane_bridge.iter().enumerate() {
                         let Some(&bridge) = bridge.as_ref() else { continue };
                         let (i, j) = ij[l];
-                        let (normal, gap, result) = match &batched {
-                            Some((normal, gap, result)) => (normal[l], gap[l], result[l]),
-                            None => {
-                                let (normal, gap) = normal_and_gap(d[l], dist2[l], radius[i], radius[j]);
-                                // Never NaN: a NaN gap gives 0 here, and the non-finite check
-                                // of the positions stops the step.
-                                (
-                                    normal,
-                                    gap,
-                                    force(form[bridge], gap.max(0.0), &mut records[bridge - b0]),
-                                )
-                            }
+                        let (normal, gap) = match &geometry {
+                            Some((normal, gap)) => (normal[l], gap[l]),
+                            None => normal_and_gap(d[l], dist2[l], radius[i], radius[j]),
+                        };
+                        // Never NaN: a NaN gap gives 0 here, and the non-finite check of the
+                        // positions stops the step.
+                        let result = match &batched {
+                            Some(result) => result[l],
+                            None => force(form[bridge], gap.max(0.0), &mut records[bridge - b0]),
                         };
                         let out = &mut eval[bridge - b0];
                         *out = BridgeEval {
