@@ -148,19 +148,19 @@ fn out_dir(a: &FolderArgs) -> PathBuf {
 }
 
 /// Particle-steps per second of one thread on the seed's REV of 10 000 spheres, per bridge
-/// law: the README's throughput table (`cargo xtask bench --peers --threads 1,2`, a nearly
-/// quiet 2-core AMD EPYC, 2026-12-17 18:01 UTC); a dry scene at the dry rate; other laws at
-/// the slowest measured.
+/// law: the README's throughput table (`cargo xtask bench --peers --threads 1,2 --repeat 3`,
+/// the 2-core AMD EPYC, 2026-12-18 07:38 UTC, fastest of three); a dry scene at the dry rate;
+/// other laws at the slowest measured.
 const MEASURED_RATES: [(&str, f64); 4] = [
-    ("washino", 2.52e6),
-    ("toroidal", 2.25e6),
-    ("young-laplace", 2.42e6),
-    ("tabulated", 2.02e6),
+    ("washino", 3.88e6),
+    ("toroidal", 4.16e6),
+    ("young-laplace", 3.95e6),
+    ("tabulated", 2.71e6),
 ];
-const DRY_RATE: f64 = 12.7e6;
+const DRY_RATE: f64 = 19.1e6;
 const RATE_SOURCE: &str =
     "the README's throughput table: `cargo xtask bench`, one thread, the seed's REV of 10 000 \
-                           spheres, a quiet 2-core AMD EPYC, 2026-12-17; --rate R for your machine";
+                           spheres, the 2-core AMD EPYC, 2026-12-18; --rate R for your machine";
 
 /// The rate of a law the table does not list: the slowest it lists.
 fn slowest_rate() -> f64 {
