@@ -542,3 +542,105 @@ pub(crate) fn check_restored(bridges: &[Bridge], n: usize) -> Result<(), EngineE
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::contact::{Composed, Coulomb, LinearSpringDashpot};
+    use crate::particles::Sphere;
+    use crate::sim::{Settings, Simulation};
+    use caking_capillary::toroidal::Toroidal;
+    use caking_packing::{pack, PackRequest, SizeDistribution};
+
+    const R: f64 = 2.285e-6;
+
+    /// A periodic REV of 300 spheres at porosity 0.5 (caking-packing, not relaxed, so the
+    /// bridges pull it together and the list is rebuilt), wetted by condensation within
+    /// 0.3 R at saturation 2.56 %, toroidal bridges, frictional contacts.
+    fn wet_rev() -> Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<Toroidal>> {
+        let request = PackRequest {
+            count: 300,
+            porosity: 0.5,
+            sizes: SizeDistribution::Mono { radius: R },
+            periodic: [true; 3],
+            seed: 11,
+        };
+        let (packing, _) = pack(&request, &mut |_| {}).unwrap();
+        let d = packing.domain();
+        let domain = Domain::new(
+            Vec3::new(d.min[0], d.min[1], d.min[2]),
+            Vec3::new(d.max[0], d.max[1], d.max[2]),
+            [true; 3],
+        )
+        .unwrap();
+        let spheres: Vec<Sphere> = packing
+            .centres()
+            .iter()
+            .zip(packing.radii())
+            .map(|(c, &r)| Sphere::at_rest(Vec3::new(c[0], c[1], c[2]), r, 1500.0))
+            .collect();
+        let params = CapillaryParams {
+            surface_tension: 0.072,
+            contact_angle: 0.0,
+            formation: Formation::Condensation { cutoff_ratio: 0.3 },
+            volume: VolumeRule::Saturation(0.0256),
+            viscous_damping: 0.0,
+        };
+        let contact = Composed {
+            normal: LinearSpringDashpot::new(100.0, 1.0).unwrap(),
+            tangential: Coulomb::new(0.3, 2.0 / 7.0, 1.0).unwrap(),
+        };
+        let stage = CapillaryStage::new(Toroidal::boundary(), params).unwrap();
+        Simulation::new(
+            Particles::new(&spheres).unwrap(),
+            domain,
+            contact,
+            stage,
+            Settings::new(5e-9),
+        )
+        .unwrap()
+    }
+
+    /// The bridges formed at the start: from then on the list need not hold the pairs
+    /// across the condensation range without a bridge (they carry no force), and a run
+    /// on the narrowed list has the bits of one on the whole range, while it visits fewer
+    /// pairs.
+    #[test]
+    fn the_narrowed_candidate_list_gives_the_bits_of_the_whole_range() {
+        let mut narrowed = wet_rev();
+        let mut whole = wet_rev();
+        whole.neighbours.widen();
+        type Rev = Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<Toroidal>>;
+        let bits = |sim: &Rev| -> Vec<[u64; 6]> {
+            let p = &sim.particles;
+            (0..p.len())
+                .map(|i| {
+                    let (x, f) = (p.position[i], p.force[i]);
+                    [x.x, x.y, x.z, f.x, f.y, f.z].map(f64::to_bits)
+                })
+                .collect()
+        };
+        for _ in 0..8 {
+            narrowed.run(100).unwrap();
+            whole.run(100).unwrap();
+            assert_eq!(bits(&narrowed), bits(&whole), "at step {}", narrowed.step);
+            let pairs = |sim: &Rev| -> Vec<(u32, u32)> {
+                sim.wetting().bridges().iter().map(|b| (b.i, b.j)).collect()
+            };
+            assert!(
+                pairs(&narrowed) == pairs(&whole),
+                "the bridges differ at step {}",
+                narrowed.step
+            );
+        }
+        assert!(
+            narrowed.neighbours.builds > 3,
+            "builds: {}",
+            narrowed.neighbours.builds
+        );
+        assert_eq!(narrowed.neighbours.builds, whole.neighbours.builds - 1);
+        let (a, b) = (narrowed.neighbours.pairs.len(), whole.neighbours.pairs.len());
+        assert!(a < b, "narrowed {a} pairs, whole range {b}");
+        assert!(narrowed.wetting().bridges().len() > 300);
+    }
+}

@@ -3,9 +3,11 @@
 //!
 //! A pair (i < j) is listed when |x_j - x_i| < R_i + R_j + range + skin, where `range` is
 //! the largest interaction gap any enabled stage reports (contact: 0; capillary
-//! condensation: its cut-off), and every pair a build is asked to keep (the live liquid
-//! bridges, which may stretch beyond that reach before they rupture), so that each bridge
-//! is one of the candidate pairs and its force is summed with the pair's contact force. The
+//! condensation: its cut-off) while bridges are still to form across gaps, and only the
+//! contact law's reach after ([`NeighbourList::narrow`]); and every pair a build is asked
+//! to keep (the live liquid bridges, which may stretch beyond that reach before they
+//! rupture), so that each bridge is one of the candidate pairs and its force is summed
+//! with the pair's contact force. The
 //! list is sorted by (i, j); a per-particle adjacency (CSR) lets forces be summed per
 //! particle in a fixed order (determinism).
 
@@ -67,8 +69,12 @@ impl Adjacency {
 /// The Verlet list.
 #[derive(Debug, Clone)]
 pub struct NeighbourList {
-    /// Interaction gap beyond contact that stages need [m].
+    /// Interaction gap beyond contact that stages need [m]: the widest a build may list.
     pub range: f64,
+    /// The gap beyond contact the builds list pairs within now [m]: `range` while some
+    /// stage is still to form bridges across gaps, then only what the step's forces reach
+    /// ([`NeighbourList::narrow`]).
+    build_range: f64,
     /// Verlet skin [m].
     pub skin: f64,
     /// Candidate pairs, i < j, sorted.
@@ -80,6 +86,7 @@ pub struct NeighbourList {
     pub builds: u64,
     previous: Vec<(u32, u32)>,
     chunks: Vec<Vec<(u32, u32)>>,
+    merged: Vec<(u32, u32)>,
     grid: Grid,
 }
 
@@ -88,6 +95,7 @@ impl NeighbourList {
     pub fn new(range: f64, skin: f64) -> Self {
         NeighbourList {
             range,
+            build_range: range,
             skin,
             pairs: Vec::new(),
             adjacency: Adjacency::default(),
@@ -95,8 +103,32 @@ impl NeighbourList {
             builds: 0,
             previous: Vec::new(),
             chunks: Vec::new(),
+            merged: Vec::new(),
             grid: Grid::default(),
         }
+    }
+
+    /// Lists, from the next build on, only the pairs within `reach` [m] beyond contact (at
+    /// most [`NeighbourList::range`]) and the pairs the builds are asked to keep. For a
+    /// capillary stage whose bridges formed at the start: the pairs across the gaps they
+    /// formed in carry no force without a bridge, so the step need not visit them. The list
+    /// in place stays valid (it holds more pairs than the step needs).
+    pub fn narrow(&mut self, reach: f64) {
+        self.build_range = reach.min(self.range);
+    }
+
+    /// Lists every pair within [`NeighbourList::range`] again, from a build that the next
+    /// step (or force computation) makes: before bridges are formed across gaps anew.
+    pub fn widen(&mut self) {
+        if self.build_range < self.range {
+            self.build_range = self.range;
+            self.reference.clear();
+        }
+    }
+
+    /// The gap beyond contact within which the builds list pairs now [m].
+    pub fn build_range(&self) -> f64 {
+        self.build_range
     }
 
     /// Whether particle `i`, now at `x`, moved more than skin/2 since the last build (false
@@ -146,7 +178,7 @@ impl NeighbourList {
     ) {
         let n = positions.len();
         let r_max = radius.iter().copied().fold(0.0, f64::max);
-        let extra = self.range + self.skin;
+        let extra = self.build_range + self.skin;
         let cell_min = 2.0 * r_max + extra;
         let len = domain.lengths();
         let mut dims = [1usize; 3];
@@ -240,7 +272,7 @@ impl NeighbourList {
         for chunk in &self.chunks {
             self.pairs.extend_from_slice(chunk);
         }
-        union_into(&mut self.pairs, keep);
+        union_into(&mut self.pairs, keep, &mut self.merged);
         self.adjacency.rebuild(n, &self.pairs);
         self.reference.clear();
         self.reference.extend_from_slice(positions);
@@ -254,38 +286,22 @@ impl NeighbourList {
     }
 }
 
-/// Adds to the sorted `pairs` the pairs of the sorted `keep` it lacks, keeping it sorted
-/// (a merge; allocates only when some pair is missing, which is rare: a bridge stretched
-/// beyond the search reach).
-fn union_into(pairs: &mut Vec<(u32, u32)>, keep: &[(u32, u32)]) {
-    let mut k = 0;
-    let missing: Vec<(u32, u32)> = keep
-        .iter()
-        .filter(|&&p| {
-            while k < pairs.len() && pairs[k] < p {
-                k += 1;
-            }
-            pairs.get(k) != Some(&p)
-        })
-        .copied()
-        .collect();
-    if missing.is_empty() {
-        return;
+/// Adds to the sorted `pairs` the pairs of the sorted `keep` it lacks, keeping it sorted:
+/// a merge through `scratch` (whose storage is reused from build to build), since after a
+/// [`NeighbourList::narrow`] many bridges stretch beyond the search reach.
+fn union_into(pairs: &mut Vec<(u32, u32)>, keep: &[(u32, u32)], scratch: &mut Vec<(u32, u32)>) {
+    scratch.clear();
+    scratch.reserve(pairs.len() + keep.len());
+    let (mut a, mut b) = (0, 0);
+    while a < pairs.len() && b < keep.len() {
+        let (x, y) = (pairs[a], keep[b]);
+        scratch.push(x.min(y));
+        a += usize::from(x <= y);
+        b += usize::from(y <= x);
     }
-    let mut merged = Vec::with_capacity(pairs.len() + missing.len());
-    let (mut a, mut b) = (pairs.iter().peekable(), missing.iter().peekable());
-    while let (Some(&&x), Some(&&y)) = (a.peek(), b.peek()) {
-        if x < y {
-            merged.push(x);
-            a.next();
-        } else {
-            merged.push(y);
-            b.next();
-        }
-    }
-    merged.extend(a);
-    merged.extend(b);
-    *pairs = merged;
+    scratch.extend_from_slice(&pairs[a..]);
+    scratch.extend_from_slice(&keep[b..]);
+    std::mem::swap(pairs, scratch);
 }
 
 /// The cell grid of one build, in the form the pair search reads.
@@ -467,12 +483,29 @@ mod tests {
 
     #[test]
     fn union_adds_only_the_missing_pairs_in_order() {
+        let mut scratch = vec![(7, 8)];
         let mut pairs = vec![(0, 1), (0, 3), (2, 5)];
-        union_into(&mut pairs, &[(0, 1), (0, 2), (2, 5), (4, 6)]);
+        union_into(&mut pairs, &[(0, 1), (0, 2), (2, 5), (4, 6)], &mut scratch);
         assert_eq!(pairs, vec![(0, 1), (0, 2), (0, 3), (2, 5), (4, 6)]);
         let mut same = vec![(0, 1), (1, 2)];
-        union_into(&mut same, &[(1, 2)]);
+        union_into(&mut same, &[(1, 2)], &mut scratch);
         assert_eq!(same, vec![(0, 1), (1, 2)]);
+        let mut empty = Vec::new();
+        union_into(&mut empty, &[(3, 4)], &mut scratch);
+        assert_eq!(empty, vec![(3, 4)]);
+        union_into(&mut empty, &[], &mut scratch);
+        assert_eq!(empty, vec![(3, 4)]);
+    }
+
+    /// A reproducible sequence of numbers in [0, 1) (a linear congruential generator).
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
     }
 
     /// Every pair (i < j) with |minimum image of x_j - x_i| < R_i + R_j + range + skin,
@@ -504,13 +537,7 @@ mod tests {
         let domain = Domain::cube(side, boundary).unwrap();
         // A reproducible scatter (a linear congruential sequence), radii 0.3 to 0.6, and
         // particles on the box's faces and corners.
-        let mut state = 12345u64;
-        let mut next = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(12345);
         let mut x: Vec<Vec3> = (0..400)
             .map(|_| Vec3::new(next() * side, next() * side, next() * side))
             .collect();
@@ -526,6 +553,61 @@ mod tests {
         list.build(&exec, &domain, &x, &r, &[]);
         let expected = brute_force(&domain, &x, &r, 0.35);
         assert!(expected.len() > 100, "too few pairs to test: {}", expected.len());
+        assert_eq!(list.pairs, expected);
+    }
+
+    /// After [`NeighbourList::narrow`], a build lists the pairs within the narrow reach and
+    /// the kept pairs (here far apart), whatever the range; [`NeighbourList::widen`] asks
+    /// for a build and that build lists the whole range again.
+    #[test]
+    fn a_narrowed_list_holds_the_pairs_within_its_reach_and_the_kept_ones() {
+        let side = 10.0;
+        let domain = Domain::cube(side, [Boundary::Periodic; 3]).unwrap();
+        let mut next = uniform(777);
+        let x: Vec<Vec3> = (0..500)
+            .map(|_| Vec3::new(next() * side, next() * side, next() * side))
+            .collect();
+        let r = vec![0.4; x.len()];
+        let exec = Exec::new(1).unwrap();
+        let (range, skin) = (0.3, 0.1);
+        let mut list = NeighbourList::new(range, skin);
+        list.build(&exec, &domain, &x, &r, &[]);
+        let wide = brute_force(&domain, &x, &r, range + skin);
+        assert_eq!(list.pairs, wide);
+        // Keep some pairs beyond the narrow reach (every fifth of the wide list's pairs
+        // that are), and one far pair.
+        let narrow_reach = brute_force(&domain, &x, &r, skin);
+        let mut keep: Vec<(u32, u32)> = wide
+            .iter()
+            .filter(|p| !narrow_reach.contains(p))
+            .step_by(5)
+            .copied()
+            .collect();
+        keep.push((0, 499));
+        keep.sort();
+        assert!(keep.len() > 10, "too few kept pairs to test: {}", keep.len());
+        list.narrow(0.0);
+        assert_eq!(list.build_range(), 0.0);
+        assert!(list.has_reference_for(x.len()), "narrowing asks for no build");
+        list.build(&exec, &domain, &x, &r, &keep);
+        let mut expected = narrow_reach.clone();
+        expected.extend(&keep);
+        expected.sort();
+        expected.dedup();
+        assert!(expected.len() < wide.len());
+        assert_eq!(list.pairs, expected);
+        assert_eq!(list.adjacency, Adjacency::build(x.len(), &expected));
+        // A narrowing never goes beyond the range.
+        list.narrow(2.0 * range);
+        assert_eq!(list.build_range(), range);
+        list.narrow(0.0);
+        list.widen();
+        assert_eq!(list.build_range(), range);
+        assert!(!list.has_reference_for(x.len()), "widening asks for a build");
+        list.build(&exec, &domain, &x, &r, &keep);
+        let mut expected = wide.clone();
+        expected.push((0, 499));
+        expected.sort();
         assert_eq!(list.pairs, expected);
     }
 

@@ -66,13 +66,16 @@ pub fn distribute_liquid<C: ContactLaw, L: BridgeLaw>(
                           stage's condensation cut-off)",
         });
     }
-    // A fresh pair list for the current positions, then the stage's condensation rule.
+    // A fresh pair list of every pair within the condensation range for the current
+    // positions, then the stage's condensation rule.
+    sim.neighbours.widen();
     sim.compute_forces()?;
     sim.wetting.params.formation = Formation::Condensation { cutoff_ratio };
     sim.wetting.params.volume = VolumeRule::Saturation(saturation);
     sim.wetting.remove_all_bridges();
     sim.wetting
         .initialise(&sim.domain, &sim.particles, &sim.neighbours)?;
+    sim.narrow_neighbours();
     let formed = sim.wetting.bridges().len();
     let liquid = sim.wetting.bridges().iter().map(|b| b.volume).sum();
     let ruptures = sim.wetting.ruptures();
@@ -385,6 +388,7 @@ pub fn distribute_humidity<C: ContactLaw, L: BridgeLaw>(
     } else {
         f64::INFINITY
     };
+    sim.neighbours.widen();
     sim.compute_forces()?;
     let shape = caking_capillary::toroidal::Toroidal::boundary();
     let p = &sim.particles;
@@ -444,6 +448,7 @@ pub fn distribute_humidity<C: ContactLaw, L: BridgeLaw>(
     sim.wetting.params.formation = Formation::Condensation { cutoff_ratio };
     let n = sim.particles.len();
     sim.wetting.restore(bridges, 0.0, n)?;
+    sim.narrow_neighbours();
     let ruptures = sim.wetting.ruptures();
     sim.compute_forces()?;
     Ok(HumidityReport {

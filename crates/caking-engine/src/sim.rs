@@ -377,6 +377,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         };
         sim.wetting
             .initialise(&sim.domain, &sim.particles, &sim.neighbours)?;
+        sim.narrow_neighbours();
         sim.compute_forces()?;
         if settings.energy {
             // The balance starts from the state just built: its kinetic and elastic energy,
@@ -562,6 +563,14 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             #[inline(always)]
             |i, v, w| kick.apply(i, h, v, w),
         );
+    }
+
+    /// From the next neighbour build on, lists only the pairs the step's forces reach (the
+    /// contact law's reach) and the bridges: both formation rules form bridges across gaps
+    /// only when the stage is initialised (condensation; a protocol's distribution of
+    /// liquid widens the list again first), later at contact alone.
+    pub(crate) fn narrow_neighbours(&mut self) {
+        self.neighbours.narrow(self.contact.reach());
     }
 
     /// Recomputes every force and torque of the current state.
