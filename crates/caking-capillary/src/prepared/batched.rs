@@ -96,14 +96,28 @@ fn interpolated4(i: &Interpolant, gap: [f64; LANES]) -> [f64; LANES] {
     let t = x.sqrt() * s(i.pieces as f64);
     let piece: [usize; LANES] = t.to_array().map(|t| (t as usize).min(i.pieces - 1));
     let u = s(2.0) * (t - f64x4::new(piece.map(|p| p as f64))) - s(1.0);
-    // Each lane's piece as a fixed-size row: one bounds check per lane, none per coefficient.
-    let rows: [&[f64; DEGREE + 1]; LANES] = piece.map(|p| {
+    // A piece's coefficients as a fixed-size row: one bounds check, none per coefficient.
+    let row = |p: usize| -> &[f64; DEGREE + 1] {
         i.coefficients[p * (DEGREE + 1)..]
             .first_chunk()
             .expect("every piece has DEGREE + 1 coefficients")
-    });
-    let c = |k: usize| f64x4::new(rows.map(|row| row[k]));
-    // Interpolant::scaled's Estrin scheme, lane by lane.
+    };
+    // Four lanes on one piece (most groups of a REV: its bridges near contact share the
+    // last piece) read the row once and broadcast each coefficient; the same values as a
+    // gather, so the same bits.
+    if piece.iter().all(|&p| p == piece[0]) {
+        let shared = row(piece[0]);
+        return estrin(|k| s(shared[k]), u, g, i);
+    }
+    let rows: [&[f64; DEGREE + 1]; LANES] = piece.map(row);
+    estrin(|k| f64x4::new(rows.map(|row| row[k])), u, g, i)
+}
+
+/// [`Interpolant::scaled`]'s Estrin scheme on the lanes' coefficients `c(k)` at local
+/// coordinates `u`, divided by the decay factor at the gaps `g`, lane by lane.
+#[inline(always)]
+fn estrin(c: impl Fn(usize) -> f64x4, u: f64x4, g: f64x4, i: &Interpolant) -> [f64; LANES] {
+    let s = f64x4::splat;
     let u2 = u * u;
     let u4 = u2 * u2;
     let u8 = u4 * u4;
@@ -159,8 +173,10 @@ mod tests {
         };
         let prepared = law.prepare(&spec).unwrap();
         let g = gaps(prepared.rupture_gap().min(R));
-        for group in g.chunks_exact(LANES) {
-            let four: [f64; LANES] = group.try_into().unwrap();
+        // Groups of consecutive gaps (lanes on one piece of an interpolant or on two), and
+        // four lanes at each gap (one piece).
+        let mixed = g.chunks_exact(LANES).map(|group| group.try_into().unwrap());
+        for four in mixed.chain(g.iter().map(|&s| [s; LANES])) {
             let got = prepared.force4(four).expect("a form with a vector evaluation");
             for l in 0..LANES {
                 let want = prepared.force(four[l]);
