@@ -31,7 +31,7 @@ use crate::error::EngineError;
 use crate::exec::Exec;
 use crate::lanes::LANES;
 use crate::neighbours::NeighbourList;
-use crate::pair_pass::{PairGroup, PairPass};
+use crate::pair_pass::{periods, PairGroup, PairPass};
 use crate::particles::Particles;
 use crate::vec3::Vec3;
 
@@ -233,6 +233,7 @@ impl BridgeStore {
         let ruptured = std::sync::Mutex::new(Vec::new());
         let (slot, form) = (&self.slot, &self.form);
         let (pairs, position, radius) = (&neighbours.pairs, &particles.position, &particles.radius);
+        let periods = periods(domain);
         exec.for_each_block_with(
             (pair_out, history, &mut self.force_at[..]),
             (&mut self.records[..], &mut self.eval[..]),
@@ -249,15 +250,22 @@ impl BridgeStore {
                 while dk < n {
                     let m = (n - dk).min(LANES);
                     let mut ij = [(0usize, 0usize); LANES];
-                    let mut d = [Vec3::ZERO; LANES];
-                    let mut dist2 = [0.0; LANES];
-                    for l in 0..m {
+                    for (l, ij) in ij.iter_mut().enumerate().take(m) {
                         let k = k0 + dk + l;
-                        ij[l] = (pairs[k].0 as usize, pairs[k].1 as usize);
-                        d[l] = domain.min_image(position[ij[l].1] - position[ij[l].0]);
-                        dist2[l] = d[l].norm2();
+                        *ij = (pairs[k].0 as usize, pairs[k].1 as usize);
                     }
-                    let group = (m == LANES).then(|| PairGroup::new(ij, d, dist2, radius));
+                    // A full group's separations in lanes; the tail's pair by pair.
+                    let group = (m == LANES).then(|| PairGroup::at(ij, position, radius, domain, &periods));
+                    let (d, dist2) = match &group {
+                        Some(g) => (g.d, g.dist2),
+                        None => {
+                            let mut d = [Vec3::ZERO; LANES];
+                            for l in 0..m {
+                                d[l] = domain.min_image(position[ij[l].1] - position[ij[l].0]);
+                            }
+                            (d, d.map(|v| v.norm2()))
+                        }
+                    };
                     let chunks = (
                         pair_out[dk..].first_chunk_mut::<LANES>(),
                         history[dk..].first_chunk_mut::<LANES>(),

@@ -13,7 +13,7 @@
 use crate::contact::{ContactLaw, PairGeometry, PairGeometry4, TorqueArm};
 use crate::domain::Domain;
 use crate::exec::Exec;
-use crate::lanes::{gather, Lanes, Vec3x4, LANES};
+use crate::lanes::{gather, greater, negate, select, Lanes, Vec3x4, LANES};
 use crate::particles::Particles;
 use crate::sim::PairForce;
 use crate::vec3::Vec3;
@@ -77,16 +77,37 @@ impl PairGroup {
     /// The group of pairs `ij` at separations `d` (squares `dist2`), radii from `radius`.
     #[inline(always)]
     pub fn new(ij: [(usize, usize); LANES], d: [Vec3; LANES], dist2: [f64; LANES], radius: &[f64]) -> Self {
-        let dist = Lanes::new(dist2).sqrt();
+        Self::of_lanes(ij, Vec3x4::gather(|l| d[l]), Lanes::new(dist2), radius)
+    }
+
+    /// [`PairGroup::new`] from the separations and their squares as lanes.
+    #[inline(always)]
+    pub fn of_lanes(ij: [(usize, usize); LANES], d: Vec3x4, dist2: Lanes, radius: &[f64]) -> Self {
+        let dist = dist2.sqrt();
         PairGroup {
             ri: gather(|l| radius[ij[l].0]),
             rj: gather(|l| radius[ij[l].1]),
-            normal: Vec3x4::gather(|l| d[l]) * (Lanes::splat(1.0) / dist),
+            normal: d * (Lanes::splat(1.0) / dist),
             dist,
             ij,
-            d,
-            dist2,
+            d: d.lanes(),
+            dist2: dist2.to_array(),
         }
+    }
+
+    /// The group of pairs `ij` of particles at `position`: the separations x_j - x_i in
+    /// lanes, their minimum images ([`min_image4`]) and squares ([`Vec3::norm2`]'s sum).
+    #[inline(always)]
+    pub fn at(
+        ij: [(usize, usize); LANES],
+        position: &[Vec3],
+        radius: &[f64],
+        domain: &Domain,
+        periods: &[Option<f64>; 3],
+    ) -> Self {
+        let d = Vec3x4::gather(|l| position[ij[l].1]) - Vec3x4::gather(|l| position[ij[l].0]);
+        let d = min_image4(domain, periods, d);
+        Self::of_lanes(ij, d, d.norm2(), radius)
     }
 
     /// The surface gap |d| - R_i - R_j of each pair [m].
@@ -94,6 +115,42 @@ impl PairGroup {
     pub fn gap(&self) -> Lanes {
         self.dist - self.ri - self.rj
     }
+}
+
+/// The period of each axis of `domain` where it is periodic, for [`min_image4`].
+pub(crate) fn periods(domain: &Domain) -> [Option<f64>; 3] {
+    let l = domain.lengths();
+    [0, 1, 2].map(|a| domain.boundary[a].is_periodic().then_some(l[a]))
+}
+
+/// [`Domain::min_image`] of four separations, `periods` the domain's ([`periods`]). Along a
+/// periodic axis of period L, a lane beyond L/2 moves by one period, with the subtraction
+/// or addition the scalar fold makes (so the same bits); a group with a lane still beyond
+/// L/2 after that (more than 1.5 L apart, never for positions inside the box) takes the
+/// scalar minimum image lane by lane.
+#[inline(always)]
+pub(crate) fn min_image4(domain: &Domain, periods: &[Option<f64>; 3], d: Vec3x4) -> Vec3x4 {
+    let fold = |x: Lanes, l: f64| -> (Lanes, bool) {
+        let (period, half) = (Lanes::splat(l), Lanes::splat(0.5 * l));
+        let up = greater(x, half);
+        let down = greater(negate(half), x);
+        let y = select(up, x - period, select(down, x + period, x));
+        let far = (up & greater(y, half)) | (down & greater(negate(half), y));
+        (y, far.any())
+    };
+    let mut out = d;
+    let mut far = false;
+    for (axis, component) in [&mut out.x, &mut out.y, &mut out.z].into_iter().enumerate() {
+        if let Some(l) = periods[axis] {
+            let (y, beyond) = fold(*component, l);
+            *component = y;
+            far |= beyond;
+        }
+    }
+    if far {
+        return Vec3x4::gather(|l| domain.min_image(d.lane(l)));
+    }
+    out
 }
 
 /// Runs `pass` over the candidate pairs `pairs`, each writing its own `force` and `history`
@@ -360,6 +417,73 @@ mod tests {
             vdw: VanDerWaals::new(1e-20, 4e-10, 5e-7).unwrap(),
         };
         check(law, displacement);
+    }
+
+    /// The four-lane minimum image has the bits of [`Domain::min_image`] lane by lane: inside
+    /// half a period, just beyond it on either side, at exactly half a period, across the
+    /// box, beyond 1.5 periods (the scalar fallback) and on open axes; a group's
+    /// separations and squares ([`PairGroup::at`]) are those of the scalar pass.
+    #[rstest]
+    #[case::periodic([true; 3])]
+    #[case::mixed([true, false, true])]
+    #[case::open([false; 3])]
+    fn the_four_lane_minimum_image_has_the_bits_of_the_scalar_one(#[case] periodic: [bool; 3]) {
+        let domain = Domain::new(Vec3::new(-1.0, 0.0, 2.0), Vec3::new(3.0, 5.0, 2.5), periodic).unwrap();
+        let l = domain.lengths();
+        let periods = periods(&domain);
+        let cases = |a: usize| -> Vec<f64> {
+            let p = l[a];
+            vec![
+                0.0,
+                -0.0,
+                0.1 * p,
+                -0.3 * p,
+                0.5 * p,
+                -0.5 * p,
+                0.5 * p * (1.0 + 1e-15),
+                -0.5 * p * (1.0 + 1e-15),
+                0.97 * p,
+                -0.99 * p,
+                1.4 * p,
+                -1.6 * p,
+                3.7 * p,
+            ]
+        };
+        let (xs, ys, zs) = (cases(0), cases(1), cases(2));
+        let separations: Vec<Vec3> = (0..xs.len() * 4)
+            .map(|k| {
+                Vec3::new(
+                    xs[k % xs.len()],
+                    ys[(k / 3) % ys.len()],
+                    zs[(k * 7 / 5) % zs.len()],
+                )
+            })
+            .collect();
+        let bits = |v: Vec3| v.to_array().map(f64::to_bits);
+        for group in separations.chunks_exact(LANES) {
+            let four = min_image4(&domain, &periods, Vec3x4::gather(|l| group[l]));
+            for (l, &d) in group.iter().enumerate() {
+                assert_eq!(bits(four.lane(l)), bits(domain.min_image(d)), "separation {d:?}");
+            }
+        }
+        // A group of pairs of particles placed across the box.
+        let p = particles();
+        let position: Vec<Vec3> = (0..p.len())
+            .map(|k| {
+                Vec3::new(
+                    -1.0 + 0.27 * k as f64,
+                    4.9 - 0.31 * k as f64,
+                    2.0 + 0.03 * k as f64,
+                )
+            })
+            .collect();
+        let ij = [(0, 15), (2, 3), (4, 9), (7, 14)];
+        let group = PairGroup::at(ij, &position, &p.radius, &domain, &periods);
+        for (l, &(i, j)) in ij.iter().enumerate() {
+            let d = domain.min_image(position[j] - position[i]);
+            assert_eq!(bits(group.d[l]), bits(d));
+            assert_eq!(group.dist2[l].to_bits(), d.norm2().to_bits());
+        }
     }
 
     /// The group's normal and gap are [`crate::capillary::normal_and_gap`]'s, lane by lane.
