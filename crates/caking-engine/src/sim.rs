@@ -678,17 +678,12 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 let pf = &pair_force[k];
                 // The pair's contact force, then its bridge's (every bridge is a candidate
                 // pair; a dry scene has none and compiles this away).
-                let bridge = wetting.pair_force(k);
-                if e & 1 == 0 {
-                    fi += pf.force;
-                    if let Some(b) = bridge {
-                        fi += b;
-                    }
-                } else {
-                    fi -= pf.force;
-                    if let Some(b) = bridge {
-                        fi -= b;
-                    }
+                // On j the forces count negated: adding x (-1) subtracts x exactly, so a
+                // multiply by the side's sign replaces a branch the sides would mispredict.
+                let sign = if e & 1 == 0 { 1.0 } else { -1.0 };
+                fi += pf.force * sign;
+                if let Some(b) = wetting.pair_force(k) {
+                    fi += b * sign;
                 }
                 if <C::Arm as TorqueArm>::ON {
                     arms += pf.arm.arm();
