@@ -65,6 +65,9 @@ pub(crate) struct BridgeStore {
     pub(crate) ruptures: u64,
     /// Number of bridges marked dead and not yet removed.
     dead: usize,
+    /// Whether [`BridgeStore::evaluate`] writes every live bridge's evaluation, or only
+    /// those of the bridges that rupture ([`crate::capillary::Wetting::record_evaluations`]).
+    pub(crate) record: bool,
 }
 
 impl Default for BridgeStore {
@@ -80,6 +83,7 @@ impl Default for BridgeStore {
             released: 0.0,
             ruptures: 0,
             dead: 0,
+            record: true,
         }
     }
 }
@@ -201,7 +205,8 @@ impl BridgeStore {
     /// when a bridge is not a candidate pair). Then each pair's minimum-image separation
     /// d = x_j - x_i is computed once and given to the contact stage's `pass` (writing the
     /// pair's `pair_out` and `history` element), and where the pair has a live bridge, the
-    /// bridge is evaluated with the same d, writing its own evaluation: the gap s and unit
+    /// bridge is evaluated with the same d, writing its own evaluation (at every step the
+    /// store's `record` asks for, and at its rupture): the gap s and unit
     /// normal n ([`normal_and_gap`]), then `force(form, max(s, 0), record)`, the attractive
     /// force magnitude F [N] of the bridge's prepared form (which may update the record),
     /// or `None` when it ruptured. The force on i is F n minus the viscous term `damping`
@@ -231,7 +236,7 @@ impl BridgeStore {
         self.link(neighbours)?;
         self.eval.resize(self.records.len(), BridgeEval::default());
         let ruptured = std::sync::Mutex::new(Vec::new());
-        let (slot, form) = (&self.slot, &self.form);
+        let (slot, form, record) = (&self.slot, &self.form, self.record);
         let (pairs, position, radius) = (&neighbours.pairs, &particles.position, &particles.radius);
         let periods = periods(domain);
         exec.for_each_block_with(
@@ -332,25 +337,22 @@ impl BridgeStore {
                             Some(result) => result[l],
                             None => force(form[bridge], gap.max(0.0), &mut records[bridge - b0]),
                         };
-                        let out = &mut eval[bridge - b0];
-                        *out = BridgeEval {
-                            gap,
-                            ..BridgeEval::default()
-                        };
                         match result {
                             Some(f) => {
-                                out.magnitude = f;
-                                out.force = normal * f;
+                                let mut force = normal * f;
                                 if damping > 0.0 {
                                     let approach =
                                         (particles.velocity[i] - particles.velocity[j]).dot(normal);
-                                    out.force -= normal * (damping * approach);
+                                    force -= normal * (damping * approach);
                                 }
-                                force_at[dk + l] = out.force;
+                                force_at[dk + l] = force;
+                                if record {
+                                    eval[bridge - b0] = BridgeEval::live(force, f, gap);
+                                }
                             }
                             None => {
                                 // Its force at this pair goes to zero at `mark_ruptured`.
-                                out.ruptured = true;
+                                eval[bridge - b0] = BridgeEval::ruptured(gap);
                                 ruptured.lock().unwrap_or_else(|e| e.into_inner()).push(bridge);
                             }
                         }

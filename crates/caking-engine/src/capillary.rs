@@ -131,6 +131,28 @@ pub struct BridgeEval {
     pub ruptured: bool,
 }
 
+impl BridgeEval {
+    /// A live bridge's evaluation: its force on i [N], magnitude [N] and gap [m].
+    #[inline(always)]
+    pub(crate) fn live(force: Vec3, magnitude: f64, gap: f64) -> Self {
+        BridgeEval {
+            force,
+            magnitude,
+            gap,
+            ruptured: false,
+        }
+    }
+
+    /// The evaluation of a bridge that ruptured at `gap` [m]: no force.
+    pub(crate) fn ruptured(gap: f64) -> Self {
+        BridgeEval {
+            gap,
+            ruptured: true,
+            ..BridgeEval::default()
+        }
+    }
+}
+
 /// The interface the engine's step uses; [`NoCapillary`] (zero-sized) or
 /// [`CapillaryStage`].
 pub trait Wetting: Send + Sync {
@@ -161,6 +183,11 @@ pub trait Wetting: Send + Sync {
         force: &mut [P::Force],
         history: &mut [P::History],
     ) -> Result<(), EngineError>;
+    /// Whether the next [`Wetting::compute`] writes every bridge's evaluation
+    /// ([`Wetting::evaluations`]) or only those of the bridges that rupture (the forces are
+    /// the same either way). A loop of steps asks for them at its last step only, the one
+    /// observers read after it; the default (and after every loop) is to write them.
+    fn record_evaluations(&mut self, _record: bool) {}
     /// The force on i of the bridge of candidate pair `k` of the neighbour list the last
     /// [`Wetting::compute`] was given: every bridge is a candidate pair, so the force
     /// gather adds it with the pair's contact force. `None` where the stage has no
@@ -483,6 +510,10 @@ impl<L: BridgeLaw> Wetting for CapillaryStage<L> {
         self.store.compact();
     }
 
+    fn record_evaluations(&mut self, record: bool) {
+        self.store.record = record;
+    }
+
     #[inline(always)]
     fn pair_force(&self, k: usize) -> Option<Vec3> {
         Some(self.store.pair_force(k))
@@ -642,5 +673,47 @@ mod tests {
         let (a, b) = (narrowed.neighbours.pairs.len(), whole.neighbours.pairs.len());
         assert!(a < b, "narrowed {a} pairs, whole range {b}");
         assert!(narrowed.wetting().bridges().len() > 300);
+    }
+
+    /// A loop of steps writes the bridges' evaluations at its last step only (and those of
+    /// the bridges that rupture): after it they are those of a loop of single steps, which
+    /// writes them at every step, bit for bit, ruptured bridges included.
+    #[test]
+    fn a_loop_leaves_the_evaluations_of_its_last_step() {
+        let mut looped = wet_rev();
+        let mut stepped = wet_rev();
+        let bits = |e: &[BridgeEval]| -> Vec<[u64; 6]> {
+            e.iter()
+                .map(|e| {
+                    let f = e.force.to_array().map(f64::to_bits);
+                    [
+                        f[0],
+                        f[1],
+                        f[2],
+                        e.magnitude.to_bits(),
+                        e.gap.to_bits(),
+                        u64::from(e.ruptured),
+                    ]
+                })
+                .collect()
+        };
+        let ruptures = looped.wetting().ruptures();
+        for _ in 0..4 {
+            looped.run(150).unwrap();
+            for _ in 0..150 {
+                stepped.run(1).unwrap();
+            }
+            assert_eq!(
+                bits(looped.wetting().evaluations()),
+                bits(stepped.wetting().evaluations()),
+                "at step {}",
+                looped.step
+            );
+            assert!(!looped.wetting().evaluations().is_empty());
+        }
+        assert!(
+            looped.wetting().ruptures() > ruptures,
+            "no bridge ruptured: the test needs some"
+        );
     }
 }

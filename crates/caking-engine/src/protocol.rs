@@ -279,7 +279,9 @@ impl Rest {
     ) -> Result<(RestSample, Option<Equilibrium>), EngineError> {
         let quench_factor = self.quench_factor;
         let steps: Result<(), EngineError> = sim.exec.handle().install(|| {
-            (0..options.check_every).try_for_each(|_| {
+            (0..options.check_every).try_for_each(|s| {
+                // The bridges' evaluations are read after the loop: its last step's.
+                sim.wetting.record_evaluations(s + 1 == options.check_every);
                 sim.advance_unsettled()?;
                 if let Some(f) = quench_factor {
                     // The quench scales the velocities of the end of the step.
@@ -289,6 +291,7 @@ impl Rest {
                 Ok(())
             })
         });
+        sim.wetting.record_evaluations(true);
         sim.settle();
         steps?;
         let ke = sim.particles.kinetic_energy();

@@ -429,10 +429,14 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
     /// Advances `n` steps; stops with [`EngineError::NonFinite`] if the state blows up
     /// (checked every step on the forces, which every non-finite state reaches).
     pub fn run(&mut self, n: u64) -> Result<(), EngineError> {
-        let result = self
-            .exec
-            .handle()
-            .install(|| (0..n).try_for_each(|_| self.advance_unsettled()));
+        let result = self.exec.handle().install(|| {
+            (0..n).try_for_each(|s| {
+                // The bridges' evaluations are read after the loop: its last step's.
+                self.wetting.record_evaluations(s + 1 == n);
+                self.advance_unsettled()
+            })
+        });
+        self.wetting.record_evaluations(true);
         self.settle();
         result
     }

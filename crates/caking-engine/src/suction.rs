@@ -304,6 +304,10 @@ impl<L: SuctionLaw + BridgeLaw> Wetting for ConstantSuctionStage<L> {
         self.store.compact();
     }
 
+    fn record_evaluations(&mut self, record: bool) {
+        self.store.record = record;
+    }
+
     #[inline(always)]
     fn pair_force(&self, k: usize) -> Option<Vec3> {
         Some(self.store.pair_force(k))
