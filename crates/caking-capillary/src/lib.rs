@@ -36,6 +36,7 @@ pub mod contact_rule;
 pub mod error;
 pub mod exact;
 pub mod kelvin;
+pub mod lane_math;
 pub mod law;
 pub mod prepared;
 pub mod rupture;

@@ -347,7 +347,7 @@ impl TabulatedExact {
             radius,
             force_unit: 2.0 * PI * radius * surface_tension,
             rupture_gap_star: self.rupture_gap_star(v_star, theta)?,
-            volume: 4.0 / 3.0 * PI * v_star,
+            half_over_sqrt_volume: 0.5 / (4.0 / 3.0 * PI * v_star).sqrt(),
             dw,
             n_w: self.n_w,
             ln_g,
@@ -357,15 +357,17 @@ impl TabulatedExact {
 
 /// The tabulated law at one bridge's fixed volume and contact angle: ln(f D) at the eta
 /// nodes (f = F / (2 pi R gamma), D Willett's decay factor), interpolated cubically in eta
-/// as [`TabulatedExact::force_normalised`] does.
+/// as [`TabulatedExact::force_normalised`] does, four gaps at once in vector operations
+/// with [`crate::lane_math`]'s asin and exp in place of libm's (a gap alone is one lane of
+/// the four, so it has the same bits in either).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableSlice {
     radius: f64,
     /// 2 pi R gamma [N].
     force_unit: f64,
     rupture_gap_star: f64,
-    /// V / R^3.
-    volume: f64,
+    /// 1 / (2 sqrt(V / R^3)): Willett's S = s / R times this.
+    half_over_sqrt_volume: f64,
     dw: f64,
     n_w: usize,
     ln_g: Vec<f64>,
@@ -375,16 +377,39 @@ impl TableSlice {
     /// The force [N] at `gap` [m]; `None` past the table's rupture gap.
     #[inline(always)]
     pub fn force(&self, gap: f64) -> Option<f64> {
-        let gap_star = gap / self.radius;
-        let sc = self.rupture_gap_star;
-        if gap_star > sc {
-            return None;
-        }
-        let w = (2.0 / PI) * (gap_star / sc).clamp(0.0, 1.0).sqrt().asin();
-        let (iw, ww) = stencil(w, 0.0, self.dw, self.n_w);
-        let row = &self.ln_g[iw..iw + 4];
-        let inner = ww[0] * row[0] + ww[1] * row[1] + ww[2] * row[2] + ww[3] * row[3];
-        Some(self.force_unit * (inner.exp() / decay(gap_star, self.volume)))
+        self.force4([gap; 4])[0]
+    }
+
+    /// [`TableSlice::force`] at four gaps [m], one per lane.
+    #[inline(always)]
+    pub fn force4(&self, gap: [f64; 4]) -> [Option<f64>; 4] {
+        use wide::{f64x4, CmpGt, CmpLt};
+        let s = f64x4::splat;
+        let gap_star = f64x4::new(gap) / s(self.radius);
+        let q = gap_star / s(self.rupture_gap_star);
+        // f64::clamp(q, 0, 1): NaN stays NaN.
+        let q = q.cmp_lt(s(0.0)).blend(s(0.0), q);
+        let q = q.cmp_gt(s(1.0)).blend(s(1.0), q);
+        let t = s(2.0 / PI) * crate::lane_math::asin_of_sqrt4(q) / s(self.dw);
+        // `stencil` lane by lane: the first node and the local coordinate.
+        let last = self.n_w as isize - 3;
+        let first: [usize; 4] = t.floor().to_array().map(|f| (f as isize).clamp(1, last) as usize);
+        let u = t - f64x4::new(first.map(|i| i as f64));
+        let one = s(1.0);
+        let two = s(2.0);
+        let weights = [
+            -u * (u - one) * (u - two) / s(6.0),
+            (u + one) * (u - one) * (u - two) / two,
+            -(u + one) * u * (u - two) / two,
+            (u + one) * u * (u - one) / s(6.0),
+        ];
+        let node = |k: usize| f64x4::new(first.map(|i| self.ln_g[i - 1 + k]));
+        let inner = weights[0] * node(0) + weights[1] * node(1) + weights[2] * node(2) + weights[3] * node(3);
+        let scaled_half_gap = gap_star * s(self.half_over_sqrt_volume);
+        let decay = one + s(2.1) * scaled_half_gap + s(10.0) * scaled_half_gap * scaled_half_gap;
+        let force = (s(self.force_unit) * (crate::lane_math::exp4(inner) / decay)).to_array();
+        let beyond = gap_star.to_array().map(|g| g > self.rupture_gap_star);
+        std::array::from_fn(|l| (!beyond[l]).then_some(force[l]))
     }
 }
 

@@ -1,10 +1,11 @@
-//! Four bridges of one prepared form at once ([`Prepared::force4`]): the washino form and
-//! the interpolants (toroidal, exact Young-Laplace) in vector operations (`wide::f64x4`),
-//! each lane with the bits [`Prepared::force`] gives at its gap.
+//! Four bridges of one prepared form at once ([`Prepared::force4`]): the washino form, the
+//! interpolants (toroidal, exact Young-Laplace) and the tabulated law's slice in vector
+//! operations (`wide::f64x4`), each lane with the bits [`Prepared::force`] gives at its gap.
 //!
 //! A lane does the scalar evaluation's operations in its order; the vector add, multiply,
 //! divide and square root round as the scalar ones do (IEEE 754, no fused multiply-add),
-//! the sine is the scalar one lane by lane, and each branch of the scalar code is taken
+//! the sine is the scalar one lane by lane (the table's asin and exp are
+//! [`crate::lane_math`]'s four-lane ones in both), and each branch of the scalar code is taken
 //! lane by lane on the vector results.
 
 use super::{Form, Interpolant, Prepared, DEGREE};
@@ -17,7 +18,7 @@ pub const LANES: usize = 4;
 impl Prepared {
     /// [`Prepared::force`] at four finite, non-negative gaps [m], one per lane (0 for a lane
     /// whose answer is not wanted: the cheapest to evaluate), where the
-    /// form has a vector evaluation (washino, an interpolant, zero); `None` where it has
+    /// form has a vector evaluation (washino, an interpolant, a table slice, zero); `None` where it has
     /// none (the caller evaluates lane by lane). A lane's answer is `None` once its bridge
     /// has ruptured, as [`Prepared::force`]'s.
     #[inline(always)]
@@ -40,6 +41,13 @@ impl Prepared {
                 Some(std::array::from_fn(|l| {
                     (gap[l] <= rupture).then(|| if gap[l] < i.lower() { 0.0 } else { v[l] })
                 }))
+            }
+            Form::Table(t) => {
+                let f = t.force4(gap);
+                // `Prepared::force`'s test of the rupture gap, then the table's own.
+                Some(std::array::from_fn(
+                    |l| if gap[l] > rupture { None } else { f[l] },
+                ))
             }
             _ => None,
         }
@@ -162,6 +170,22 @@ mod tests {
         #[values(1e-5, 2.56e-3, 0.1)] volume_star: f64,
         #[values(0.0, 0.35)] contact_angle: f64,
     ) {
+        four_lanes_match_one_at_a_time(law, volume_star, contact_angle);
+    }
+
+    /// The tabulated law within its table's range (V / (4/3 pi R_eff^3) from 1e-5 to 0.1,
+    /// contact angle to 60 deg; R_eff = 1.048 R here).
+    #[rstest]
+    fn four_table_lanes_have_the_bits_of_one_at_a_time(
+        #[values(1e-4, 2.56e-3, 0.4)] volume_star: f64,
+        #[values(0.0, 0.35, 1.0)] contact_angle: f64,
+    ) {
+        four_lanes_match_one_at_a_time("tabulated", volume_star, contact_angle);
+    }
+
+    /// [`Prepared::force4`] against [`Prepared::force`] lane by lane, bit for bit, for a
+    /// bridge of radii R and 1.1 R, volume `volume_star` R^3.
+    fn four_lanes_match_one_at_a_time(law: &str, volume_star: f64, contact_angle: f64) {
         let kind: LawKind = law.parse().unwrap();
         let law = AnyLaw::new(kind);
         let spec = BridgeSpec {

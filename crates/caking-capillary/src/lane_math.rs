@@ -1,0 +1,214 @@
+//! Four-lane exp and asin(sqrt q) for the prepared tabulated bridge: vector operations
+//! (`wide::f64x4`) in place of libm's scalar calls, each within a few units in the last
+//! place of libm's (the tests measure it on dense grids), a lane's result independent of
+//! the other lanes'.
+//!
+//! Both are series on a reduced range, with coefficients that are exact ratios of
+//! integers (below 2^53) rounded once:
+//! - exp x = 2^k exp r, k = floor(x / ln 2 + 1/2), r = x - k ln 2 (ln 2 split in a high
+//!   part with trailing zeros, so k ln2_hi is exact, and a low part, as fdlibm's e_exp.c
+//!   does), |r| <= ln 2 / 2; exp r by its Taylor series to r^13 (the first dropped term,
+//!   r^14 / 14!, is about 4e-18 of the sum);
+//! - asin y, y = sqrt q in [0, 1]: for q <= 1/4, y (1 + q P(q)); above, pi/2 - 2 asin t
+//!   with t^2 = (1 - y) / 2 <= 1/4 (asin y = pi/2 - 2 asin sqrt((1 - y) / 2)); P is asin's
+//!   Taylor series, asin y / y = sum binom(2n, n) / (4^n (2n + 1)) y^(2n), to n = 21 (the
+//!   rest of the series is below 3e-16 of the sum at z = 1/4).
+
+use std::f64::consts::{FRAC_PI_2, LOG2_E};
+use wide::{f64x4, CmpGt, CmpLe, CmpLt};
+
+/// ln 2's high part: its 32 leading bits, so that k ln2_hi is exact for |k| < 2^21.
+const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
+/// ln 2 - LN2_HI.
+const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+/// Beyond these arguments exp over- or underflows (or is subnormal): libm's answer.
+const EXP_LIMITS: (f64, f64) = (-708.0, 709.0);
+
+/// 1 / k!, k = 0..=13.
+const EXP_SERIES: [f64; 14] = {
+    let mut c = [0.0; 14];
+    let mut factorial: u64 = 1;
+    let mut k = 0;
+    while k < 14 {
+        if k > 0 {
+            factorial *= k as u64;
+        }
+        c[k] = 1.0 / factorial as f64;
+        k += 1;
+    }
+    c
+};
+
+/// binom(2n, n) / (4^n (2n + 1)), n = 0..=21: asin y / y as a series in y^2.
+const ASIN_SERIES: [f64; 22] = {
+    let mut c = [0.0; 22];
+    let mut binom: u64 = 1; // binom(2n, n)
+    let mut n = 0;
+    while n < 22 {
+        if n > 0 {
+            // binom(2n, n) = binom(2n - 2, n - 1) (2n - 1) 2n / n^2, exact in u64.
+            let m = n as u64;
+            binom = binom * (2 * m - 1) * (2 * m) / (m * m);
+        }
+        let denominator = (1u64 << (2 * n)) * (2 * n as u64 + 1);
+        c[n] = binom as f64 / denominator as f64;
+        n += 1;
+    }
+    c
+};
+
+/// Sum of c[k] x^k by Estrin's scheme (pairs, then pairs of pairs).
+#[inline(always)]
+fn estrin<const N: usize>(c: &[f64; N], x: f64x4) -> f64x4 {
+    let s = f64x4::splat;
+    let mut terms: [f64x4; N] = [s(0.0); N];
+    let mut len = N;
+    for (k, t) in terms.iter_mut().enumerate() {
+        *t = s(c[k]);
+    }
+    let mut power = x;
+    while len > 1 {
+        let half = len.div_ceil(2);
+        for k in 0..half {
+            terms[k] = if 2 * k + 1 < len {
+                terms[2 * k] + terms[2 * k + 1] * power
+            } else {
+                terms[2 * k]
+            };
+        }
+        len = half;
+        power = power * power;
+    }
+    terms[0]
+}
+
+/// exp of each lane.
+#[inline(always)]
+pub fn exp4(x: f64x4) -> f64x4 {
+    let s = f64x4::splat;
+    let k = (x * s(LOG2_E) + s(0.5)).floor();
+    let r = (x - k * s(LN2_HI)) - k * s(LN2_LO);
+    let e = estrin(&EXP_SERIES, r).to_array();
+    let (k, x) = (k.to_array(), x.to_array());
+    f64x4::new(std::array::from_fn(|l| {
+        if x[l] >= EXP_LIMITS.0 && x[l] <= EXP_LIMITS.1 {
+            // 2^k as a double: k is in [-1022, 1023] here.
+            e[l] * f64::from_bits(((k[l] as i64 + 1023) as u64) << 52)
+        } else {
+            x[l].exp()
+        }
+    }))
+}
+
+/// asin(sqrt q) of each lane, q in [0, 1] (NaN elsewhere).
+#[inline(always)]
+pub fn asin_of_sqrt4(q: f64x4) -> f64x4 {
+    let s = f64x4::splat;
+    let y = q.sqrt();
+    let outside = q.cmp_lt(s(0.0)) | q.cmp_gt(s(1.0));
+    let small = q.cmp_le(s(0.25));
+    let z = small.blend(q, (s(1.0) - y) * s(0.5));
+    let t = small.blend(y, z.sqrt());
+    let asin_t = t + t * (z * estrin_tail(z));
+    let asin_y = small.blend(asin_t, s(FRAC_PI_2) - s(2.0) * asin_t);
+    outside.blend(s(f64::NAN), asin_y)
+}
+
+/// sum_{n >= 1} c_n z^(n - 1) of [`ASIN_SERIES`].
+#[inline(always)]
+fn estrin_tail(z: f64x4) -> f64x4 {
+    let tail: [f64; 21] = std::array::from_fn(|k| ASIN_SERIES[k + 1]);
+    estrin(&tail, z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lanes(f: impl Fn(f64x4) -> f64x4, x: f64) -> f64 {
+        f(f64x4::splat(x)).to_array()[0]
+    }
+
+    fn worst_relative(f: impl Fn(f64x4) -> f64x4, libm: impl Fn(f64) -> f64, xs: &[f64]) -> f64 {
+        xs.iter()
+            .map(|&x| {
+                let (got, want) = (lanes(&f, x), libm(x));
+                if want == 0.0 {
+                    assert_eq!(got, 0.0, "at {x:e}");
+                    0.0
+                } else {
+                    ((got - want) / want).abs()
+                }
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn the_coefficients_are_the_series_ratios() {
+        // binom(2n, n) / (4^n (2n + 1)) for n = 1, 2, 3: 1/6, 3/40, 5/112 (asin's series).
+        assert_eq!(ASIN_SERIES[..4], [1.0, 1.0 / 6.0, 3.0 / 40.0, 5.0 / 112.0]);
+        assert_eq!(EXP_SERIES[..4], [1.0, 1.0, 0.5, 1.0 / 6.0]);
+        assert_eq!(EXP_SERIES[13], 1.0 / 6_227_020_800.0);
+        assert_eq!(LN2_HI + LN2_LO, std::f64::consts::LN_2);
+    }
+
+    #[test]
+    fn exp_is_libms_within_a_few_ulps() {
+        // The tabulated law's exponents lie in about [-40, 5]; the grid covers more, and
+        // the fall-back beyond the limits.
+        let mut xs: Vec<f64> = (0..=400_000)
+            .map(|k| -60.0 + 70.0 * k as f64 / 400_000.0)
+            .collect();
+        xs.extend([
+            0.0, -0.0, 1e-300, -1e-17, 700.0, -700.0, 709.5, -745.0, -800.0, 800.0,
+        ]);
+        let worst = worst_relative(exp4, f64::exp, &xs);
+        // Within 4 ulps: the series and the final scaling each round a few times.
+        assert!(
+            worst <= 4.0 * f64::EPSILON,
+            "largest relative difference from libm {worst:e}"
+        );
+        assert!(lanes(exp4, f64::NAN).is_nan());
+        assert_eq!(lanes(exp4, f64::INFINITY), f64::INFINITY);
+        assert_eq!(lanes(exp4, f64::NEG_INFINITY), 0.0);
+    }
+
+    #[test]
+    fn asin_of_sqrt_is_libms_within_a_few_ulps() {
+        let n = 400_000;
+        let mut qs: Vec<f64> = (0..=n).map(|k| k as f64 / n as f64).collect();
+        // The ends and the switch between the two forms, and tiny fractions.
+        qs.extend([
+            0.25,
+            0.25 * (1.0 + f64::EPSILON),
+            0.25 * (1.0 - f64::EPSILON),
+            1.0 - f64::EPSILON,
+            1e-300,
+            1e-20,
+        ]);
+        qs.extend((1..200).map(|k| 1.0 - k as f64 * 1e-12));
+        let worst = worst_relative(asin_of_sqrt4, |q| q.sqrt().asin(), &qs);
+        assert!(
+            worst <= 4.0 * f64::EPSILON,
+            "largest relative difference from libm {worst:e}"
+        );
+        assert_eq!(lanes(asin_of_sqrt4, 1.0), FRAC_PI_2);
+        for bad in [-1e-300, 1.0 + f64::EPSILON, f64::NAN] {
+            assert!(lanes(asin_of_sqrt4, bad).is_nan(), "at {bad:e}");
+        }
+    }
+
+    #[test]
+    fn a_lane_does_not_depend_on_the_others() {
+        let q = [0.01, 0.3, 0.9999, 0.25];
+        let x = [-30.0, 0.5, 3.7, -1e-9];
+        let together = (
+            asin_of_sqrt4(f64x4::new(q)).to_array(),
+            exp4(f64x4::new(x)).to_array(),
+        );
+        for l in 0..4 {
+            assert_eq!(together.0[l].to_bits(), lanes(asin_of_sqrt4, q[l]).to_bits());
+            assert_eq!(together.1[l].to_bits(), lanes(exp4, x[l]).to_bits());
+        }
+    }
+}
