@@ -11,8 +11,10 @@
 //!    with gap <= 0.3 R (condensation) with LIGGGHTS's closed-form `washino` law, the seed's
 //!    `toroidal` law, the exact `young-laplace` law and its `tabulated` form (every law
 //!    prepared once per bridge, then one short evaluation per bridge per step), on 1 and 2
-//!    threads; the floor (a hand-written lean step, one thread); and two dry variants (no
-//!    capillary stage; frictionless) to show where the time goes;
+//!    threads; the floor (a hand-written lean step, one thread); two dry variants (no
+//!    capillary stage; frictionless) to show where the time goes; and two one-thread copies
+//!    of the toroidal run at once (`two-copies`), what two cores of the host give at that
+//!    moment, against which a two-thread speed-up can be read;
 //! 3. with `--peers`: the same scene in LIGGGHTS (1 rank and 2 MPI ranks, hooke/stiffness,
 //!    tangential history, washino/capillary/viscous) and YADE (-j1, -j2, ViscElCapMat
 //!    Willett_numeric; bridges there form only on contact, see [`peers`]);
@@ -260,9 +262,11 @@ fn workspace_root() -> Result<PathBuf> {
 
 /// caking's runs: the bridge laws (LIGGGHTS's closed form, the seed's toroidal law, the
 /// exact Young-Laplace law and its table, each prepared once per bridge), the floor (a
-/// hand-written lean step, [`floor`]), then the dry variants (no capillary stage; also
-/// frictionless) that show what each stage costs.
-const CAKING_RUNS: [&str; 7] = [
+/// hand-written lean step, [`floor`]), the dry variants (no capillary stage; also
+/// frictionless) that show what each stage costs, and two one-thread copies of the
+/// toroidal run at once ([`caking::run_two_copies`]: what two cores of the host give at
+/// that moment, the ceiling of a two-thread speed-up).
+const CAKING_RUNS: [&str; 8] = [
     "washino",
     "toroidal",
     "young-laplace",
@@ -270,7 +274,11 @@ const CAKING_RUNS: [&str; 7] = [
     "floor",
     "dry",
     "dry-frictionless",
+    "two-copies",
 ];
+
+/// The law of the `two-copies` run: the seed's.
+const TWO_COPIES_LAW: &str = "toroidal";
 
 struct Options {
     peers: bool,
@@ -328,7 +336,7 @@ fn parse_args(args: &[String]) -> Result<Options> {
             }
             "-h" | "--help" => {
                 println!(
-                    "usage: cargo xtask bench [--peers] [--steps N (default 1000)] [--threads 1,2] [--repeat K] [--caking washino,toroidal,young-laplace,tabulated,floor,dry,dry-frictionless]\n\
+                    "usage: cargo xtask bench [--peers] [--steps N (default 1000)] [--threads 1,2] [--repeat K] [--caking washino,toroidal,young-laplace,tabulated,floor,dry,dry-frictionless,two-copies]\n\
                      Times caking on the seed's REV (10 000 spheres, bridges on every pair within 0.3 R) and, with\n\
                      --peers, LIGGGHTS 3.8.0 and YADE 2023.02a on the same packing; writes target/bench/peers.json."
                 );
@@ -373,6 +381,9 @@ pub fn main(args: &[String]) -> Result<()> {
             // The dry variants only show the cost of the stages, the floor is one core's:
             // one thread.
             plan.push((law, 1));
+        } else if law == "two-copies" {
+            // Two one-thread copies at once.
+            plan.push((law, 2));
         } else {
             for &t in &opts.threads {
                 plan.push((law, t));
@@ -388,6 +399,10 @@ pub fn main(args: &[String]) -> Result<()> {
         );
         let m = if *law == "floor" {
             best_of(opts.repeat, || floor::run(&scene, &files))?
+        } else if *law == "two-copies" {
+            best_of(opts.repeat, || {
+                caking::run_two_copies(&scene, &out, &files, TWO_COPIES_LAW)
+            })?
         } else {
             best_of(opts.repeat, || caking::run(&scene, &out, &files, law, *threads))?
         };

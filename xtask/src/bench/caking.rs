@@ -243,6 +243,97 @@ pub fn run(
     .finish())
 }
 
+/// The host's two-core capacity: two one-thread copies of the `law` run at once, each
+/// loaded and built in its own thread, both started at one barrier; each copy's stepping
+/// time is its own, the combined rate 2 N steps over the slower copy's time. Against the
+/// one-thread run of the same law this is what two cores of the host give an
+/// embarrassingly parallel caking job at that moment (the ceiling of a two-thread run's
+/// speed-up, the memory and cache shared as in the two-thread run), so the speed-up column
+/// can be read against the host, not only against 2.
+pub fn run_two_copies(
+    scene: &BenchScene,
+    out: &Path,
+    files: &PackingFiles,
+    law: &str,
+) -> Result<Measurement> {
+    let path = write_scene(scene, out, files, law)?;
+    let loaded = caking_scene::load(&path).map_err(|e| anyhow!("{e}"))?;
+    let start = std::sync::Barrier::new(2);
+    let load_before = loadavg();
+    let total = Instant::now();
+    let cpu = super::process_cpu_seconds();
+    let copies: Vec<Result<(f64, u64, usize)>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..2)
+            .map(|_| {
+                scope.spawn(|| -> Result<(f64, u64, usize)> {
+                    let built = Experiment::new(&loaded, Some(1)).map_err(|e| anyhow!("{e}"));
+                    // Both copies reach the barrier, built or not, so neither waits forever.
+                    start.wait();
+                    let mut experiment = built?;
+                    let t = Instant::now();
+                    let outcome = experiment
+                        .run(&mut Quiet)
+                        .map_err(|e| anyhow!("caking {law}, one of two copies: {e}"))?;
+                    Ok((
+                        t.elapsed().as_secs_f64(),
+                        outcome.steps,
+                        experiment.sim().particles().len(),
+                    ))
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .map(|h| {
+                h.join()
+                    .unwrap_or_else(|_| Err(anyhow!("a copy of {law} panicked")))
+            })
+            .collect()
+    });
+    let cpu_seconds = super::process_cpu_seconds() - cpu;
+    let copies = copies.into_iter().collect::<Result<Vec<_>>>()?;
+    for &(_, steps, _) in &copies {
+        ensure!(
+            steps == scene.steps,
+            "caking {law} (two copies): a copy ran {steps} steps, the bench asked for {}",
+            scene.steps
+        );
+    }
+    let seconds = copies.iter().map(|c| c.0).fold(0.0, f64::max);
+    Ok(Measurement {
+        code: TWO_COPIES.into(),
+        law: law.into(),
+        threads: 2,
+        steps: scene.steps,
+        // Two copies' particles, so that the rate is the pair's combined one.
+        particles: 2 * copies[0].2,
+        seconds,
+        particle_steps_per_s: 0.0,
+        total_seconds: total.elapsed().as_secs_f64(),
+        cpu_seconds,
+        cpu_share: 0.0,
+        particle_steps_per_cpu_s: 0.0,
+        bridges_start: None,
+        bridges_end: None,
+        detail: format!(
+            "two one-thread copies at once: {:.3} s and {:.3} s of stepping",
+            copies[0].0, copies[1].0
+        ),
+        command: format!(
+            "two threads, each: caking-scene load {} + Experiment::new(threads 1) + Experiment::run ({} steps), started together",
+            path.display(),
+            scene.steps
+        ),
+        load_before,
+        load_after: loadavg(),
+        repeats: Vec::new(),
+    }
+    .finish())
+}
+
+/// The code name of [`run_two_copies`]'s row.
+pub const TWO_COPIES: &str = "2 copies";
+
 #[cfg(test)]
 mod tests {
     use caking_capillary::LawKind;
@@ -250,6 +341,26 @@ mod tests {
     use caking_scene::{ContactChoice, WetRule};
 
     use super::*;
+
+    /// The host check runs the scene twice, each copy all its steps, and reports the pair's
+    /// combined work over the slower copy's time.
+    #[test]
+    fn two_copies_run_the_whole_scene_each() {
+        let dir = tempfile::tempdir().expect("a temporary folder");
+        let b = BenchScene {
+            count: 40,
+            steps: 30,
+            ..BenchScene::default()
+        };
+        let files = make_packing(&b, dir.path()).expect("packing");
+        let m = run_two_copies(&b, dir.path(), &files, "toroidal").expect("two copies");
+        assert_eq!(
+            (m.code.as_str(), m.law.as_str(), m.threads, m.steps, m.particles),
+            (TWO_COPIES, "toroidal", 2, 30, 80)
+        );
+        assert!(m.seconds > 0.0 && m.seconds <= m.total_seconds);
+        assert_eq!(m.particle_steps_per_s, 80.0 * 30.0 / m.seconds);
+    }
 
     /// Every run's scene file, written as the bench writes it, loads through caking-scene as
     /// `caking run` loads it, to the bench scene's numbers (the ones the peers receive): the

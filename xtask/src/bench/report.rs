@@ -6,7 +6,7 @@ use std::process::Command;
 use anyhow::{Context, Result};
 use serde_json::json;
 
-use super::caking::PackingFiles;
+use super::caking::{PackingFiles, TWO_COPIES};
 use super::{loadavg, BenchScene, Measurement};
 
 /// The targets: every law at least this many times LIGGGHTS washino on one thread ...
@@ -37,12 +37,18 @@ fn find<'a>(runs: &'a [Measurement], code: &str, law: &str, threads: usize) -> O
         .find(|m| m.code == code && m.law == law && m.threads == threads)
 }
 
-/// Rate of the same code and law on one thread, for the speed-up column.
+/// Rate over that of the same code and law on one thread, for the speed-up column (two
+/// copies: over caking's one-thread run of the law).
 fn speedup(runs: &[Measurement], m: &Measurement) -> Option<f64> {
     if m.threads == 1 {
         return None;
     }
-    find(runs, &m.code, &m.law, 1).map(|one| m.particle_steps_per_s / one.particle_steps_per_s)
+    let code = if m.code == TWO_COPIES {
+        "caking"
+    } else {
+        m.code.as_str()
+    };
+    find(runs, code, &m.law, 1).map(|one| m.particle_steps_per_s / one.particle_steps_per_s)
 }
 
 /// caking's rate over LIGGGHTS's at the same thread / rank count.
@@ -112,6 +118,17 @@ pub fn print_table(runs: &[Measurement]) {
             "floor: the lean hand-written step runs {:.3e} particle-steps/s on one thread; caking washino {} of it",
             f.particle_steps_per_s,
             engine.map_or("not measured".into(), |m| format!("{:.2}", m.particle_steps_per_s / f.particle_steps_per_s))
+        );
+    }
+    if let Some(two) = runs.iter().find(|m| m.code == TWO_COPIES) {
+        let threads = find(runs, "caking", &two.law, 2).and_then(|m| speedup(runs, m));
+        println!(
+            "host: two one-thread copies of {} at once gave {} times one run's rate ({}); caking's two threads {} (the \
+             host's two cores bound a two-thread speed-up; both measured minutes apart, the host's state may move)",
+            two.law,
+            opt(speedup(runs, two), 2),
+            two.detail,
+            opt(threads, 2)
         );
     }
     for law in ["washino", "toroidal", "young-laplace", "tabulated"] {
