@@ -342,10 +342,8 @@ mod tests {
 
     use super::*;
 
-    /// The host check runs the scene twice, each copy all its steps, and reports the pair's
-    /// combined work over the slower copy's time.
-    #[test]
-    fn two_copies_run_the_whole_scene_each() {
+    /// A 40-sphere bench of 30 steps, its packing files in a temporary folder.
+    fn small_bench() -> (tempfile::TempDir, BenchScene, PackingFiles) {
         let dir = tempfile::tempdir().expect("a temporary folder");
         let b = BenchScene {
             count: 40,
@@ -353,6 +351,14 @@ mod tests {
             ..BenchScene::default()
         };
         let files = make_packing(&b, dir.path()).expect("packing");
+        (dir, b, files)
+    }
+
+    /// The host check runs the scene twice, each copy all its steps, and reports the pair's
+    /// combined work over the slower copy's time.
+    #[test]
+    fn two_copies_run_the_whole_scene_each() {
+        let (dir, b, files) = small_bench();
         let m = run_two_copies(&b, dir.path(), &files, "toroidal").expect("two copies");
         assert_eq!(
             (m.code.as_str(), m.law.as_str(), m.threads, m.steps, m.particles),
@@ -368,13 +374,7 @@ mod tests {
     /// contact, friction and capillary numbers; plain steps in one series chunk.
     #[test]
     fn the_written_scene_files_lower_to_the_bench_scenes_numbers() {
-        let dir = tempfile::tempdir().expect("a temporary folder");
-        let b = BenchScene {
-            count: 40,
-            steps: 30,
-            ..BenchScene::default()
-        };
-        let files = make_packing(&b, dir.path()).expect("packing");
+        let (dir, b, files) = small_bench();
         for law in [
             "washino",
             "toroidal",
