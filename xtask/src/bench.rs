@@ -147,8 +147,9 @@ impl BenchScene {
     }
 }
 
-/// One timed run of one code.
-#[derive(Debug, Clone, Serialize)]
+/// One timed run of one code. A code fills what it measured and leaves the rest at `Default` (the rates and the CPU
+/// share are derived by [`Measurement::finish`], the repeats by [`best_of`]).
+#[derive(Debug, Clone, Default, Serialize)]
 pub struct Measurement {
     /// `caking`, `LIGGGHTS` or `YADE`.
     pub code: String,

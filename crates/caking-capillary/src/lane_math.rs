@@ -57,6 +57,17 @@ const ASIN_SERIES: [f64; 22] = {
     c
 };
 
+/// [`ASIN_SERIES`] past its first term: (asin y / y - 1) / y^2 as a series in y^2.
+const ASIN_TAIL: [f64; 21] = {
+    let mut c = [0.0; 21];
+    let mut n = 0;
+    while n < 21 {
+        c[n] = ASIN_SERIES[n + 1];
+        n += 1;
+    }
+    c
+};
+
 /// Sum of c[k] x^k by Estrin's scheme (pairs, then pairs of pairs).
 #[inline(always)]
 fn estrin<const N: usize>(c: &[f64; N], x: f64x4) -> f64x4 {
@@ -109,16 +120,9 @@ pub fn asin_of_sqrt4(q: f64x4) -> f64x4 {
     let small = q.cmp_le(s(0.25));
     let z = small.blend(q, (s(1.0) - y) * s(0.5));
     let t = small.blend(y, z.sqrt());
-    let asin_t = t + t * (z * estrin_tail(z));
+    let asin_t = t + t * (z * estrin(&ASIN_TAIL, z));
     let asin_y = small.blend(asin_t, s(FRAC_PI_2) - s(2.0) * asin_t);
     outside.blend(s(f64::NAN), asin_y)
-}
-
-/// sum_{n >= 1} c_n z^(n - 1) of [`ASIN_SERIES`].
-#[inline(always)]
-fn estrin_tail(z: f64x4) -> f64x4 {
-    let tail: [f64; 21] = std::array::from_fn(|k| ASIN_SERIES[k + 1]);
-    estrin(&tail, z)
 }
 
 #[cfg(test)]

@@ -186,7 +186,7 @@ pub trait Wetting: Send + Sync {
     /// Whether the next [`Wetting::compute`] writes every bridge's evaluation
     /// ([`Wetting::evaluations`]) or only those of the bridges that rupture (the forces are
     /// the same either way). A loop of steps asks for them at its last step only, the one
-    /// observers read after it; the default (and after every loop) is to write them.
+    /// observers read after it; the default (and after every loop, `Simulation::settle`) is to write them.
     fn record_evaluations(&mut self, _record: bool) {}
     /// The force on i of the bridge of candidate pair `k` of the neighbour list the last
     /// [`Wetting::compute`] was given: every bridge is a candidate pair, so the force

@@ -291,7 +291,6 @@ impl Rest {
                 Ok(())
             })
         });
-        sim.wetting.record_evaluations(true);
         sim.settle();
         steps?;
         let ke = sim.particles.kinetic_energy();

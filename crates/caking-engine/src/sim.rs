@@ -436,7 +436,6 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 self.advance_unsettled()
             })
         });
-        self.wetting.record_evaluations(true);
         self.settle();
         result
     }
@@ -448,10 +447,13 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
 
     /// Ends a loop of [`Simulation::advance_unsettled`]: applies the last step's closing
     /// half kick and removes the bridges that ruptured ([`Wetting::settle`]), so that
-    /// velocities and bridges are those of the end of the step.
+    /// velocities and bridges are those of the end of the step; the steps after write the
+    /// bridges' evaluations again (a loop may have asked for them at its last step only,
+    /// [`Wetting::record_evaluations`]).
     pub(crate) fn settle(&mut self) {
         self.finish_kick();
         self.wetting.settle();
+        self.wetting.record_evaluations(true);
     }
 
     /// Applies the last step's closing half kick if it is pending.

@@ -212,11 +212,8 @@ pub fn run(
         steps: scene.steps,
         particles: sim.particles().len(),
         seconds,
-        particle_steps_per_s: 0.0,
         total_seconds: total.elapsed().as_secs_f64(),
         cpu_seconds,
-        cpu_share: 0.0,
-        particle_steps_per_cpu_s: 0.0,
         bridges_start: wet.then_some(before.bridges),
         bridges_end: wet.then_some(after.bridges),
         detail: format!(
@@ -238,7 +235,7 @@ pub fn run(
         ),
         load_before,
         load_after,
-        repeats: Vec::new(),
+        ..Measurement::default()
     }
     .finish())
 }
@@ -308,11 +305,8 @@ pub fn run_two_copies(
         // Two copies' particles, so that the rate is the pair's combined one.
         particles: 2 * copies[0].2,
         seconds,
-        particle_steps_per_s: 0.0,
         total_seconds: total.elapsed().as_secs_f64(),
         cpu_seconds,
-        cpu_share: 0.0,
-        particle_steps_per_cpu_s: 0.0,
         bridges_start: None,
         bridges_end: None,
         detail: format!(
@@ -326,7 +320,7 @@ pub fn run_two_copies(
         ),
         load_before,
         load_after: loadavg(),
-        repeats: Vec::new(),
+        ..Measurement::default()
     }
     .finish())
 }

@@ -103,11 +103,8 @@ pub fn run(scene: &BenchScene, files: &PackingFiles) -> Result<Measurement> {
         steps: scene.steps,
         particles: n,
         seconds,
-        particle_steps_per_s: 0.0,
         total_seconds: seconds,
         cpu_seconds,
-        cpu_share: 0.0,
-        particle_steps_per_cpu_s: 0.0,
         bridges_start: Some(lean.pi.len()),
         bridges_end: None,
         detail: format!(
@@ -119,7 +116,7 @@ pub fn run(scene: &BenchScene, files: &PackingFiles) -> Result<Measurement> {
         command: "xtask bench floor loop (xtask/src/bench/floor.rs)".into(),
         load_before,
         load_after: loadavg(),
-        repeats: Vec::new(),
+        ..Measurement::default()
     }
     .finish())
 }

@@ -243,11 +243,8 @@ fn liggghts(
         steps,
         particles: atoms,
         seconds: secs,
-        particle_steps_per_s: 0.0,
         total_seconds: total,
         cpu_seconds,
-        cpu_share: 0.0,
-        particle_steps_per_cpu_s: 0.0,
         bridges_start: None,
         bridges_end: None,
         detail: format!(
@@ -258,7 +255,7 @@ fn liggghts(
         command: format!("(cd {} && {})", dir.display(), shell_line(&argv)),
         load_before,
         load_after,
-        repeats: Vec::new(),
+        ..Measurement::default()
     }
     .finish())
 }
@@ -318,11 +315,8 @@ fn yade(
         steps: num("steps")? as u64,
         particles: num("bodies")? as usize,
         seconds: num("seconds")?,
-        particle_steps_per_s: 0.0,
         total_seconds: total,
         cpu_seconds,
-        cpu_share: 0.0,
-        particle_steps_per_cpu_s: 0.0,
         bridges_start: count("bridges_start"),
         bridges_end: count("bridges_end"),
         detail: format!(
@@ -335,7 +329,7 @@ fn yade(
         command: format!("(cd {} && {})", dir.display(), shell_line(&argv)),
         load_before,
         load_after,
-        repeats: Vec::new(),
+        ..Measurement::default()
     }
     .finish())
 }
