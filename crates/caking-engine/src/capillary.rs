@@ -675,6 +675,35 @@ mod tests {
         assert!(narrowed.wetting().bridges().len() > 300);
     }
 
+    /// A step whose moved particles bring no new pair within reach keeps the list
+    /// ([`NeighbourList::covers`]): a run with that check has the bits of one that
+    /// rebuilds whenever a particle moves beyond half the skin, with fewer builds.
+    #[test]
+    fn checking_the_moved_particles_gives_the_bits_of_rebuilding() {
+        let mut checked = wet_rev();
+        let mut rebuilt = wet_rev();
+        rebuilt.neighbours.check_moved = false;
+        type Rev = Simulation<Composed<LinearSpringDashpot, Coulomb>, CapillaryStage<Toroidal>>;
+        let bits = |sim: &Rev| -> Vec<[u64; 9]> {
+            let p = &sim.particles;
+            (0..p.len())
+                .map(|i| {
+                    let (x, v, f) = (p.position[i], p.velocity[i], p.force[i]);
+                    [x.x, x.y, x.z, v.x, v.y, v.z, f.x, f.y, f.z].map(f64::to_bits)
+                })
+                .collect()
+        };
+        for _ in 0..8 {
+            checked.run(100).unwrap();
+            rebuilt.run(100).unwrap();
+            assert_eq!(bits(&checked), bits(&rebuilt), "at step {}", checked.step);
+            assert_eq!(checked.wetting().ruptures(), rebuilt.wetting().ruptures());
+        }
+        let (a, b) = (checked.neighbours.builds, rebuilt.neighbours.builds);
+        assert!(b > 5, "the case must rebuild: {b} builds");
+        assert!(a < b, "checked {a} builds, rebuilt {b}");
+    }
+
     /// A loop of steps writes the bridges' evaluations at its last step only (and those of
     /// the bridges that rupture): after it they are those of a loop of single steps, which
     /// writes them at every step, bit for bit, ruptured bridges included.

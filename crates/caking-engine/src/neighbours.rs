@@ -1,5 +1,5 @@
-//! Pair search: a cell list builds a Verlet list of candidate pairs, rebuilt only when some
-//! particle has moved more than half the skin since the last build.
+//! Pair search: a cell list builds a Verlet list of candidate pairs, rebuilt only when a
+//! pair within reach is missing from it.
 //!
 //! A pair (i < j) is listed when |x_j - x_i| < R_i + R_j + range + skin, where `range` is
 //! the largest interaction gap any enabled stage reports (contact: 0; capillary
@@ -10,10 +10,54 @@
 //! with the pair's contact force. The
 //! list is sorted by (i, j); a per-particle adjacency (CSR) lets forces be summed per
 //! particle in a fixed order (determinism).
+//!
+//! A pair missing from the list was more than the skin apart at the build, so it can come
+//! within reach only once one of its particles has moved more than half the skin. The step's
+//! drift notes those particles ([`NeighbourList::note_moved`]); while they are few, the list
+//! checks their pairs one by one ([`NeighbourList::covers`]: every pair within reach of a
+//! moved particle is listed), and a build is due only when one is missing or too many
+//! particles moved. In the seed's REV a few fast particles cross half the skin long before
+//! the rest (at the builds, the tenth-fastest particle has moved 2-27 % of the skin), so
+//! most of those builds would list the same interacting pairs. A pair that is listed but
+//! out of reach carries a zero force and a cleared history, so the forces do not depend on
+//! when the builds happen.
+
+use std::sync::atomic::{AtomicU32, AtomicUsize, Ordering};
 
 use crate::domain::Domain;
 use crate::exec::Exec;
 use crate::vec3::Vec3;
+
+mod grid;
+use grid::{cell_index, Grid, Stencil};
+
+/// Most particles beyond half the skin whose pairs a list checks one by one
+/// ([`NeighbourList::covers`]) before it asks for a build instead.
+pub const MOST_MOVED: usize = 128;
+
+/// The particles that moved more than half the skin since the last build, as the drift
+/// notes them (from any thread): the first [`MOST_MOVED`] of them, and how many in all.
+#[derive(Debug)]
+struct Moved {
+    count: AtomicUsize,
+    ids: Vec<AtomicU32>,
+}
+
+impl Default for Moved {
+    fn default() -> Self {
+        Moved {
+            count: AtomicUsize::new(0),
+            ids: (0..MOST_MOVED).map(|_| AtomicU32::new(0)).collect(),
+        }
+    }
+}
+
+impl Clone for Moved {
+    /// A fresh record: what a step noted is read in that step.
+    fn clone(&self) -> Self {
+        Moved::default()
+    }
+}
 
 /// Per-particle incidence lists of a pair list: for particle `p`, entries
 /// `entries[start[p]..start[p + 1]]`, each `2 * pair + side` (side 0: p is the pair's i).
@@ -88,6 +132,12 @@ pub struct NeighbourList {
     chunks: Vec<Vec<(u32, u32)>>,
     merged: Vec<(u32, u32)>,
     grid: Grid,
+    moved: Moved,
+    /// The moved particles [`NeighbourList::covers`] checks, sorted (reused storage).
+    moved_ids: Vec<u32>,
+    /// Whether a step's moved particles are checked pair by pair ([`NeighbourList::covers`])
+    /// before a build; off, any particle beyond half the skin asks for one.
+    pub(crate) check_moved: bool,
 }
 
 impl NeighbourList {
@@ -105,6 +155,9 @@ impl NeighbourList {
             chunks: Vec::new(),
             merged: Vec::new(),
             grid: Grid::default(),
+            moved: Moved::default(),
+            moved_ids: Vec::new(),
+            check_moved: true,
         }
     }
 
@@ -139,6 +192,85 @@ impl NeighbourList {
             Some(&r) => domain.min_image(x - r).norm2() > 0.25 * self.skin * self.skin,
             None => false,
         }
+    }
+
+    /// Forgets the particles noted by [`NeighbourList::note_moved`]: a step's drift starts
+    /// from none.
+    pub fn clear_moved(&mut self) {
+        *self.moved.count.get_mut() = 0;
+    }
+
+    /// Notes that particle `i` moved more than half the skin since the last build (from any
+    /// thread; [`NeighbourList::moved_far`] says when).
+    #[inline(always)]
+    pub fn note_moved(&self, i: usize) {
+        let k = self.moved.count.fetch_add(1, Ordering::Relaxed);
+        if k < MOST_MOVED {
+            self.moved.ids[k].store(i as u32, Ordering::Relaxed);
+        }
+    }
+
+    /// Whether the list holds every pair now within reach (|x_j - x_i| < R_i + R_j +
+    /// [`NeighbourList::build_range`]), given that only the particles noted since the last
+    /// [`NeighbourList::clear_moved`] moved more than half the skin since the build: false
+    /// when more than [`MOST_MOVED`] did, or when [`NeighbourList::check_moved`] is off and
+    /// one did. A pair of two unmoved particles was listed (it was within reach plus the
+    /// skin at the build). A moved particle's partner that did not move was, at the build,
+    /// within reach plus half the skin of the moved particle's position now, so in one of
+    /// the cells around the cell of that position (a cell is at least the largest reach
+    /// plus the skin long); two moved particles are compared directly.
+    pub fn covers(&mut self, domain: &Domain, positions: &[Vec3], radius: &[f64]) -> bool {
+        let noted = *self.moved.count.get_mut();
+        if noted == 0 {
+            return true;
+        }
+        if noted > MOST_MOVED
+            || !self.check_moved
+            || !self.grid.covers_reach(self.build_range + 0.5 * self.skin)
+        {
+            return false;
+        }
+        self.moved_ids.clear();
+        self.moved_ids
+            .extend(self.moved.ids[..noted].iter_mut().map(|id| *id.get_mut()));
+        self.moved_ids.sort_unstable();
+        let moved = &self.moved_ids;
+        // A margin of a thousandth of the skin: a pair at the edge of reach asks for a build.
+        let margin = 1e-3 * self.skin;
+        let within = |i: usize, j: usize| {
+            let reach = radius[i] + radius[j] + self.build_range + margin;
+            domain.min_image(positions[j] - positions[i]).norm2() < reach * reach
+        };
+        let listed = |i: usize, j: usize| {
+            let (a, b) = (i.min(j) as u32, i.max(j) as u32);
+            self.adjacency
+                .of(a as usize)
+                .iter()
+                .any(|&e| self.pairs[(e >> 1) as usize] == (a, b))
+        };
+        let g = &self.grid;
+        for (m, &i) in moved.iter().enumerate() {
+            let i = i as usize;
+            for &j in &moved[m + 1..] {
+                if within(i, j as usize) && !listed(i, j as usize) {
+                    return false;
+                }
+            }
+            let c = g.cell_of(domain, positions[i]);
+            for &cc in g.around[27 * c..27 * c + 27]
+                .iter()
+                .take_while(|&&cc| cc != u32::MAX)
+            {
+                let (lo, hi) = (g.start[cc as usize] as usize, g.start[cc as usize + 1] as usize);
+                for &j in &g.members[lo..hi] {
+                    let j = j as usize;
+                    if j != i && moved.binary_search(&(j as u32)).is_err() && within(i, j) && !listed(i, j) {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
     }
 
     /// Whether the last build had `n` particles (else a rebuild is due).
@@ -185,26 +317,20 @@ impl NeighbourList {
         for a in 0..3 {
             dims[a] = ((len[a] / cell_min).floor() as usize).clamp(1, 1 << 10);
         }
-        let scale = [
-            dims[0] as f64 / len[0],
-            dims[1] as f64 / len[1],
-            dims[2] as f64 / len[2],
-        ];
-        let cell_of = |p: Vec3| -> [usize; 3] {
-            let mut c = [0usize; 3];
-            for a in 0..3 {
-                let f = (p[a] - domain.min[a]) * scale[a];
-                // `as` truncates towards zero (= floor for f >= 0) and saturates (NaN -> 0).
-                c[a] = if f > 0.0 { (f as usize).min(dims[a] - 1) } else { 0 };
-            }
-            c
-        };
         let ncell = dims[0] * dims[1] * dims[2];
-        let flat = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
         let g = &mut self.grid;
+        g.dims = dims;
+        g.scale = [0, 1, 2].map(|a| dims[a] as f64 / len[a]);
+        g.side = [0, 1, 2].map(|a| len[a] / dims[a] as f64);
+        g.r_max = r_max;
         // Counting sort of particles into cells.
         g.cell.clear();
-        g.cell.extend(positions.iter().map(|&p| flat(cell_of(p)) as u32));
+        let scale = g.scale;
+        g.cell.extend(
+            positions
+                .iter()
+                .map(|&p| cell_index(dims, scale, domain, p) as u32),
+        );
         g.start.clear();
         g.start.resize(ncell + 1, 0);
         for &c in &g.cell {
@@ -276,6 +402,7 @@ impl NeighbourList {
         self.adjacency.rebuild(n, &self.pairs);
         self.reference.clear();
         self.reference.extend_from_slice(positions);
+        self.clear_moved();
         self.builds += 1;
     }
 
@@ -302,134 +429,6 @@ fn union_into(pairs: &mut Vec<(u32, u32)>, keep: &[(u32, u32)], scratch: &mut Ve
     scratch.extend_from_slice(&pairs[a..]);
     scratch.extend_from_slice(&keep[b..]);
     std::mem::swap(pairs, scratch);
-}
-
-/// The cell grid of one build, in the form the pair search reads.
-struct Stencil<'a> {
-    members: &'a [u32],
-    start: &'a [u32],
-    around: &'a [u32],
-    cell: &'a [u32],
-    sorted: &'a [(Vec3, f64)],
-    extra: f64,
-}
-
-impl Stencil<'_> {
-    /// Appends to `out` the pairs (i, j), j > i, of particle i (at `pi`, radius `ri`) with
-    /// the particles of the cells around its own within reach, cell by cell; `sep(x_j -
-    /// x_i, e)` is the separation of a partner found through entry `e` of the table.
-    #[inline(always)]
-    fn collect<S: Fn(Vec3, usize) -> Vec3>(
-        &self,
-        i: usize,
-        pi: Vec3,
-        ri: f64,
-        out: &mut Vec<(u32, u32)>,
-        sep: S,
-    ) {
-        let c = self.cell[i] as usize;
-        for (s, &cc) in self.around[27 * c..27 * c + 27].iter().enumerate() {
-            if cc == u32::MAX {
-                break;
-            }
-            let cc = cc as usize;
-            let (lo, hi) = (self.start[cc] as usize, self.start[cc + 1] as usize);
-            // Members of a cell are in increasing index order.
-            for (&j, &(pj, rj)) in self.members[lo..hi].iter().zip(&self.sorted[lo..hi]) {
-                if j as usize <= i {
-                    continue;
-                }
-                let reach = ri + rj + self.extra;
-                if sep(pj - pi, 27 * c + s).norm2() < reach * reach {
-                    out.push((i as u32, j));
-                }
-            }
-        }
-    }
-}
-
-/// Reused storage of the cell grid.
-#[derive(Debug, Clone, Default)]
-struct Grid {
-    cell: Vec<u32>,
-    start: Vec<u32>,
-    fill: Vec<u32>,
-    members: Vec<u32>,
-    around: Vec<u32>,
-    /// Per entry of `around`, the periods w (-1, 0 or 1 per axis) its offset crosses, as
-    /// (w_x + 1) + 3 (w_y + 1) + 9 (w_z + 1): the image of that cell's particles next to
-    /// the cell is x + w L.
-    around_wrap: Vec<u8>,
-    /// The cell counts and periodic axes `around` was made for.
-    around_for: Option<([usize; 3], [bool; 3])>,
-    sorted: Vec<(Vec3, f64)>,
-}
-
-impl Grid {
-    /// Makes `around`, the neighbour cells of every cell of a grid of `dims` cells
-    /// (wrapping along the `periodic` axes), deduplicated (a periodic axis with fewer than
-    /// 3 cells would list a cell twice) and padded with u32::MAX to 27; kept while the grid
-    /// stays the same (in a fixed box, every build).
-    fn refresh_around(&mut self, dims: [usize; 3], periodic: [bool; 3]) {
-        if self.around_for == Some((dims, periodic)) {
-            return;
-        }
-        let flat = |c: [usize; 3]| (c[2] * dims[1] + c[1]) * dims[0] + c[0];
-        let ncell = dims[0] * dims[1] * dims[2];
-        self.around.clear();
-        self.around.resize(27 * ncell, u32::MAX);
-        self.around_wrap.clear();
-        self.around_wrap.resize(27 * ncell, 13);
-        for cz in 0..dims[2] {
-            for cy in 0..dims[1] {
-                for cx in 0..dims[0] {
-                    let c = [cx, cy, cz];
-                    let mut row: Vec<(u32, u8)> = Vec::with_capacity(27);
-                    for dz in -1i64..=1 {
-                        for dy in -1i64..=1 {
-                            for dx in -1i64..=1 {
-                                let d = [dx, dy, dz];
-                                let mut cc = [0usize; 3];
-                                let mut wrap = [0i8; 3];
-                                let mut ok = true;
-                                for a in 0..3 {
-                                    let v = c[a] as i64 + d[a];
-                                    let m = dims[a] as i64;
-                                    if v < 0 || v >= m {
-                                        if periodic[a] {
-                                            cc[a] = v.rem_euclid(m) as usize;
-                                            // Below the first cell: the image of the last
-                                            // cell's particles is one period down.
-                                            wrap[a] = if v < 0 { -1 } else { 1 };
-                                        } else {
-                                            ok = false;
-                                        }
-                                    } else {
-                                        cc[a] = v as usize;
-                                    }
-                                }
-                                if ok {
-                                    let code = (wrap[0] + 1) + 3 * (wrap[1] + 1) + 9 * (wrap[2] + 1);
-                                    row.push((flat(cc) as u32, code as u8));
-                                }
-                            }
-                        }
-                    }
-                    // Sorted by cell and deduplicated (a periodic axis of fewer than 3 cells
-                    // reaches a cell by two offsets; such a grid takes the minimum image, so
-                    // the offset kept does not matter).
-                    row.sort_unstable_by_key(|e| e.0);
-                    row.dedup_by_key(|e| e.0);
-                    let base = 27 * flat(c);
-                    for (k, &(cell, wrap)) in row.iter().enumerate() {
-                        self.around[base + k] = cell;
-                        self.around_wrap[base + k] = wrap;
-                    }
-                }
-            }
-        }
-        self.around_for = Some((dims, periodic));
-    }
 }
 
 /// As [`carry_over`], into `out` (cleared first; its storage is reused).
@@ -609,6 +608,119 @@ mod tests {
         expected.push((0, 499));
         expected.sort();
         assert_eq!(list.pairs, expected);
+    }
+
+    /// [`NeighbourList::covers`] says whether every pair now within reach is listed, as
+    /// brute force finds it, after a few particles moved beyond half the skin: towards a
+    /// new partner that did not move, towards another moved particle, across a periodic
+    /// face, and without meeting anyone; and it asks for a build when more than
+    /// [`MOST_MOVED`] particles moved or the check is off.
+    #[rstest::rstest]
+    #[case::periodic([true; 3])]
+    #[case::open([false; 3])]
+    fn the_moved_particles_check_agrees_with_brute_force(#[case] periodic: [bool; 3]) {
+        let boundary = periodic.map(|p| if p { Boundary::Periodic } else { Boundary::Open });
+        let side = 12.0;
+        let domain = Domain::cube(side, boundary).unwrap();
+        let mut next = uniform(4242);
+        let x0: Vec<Vec3> = (0..600)
+            .map(|_| Vec3::new(next() * side, next() * side, next() * side))
+            .collect();
+        let r: Vec<f64> = (0..x0.len()).map(|_| 0.3 + 0.2 * next()).collect();
+        let exec = Exec::new(1).unwrap();
+        let (range, skin) = (0.0, 0.2);
+        let reach_listed = |list: &NeighbourList, x: &[Vec3]| -> bool {
+            let within = brute_force(&domain, x, &r, range);
+            within.iter().all(|p| list.pairs.binary_search(p).is_ok())
+        };
+        // Moves particles (by steps of 0.15 of the skin, so several steps go beyond half of
+        // it) towards targets, notes the ones beyond half the skin, and compares
+        // the check with brute force at every step.
+        let mut agreements = [0usize; 2];
+        let mut trial = |targets: &[(usize, Vec3)], expect_missing: bool| {
+            let mut list = NeighbourList::new(range, skin);
+            list.build(&exec, &domain, &x0, &r, &[]);
+            let mut x = x0.clone();
+            let mut went_missing = false;
+            for _ in 0..400 {
+                list.clear_moved();
+                for &(i, target) in targets {
+                    let d = domain.min_image(target - x[i]);
+                    let step = 0.15 * skin;
+                    if d.norm() > step {
+                        x[i] = domain.wrap(x[i] + d * (step / d.norm()));
+                    }
+                }
+                let mut moved = false;
+                for (i, &xi) in x.iter().enumerate() {
+                    if list.moved_far(&domain, i, xi) {
+                        list.note_moved(i);
+                        moved = true;
+                    }
+                }
+                let covers = list.covers(&domain, &x, &r);
+                let truth = reach_listed(&list, &x);
+                assert_eq!(
+                    covers || !moved,
+                    truth || !moved,
+                    "the check and brute force differ"
+                );
+                assert!(!covers || truth, "a pair within reach is missing");
+                agreements[usize::from(covers)] += 1;
+                if !truth {
+                    went_missing = true;
+                    break;
+                }
+            }
+            assert_eq!(went_missing, expect_missing);
+        };
+        // Particle 0 towards particle 1 (which does not move): they meet.
+        let towards = |i: usize, j: usize| (i, x0[j]);
+        trial(&[towards(0, 1)], true);
+        // Two particles 1.2 to 2 skins apart towards the point between them: they meet each
+        // other, each beyond half the skin.
+        let gap = |i: usize, j: usize| domain.min_image(x0[j] - x0[i]).norm() - r[i] - r[j];
+        let (a, b) = (0..x0.len())
+            .flat_map(|i| (i + 1..x0.len()).map(move |j| (i, j)))
+            .find(|&(i, j)| (1.2 * skin..2.0 * skin).contains(&gap(i, j)))
+            .expect("some pair is that far apart");
+        let midpoint = domain.wrap(x0[a] + domain.min_image(x0[b] - x0[a]) * 0.5);
+        trial(&[(a, midpoint), (b, midpoint)], true);
+        // A particle that moves by 1.5 skins into empty space and stops.
+        let empty = (0..x0.len())
+            .find(|&i| {
+                let away = domain.wrap(x0[i] + Vec3::new(1.5 * skin, 0.0, 0.0));
+                (0..x0.len())
+                    .all(|j| j == i || domain.min_image(x0[j] - away).norm() > r[i] + r[j] + 3.0 * skin)
+            })
+            .expect("some particle has room");
+        trial(
+            &[(empty, domain.wrap(x0[empty] + Vec3::new(1.5 * skin, 0.0, 0.0)))],
+            false,
+        );
+        if periodic[0] {
+            // Across the face x = 0: a particle near it towards one near the far face.
+            let near = |f: &dyn Fn(f64) -> bool| (0..x0.len()).find(|&i| f(x0[i].x)).unwrap();
+            let (a, b) = (near(&|x| x < 0.6), near(&|x| x > side - 0.6));
+            trial(&[(a, x0[b])], true);
+        }
+        assert!(
+            agreements[0] > 0 && agreements[1] > 0,
+            "both answers seen: {agreements:?}"
+        );
+        // Too many moved particles, or the check off: a build.
+        let mut list = NeighbourList::new(range, skin);
+        list.build(&exec, &domain, &x0, &r, &[]);
+        for i in 0..=MOST_MOVED {
+            list.note_moved(i);
+        }
+        assert!(!list.covers(&domain, &x0, &r));
+        list.clear_moved();
+        assert!(list.covers(&domain, &x0, &r), "nothing moved");
+        list.note_moved(7);
+        assert!(list.covers(&domain, &x0, &r), "noted, but in place");
+        list.check_moved = false;
+        assert!(!list.covers(&domain, &x0, &r));
     }
 
     #[test]

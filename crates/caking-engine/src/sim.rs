@@ -473,10 +473,11 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
     pub(crate) fn advance_unsettled(&mut self) -> Result<(), EngineError> {
         let dt = self.dt;
         let pending = std::mem::take(&mut self.kick_pending);
+        self.neighbours.clear_moved();
         let (kick, velocity, angular_velocity, position) = Kick::split(&mut self.particles);
         let (domain, neighbours) = (&self.domain, &self.neighbours);
         // One pass: the last step's closing half kick if pending, this step's opening one,
-        // the drift, and whether some particle moved far enough for a neighbour rebuild.
+        // the drift, and which particles moved far enough for the list to check their pairs.
         let moved_far = std::sync::atomic::AtomicBool::new(false);
         self.exec.for_each_mut3(
             velocity,
@@ -491,6 +492,7 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 *x = domain.wrap(*x + *v * dt);
                 if neighbours.moved_far(domain, i, *x) {
                     moved_far.store(true, std::sync::atomic::Ordering::Relaxed);
+                    neighbours.note_moved(i);
                 }
             },
         );
@@ -588,10 +590,20 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
     }
 
     /// [`Simulation::compute_forces`], where `moved_far` says whether the step's drift moved
-    /// some particle far enough for a rebuild (`None`: not known, check).
+    /// some particle more than half the skin (it noted them in the list, which then checks
+    /// their pairs: [`NeighbourList::covers`]); `None`: not known, any such particle asks
+    /// for a rebuild.
     fn forces(&mut self, moved_far: Option<bool>) -> Result<(), EngineError> {
         let rebuild = match moved_far {
-            Some(moved) => moved || !self.neighbours.has_reference_for(self.particles.len()),
+            Some(moved) => {
+                !self.neighbours.has_reference_for(self.particles.len())
+                    || (moved
+                        && !self.neighbours.covers(
+                            &self.domain,
+                            &self.particles.position,
+                            &self.particles.radius,
+                        ))
+            }
             None => self
                 .neighbours
                 .needs_rebuild(&self.exec, &self.domain, &self.particles.position),
