@@ -381,7 +381,9 @@ impl TangentialModel for Coulomb {
         let mag2 = f.norm2();
         if mag2 > limit * limit {
             f *= limit / mag2.sqrt();
-            d = -(f / kt);
+            // Times 1 / K_t, not over K_t: one division for the three components (and
+            // none per pair where K_t is the same for all, the linear spring).
+            d = -(f * (1.0 / kt));
         }
         *history = d;
         f
@@ -414,7 +416,7 @@ impl TangentialModel for Coulomb {
         let sliding = greater(mag2, limit * limit);
         let slid = f * (limit / mag2.sqrt());
         let f = Vec3x4::select(sliding, slid, f);
-        let d = Vec3x4::select(sliding, -(slid / kt), d);
+        let d = Vec3x4::select(sliding, -(slid * (Lanes::splat(1.0) / kt)), d);
         *history = d.lanes();
         f
     }
