@@ -377,11 +377,20 @@ pub(crate) enum Form {
 pub struct Prepared {
     rupture_gap: f64,
     form: Form,
+    /// The force at gap +0.0, the form's own answer there, kept: most bridges of a settled
+    /// REV join touching spheres, whose gap the engine gives as +0.0.
+    at_contact: Option<f64>,
 }
 
 impl Prepared {
     pub(crate) fn new(rupture_gap: f64, form: Form) -> Self {
-        Self { rupture_gap, form }
+        let mut prepared = Self {
+            rupture_gap,
+            form,
+            at_contact: None,
+        };
+        prepared.at_contact = prepared.evaluated(0.0);
+        prepared
     }
 
     /// The rupture gap s_c [m], identical to the law's [`crate::BridgeLaw::rupture_gap`]
@@ -398,6 +407,16 @@ impl Prepared {
     /// bridge is kept.
     #[inline(always)]
     pub fn force(&self, gap: f64) -> Option<f64> {
+        // +0.0 exactly (its bits are zero): the kept answer, the same bits.
+        if gap.to_bits() == 0 {
+            return self.at_contact;
+        }
+        self.evaluated(gap)
+    }
+
+    /// [`Prepared::force`] computed by the form.
+    #[inline(always)]
+    fn evaluated(&self, gap: f64) -> Option<f64> {
         if gap > self.rupture_gap {
             return None;
         }
@@ -406,13 +425,13 @@ impl Prepared {
 
     /// Replaces the force at contact (gap 0) by `force` [N], keeping the rest.
     pub fn with_contact_force(self, force: f64) -> Self {
-        Self {
-            rupture_gap: self.rupture_gap,
-            form: Form::AtContact {
+        Self::new(
+            self.rupture_gap,
+            Form::AtContact {
                 inner: Box::new(self.form),
                 force,
             },
-        }
+        )
     }
 
     /// The interpolant behind this form, where it has one (toroidal, exact).

@@ -23,6 +23,11 @@ impl Prepared {
     /// has ruptured, as [`Prepared::force`]'s.
     #[inline(always)]
     pub fn force4(&self, gap: [f64; LANES]) -> Option<[Option<f64>; LANES]> {
+        // Four bridges of touching spheres (their gaps +0.0 exactly; in a settled REV four
+        // in ten groups): the kept answer at contact, the same bits as the form's.
+        if gap.iter().all(|g| g.to_bits() == 0) {
+            return Some([self.at_contact; LANES]);
+        }
         let rupture = self.rupture_gap;
         match &self.form {
             Form::Zero => Some(gap.map(|s| (s <= rupture).then_some(0.0))),
@@ -183,19 +188,24 @@ mod tests {
         four_lanes_match_one_at_a_time("tabulated", volume_star, contact_angle);
     }
 
-    /// [`Prepared::force4`] against [`Prepared::force`] lane by lane, bit for bit, for a
-    /// bridge of radii R and 1.1 R, volume `volume_star` R^3.
-    fn four_lanes_match_one_at_a_time(law: &str, volume_star: f64, contact_angle: f64) {
-        let kind: LawKind = law.parse().unwrap();
-        let law = AnyLaw::new(kind);
-        let spec = BridgeSpec {
+    /// The fixed inputs of a bridge of radii R and 1.1 R, volume `volume_star` R^3.
+    fn spec(volume_star: f64, contact_angle: f64) -> BridgeSpec {
+        BridgeSpec {
             radius1: R,
             radius2: 1.1 * R,
             volume: volume_star * R * R * R,
             contact_angle,
             surface_tension: 0.072,
-        };
-        let prepared = law.prepare(&spec).unwrap();
+        }
+    }
+
+    /// [`Prepared::force4`] against [`Prepared::force`] lane by lane, bit for bit, for
+    /// [`spec`]'s bridge.
+    fn four_lanes_match_one_at_a_time(law: &str, volume_star: f64, contact_angle: f64) {
+        let kind: LawKind = law.parse().unwrap();
+        let prepared = AnyLaw::new(kind)
+            .prepare(&spec(volume_star, contact_angle))
+            .unwrap();
         let g = gaps(prepared.rupture_gap().min(R));
         // Groups of consecutive gaps (lanes on one piece of an interpolant or on two), and
         // four lanes at each gap (one piece).
@@ -211,6 +221,52 @@ mod tests {
                     four[l]
                 );
             }
+        }
+    }
+
+    /// The answer kept for gap +0.0 is the one the form computes there, for every law and
+    /// for a form whose contact value a peer's rule replaces; -0.0 and the smallest gap
+    /// take the form's computation; four lanes at +0.0 answer it too.
+    #[rstest]
+    fn the_kept_contact_answer_is_the_forms_own(
+        #[values(1e-4, 2.56e-3)] volume_star: f64,
+        #[values(0.0, 0.35)] contact_angle: f64,
+        #[values(false, true)] replaced: bool,
+    ) {
+        for kind in LawKind::ALL {
+            kept_contact_answer(kind, volume_star, contact_angle, replaced);
+        }
+    }
+
+    fn kept_contact_answer(kind: LawKind, volume_star: f64, contact_angle: f64, replaced: bool) {
+        let mut prepared = AnyLaw::new(kind)
+            .prepare(&spec(volume_star, contact_angle))
+            .unwrap();
+        if replaced {
+            prepared = prepared.with_contact_force(1.25e-7);
+        }
+        let computed = prepared.evaluated(0.0);
+        assert!(computed.is_some(), "{kind}: a bridge at contact has a force");
+        assert_eq!(
+            prepared.force(0.0).map(f64::to_bits),
+            computed.map(f64::to_bits),
+            "{kind}"
+        );
+        assert_eq!(
+            prepared
+                .force4([0.0; LANES])
+                .unwrap()
+                .map(|f| f.map(f64::to_bits)),
+            [computed.map(f64::to_bits); LANES]
+        );
+        for gap in [-0.0, f64::from_bits(1)] {
+            assert_eq!(
+                prepared.force(gap).map(f64::to_bits),
+                prepared.evaluated(gap).map(f64::to_bits)
+            );
+        }
+        if replaced {
+            assert_eq!(prepared.force(0.0), Some(1.25e-7));
         }
     }
 }
