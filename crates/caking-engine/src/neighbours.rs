@@ -224,9 +224,13 @@ impl NeighbourList {
         if noted == 0 {
             return true;
         }
+        // A margin of a thousandth of the skin: a pair at the edge of reach asks for a build.
+        let margin = 1e-3 * self.skin;
         if noted > MOST_MOVED
             || !self.check_moved
-            || !self.grid.covers_reach(self.build_range + 0.5 * self.skin)
+            || !self
+                .grid
+                .covers_reach(self.build_range + margin + 0.5 * self.skin)
         {
             return false;
         }
@@ -235,8 +239,6 @@ impl NeighbourList {
             .extend(self.moved.ids[..noted].iter_mut().map(|id| *id.get_mut()));
         self.moved_ids.sort_unstable();
         let moved = &self.moved_ids;
-        // A margin of a thousandth of the skin: a pair at the edge of reach asks for a build.
-        let margin = 1e-3 * self.skin;
         let within = |i: usize, j: usize| {
             let reach = radius[i] + radius[j] + self.build_range + margin;
             domain.min_image(positions[j] - positions[i]).norm2() < reach * reach
