@@ -174,14 +174,15 @@ impl Exec {
     /// `first_of(k0)..first_of(k1)` (`first_of` non-decreasing, `first_of(0) = 0`,
     /// `first_of(n)` its length). The pass over the candidate pairs uses it to write each
     /// pair's outputs and each of its bridges' in one loop. Serial: one block,
-    /// `f(0, first, 0, second)`.
+    /// `f(0, first, 0, second)`. `f` is `Copy` (a closure of shared references and
+    /// values), so that each thread calls its own copy.
     #[inline]
     pub fn for_each_block_with<P, Q, G, F>(&self, first: P, second: Q, first_of: G, f: F)
     where
         P: Blocks,
         Q: Blocks,
         G: Fn(usize) -> usize,
-        F: Fn(usize, P, usize, Q) + Sync + Send,
+        F: Fn(usize, P, usize, Q) + Sync + Send + Copy,
     {
         match &self.pool {
             Some(pool) if first.len() >= SERIAL_BELOW => {
@@ -202,12 +203,18 @@ impl Exec {
                     m0 = m1;
                 }
                 pool.broadcast(|ctx| {
+                    // A copy of `f` on this thread's stack: called through the shared
+                    // reference, the pass reloaded its captured slices and constants after
+                    // every store to its outputs (they might have aliased), and one thread
+                    // ran a whole pass in 1.72-2.20 s inside the pool against 1.13 s outside
+                    // it; with the copy, 1.33 s.
+                    let own = f;
                     let part = parts[ctx.index()]
                         .lock()
                         .unwrap_or_else(|e| e.into_inner())
                         .take();
                     if let Some((k0, block_p, m0, block_q)) = part {
-                        f(k0, block_p, m0, block_q);
+                        own(k0, block_p, m0, block_q);
                     }
                 });
             }
