@@ -204,10 +204,10 @@ impl Exec {
                 }
                 pool.broadcast(|ctx| {
                     // A copy of `f` on this thread's stack: called through the shared
-                    // reference, the pass reloaded its captured slices and constants after
-                    // every store to its outputs (they might have aliased), and one thread
-                    // ran a whole pass in 1.72-2.20 s inside the pool against 1.13 s outside
-                    // it; with the copy, 1.33 s.
+                    // reference, one thread ran a whole pass in 1.72-2.20 s inside the pool
+                    // against 1.13 s outside it, with the copy in 1.33 s (presumably the
+                    // captured slices and constants were reloaded after each store to the
+                    // outputs, which they might have aliased).
                     let own = f;
                     let part = parts[ctx.index()]
                         .lock()
