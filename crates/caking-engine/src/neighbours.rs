@@ -200,6 +200,11 @@ impl NeighbourList {
         *self.moved.count.get_mut() = 0;
     }
 
+    /// Whether some particle was noted since the last [`NeighbourList::clear_moved`].
+    pub fn moved_any(&mut self) -> bool {
+        *self.moved.count.get_mut() > 0
+    }
+
     /// Notes that particle `i` moved more than half the skin since the last build (from any
     /// thread; [`NeighbourList::moved_far`] says when).
     #[inline(always)]

@@ -478,7 +478,6 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         let (domain, neighbours) = (&self.domain, &self.neighbours);
         // One pass: the last step's closing half kick if pending, this step's opening one,
         // the drift, and which particles moved far enough for the list to check their pairs.
-        let moved_far = std::sync::atomic::AtomicBool::new(false);
         self.exec.for_each_mut3(
             velocity,
             angular_velocity,
@@ -491,7 +490,6 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
                 kick.apply(i, 0.5 * dt, v, w);
                 *x = domain.wrap(*x + *v * dt);
                 if neighbours.moved_far(domain, i, *x) {
-                    moved_far.store(true, std::sync::atomic::Ordering::Relaxed);
                     neighbours.note_moved(i);
                 }
             },
@@ -501,7 +499,8 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
         }
         self.step += 1;
         self.time += dt;
-        self.forces(Some(moved_far.into_inner()))?;
+        let moved_far = self.neighbours.moved_any();
+        self.forces(Some(moved_far))?;
         if self.energy.is_some() {
             self.account_work();
         }
