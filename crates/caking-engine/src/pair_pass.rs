@@ -279,10 +279,12 @@ impl<C: ContactLaw> PairPass for ContactPass<'_, C> {
                     if C::DISTANT {
                         force += normal[l] * law.distant(0.0, reduced_radius[l]);
                     }
-                    out[l] = PairForce {
-                        force,
-                        arm: C::Arm::from_arm(arm[l]),
-                    };
+                    // Field by field: compiled as the pool's threads run it, a whole
+                    // `PairForce` built first went through the stack, and its wide reload
+                    // waited on the narrow stores (a failed store-to-load forwarding, 12 %
+                    // of the pass's samples).
+                    out[l].force = force;
+                    out[l].arm = C::Arm::from_arm(arm[l]);
                     hist[l] = updated[l];
                 }
                 // What `pair` writes for a pair apart, without its tests again.

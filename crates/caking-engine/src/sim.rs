@@ -484,11 +484,17 @@ impl<C: ContactLaw, W: Wetting> Simulation<C, W> {
             position,
             #[inline(always)]
             |i, v, w, x| {
+                // On copies, stored once: compiled as the pool's threads run it, the second
+                // kick's wide load of what the first had just stored in narrower pieces
+                // waited for the stores (a failed store-to-load forwarding, a third of
+                // this pass's samples).
+                let (mut vi, mut wi) = (*v, *w);
                 if pending {
-                    kick.apply(i, 0.5 * dt, v, w);
+                    kick.apply(i, 0.5 * dt, &mut vi, &mut wi);
                 }
-                kick.apply(i, 0.5 * dt, v, w);
-                *x = domain.wrap(*x + *v * dt);
+                kick.apply(i, 0.5 * dt, &mut vi, &mut wi);
+                (*v, *w) = (vi, wi);
+                *x = domain.wrap(*x + vi * dt);
                 if neighbours.moved_far(domain, i, *x) {
                     neighbours.note_moved(i);
                 }
