@@ -379,12 +379,14 @@ impl WashinoBridge {
         } else {
             rabinovich_terms(self.r_eff, dist, self.volume)
         };
-        // At theta = 0 sin(alpha + theta) = sin alpha exactly: one call, same bits.
-        let sin_alpha = alpha.sin();
+        // At theta = 0 sin(alpha + theta) = sin alpha exactly: one call, same bits. The
+        // sines are `lane_math`'s (within 2 ulps of libm's), so that four bridges take one
+        // vector series (`Prepared::force4`) with these bits.
+        let sin_alpha = crate::lane_math::sin(alpha);
         let sin_alpha_theta = if self.contact_angle == 0.0 {
             sin_alpha
         } else {
-            (alpha + self.contact_angle).sin()
+            crate::lane_math::sin(alpha + self.contact_angle)
         };
         self.scale * (self.cos_theta / (1.0 + ratio) + sin_alpha * sin_alpha_theta)
     }

@@ -1,4 +1,5 @@
-//! Four-lane exp and asin(sqrt q) for the prepared tabulated bridge: vector operations
+//! Four-lane exp and asin(sqrt q) for the prepared tabulated bridge, and sin for the
+//! washino bridge's filling angle: vector operations
 //! (`wide::f64x4`) in place of libm's scalar calls, each within a few units in the last
 //! place of libm's (the tests measure it on dense grids), a lane's result independent of
 //! the other lanes'.
@@ -12,7 +13,10 @@
 //! - asin y, y = sqrt q in [0, 1]: for q <= 1/4, y (1 + q P(q)); above, pi/2 - 2 asin t
 //!   with t^2 = (1 - y) / 2 <= 1/4 (asin y = pi/2 - 2 asin sqrt((1 - y) / 2)); P is asin's
 //!   Taylor series, asin y / y = sum binom(2n, n) / (4^n (2n + 1)) y^(2n), to n = 21 (the
-//!   rest of the series is below 3e-16 of the sum at z = 1/4).
+//!   rest of the series is below 3e-16 of the sum at z = 1/4);
+//! - sin x for |x| <= pi/4 (libm's answer beyond): x + x (x^2 S(x^2)), S sin's Taylor
+//!   series past x, (-1)^k / (2k + 1)! x^(2k), to k = 8 (the first dropped term,
+//!   x^19 / 19!, is below 2e-19 of sin x at pi/4).
 
 use std::f64::consts::{FRAC_PI_2, LOG2_E};
 use wide::{f64x4, CmpGt, CmpLe, CmpLt};
@@ -68,6 +72,21 @@ const ASIN_TAIL: [f64; 21] = {
     c
 };
 
+/// (-1)^k / (2k + 1)!, k = 1..=8: sin's Taylor series past its first term, in x^2.
+const SIN_TAIL: [f64; 8] = {
+    let mut c = [0.0; 8];
+    let mut factorial: u64 = 1;
+    let mut k = 1;
+    while k <= 8 {
+        factorial *= (2 * k as u64) * (2 * k as u64 + 1);
+        c[k - 1] = if k % 2 == 1 { -1.0 } else { 1.0 } / factorial as f64;
+        k += 1;
+    }
+    c
+};
+/// Beyond this |x| sin is libm's (the series is written for the first octant).
+const SIN_SERIES_LIMIT: f64 = std::f64::consts::FRAC_PI_4;
+
 /// Sum of c[k] x^k by Estrin's scheme (pairs, then pairs of pairs).
 #[inline(always)]
 fn estrin<const N: usize>(c: &[f64; N], x: f64x4) -> f64x4 {
@@ -109,6 +128,50 @@ pub fn exp4(x: f64x4) -> f64x4 {
             x[l].exp()
         }
     }))
+}
+
+/// sin of one lane given its series value: the series for 0 < |x| <= pi/4, x itself for a
+/// zero (its sign kept) or NaN, libm's sin in the far range (not called for the lanes the
+/// washino form leaves unused, whose angle is NaN).
+#[inline(always)]
+fn sine_of_lane(x: f64, series: f64) -> f64 {
+    if x.abs() <= SIN_SERIES_LIMIT {
+        if x == 0.0 {
+            x
+        } else {
+            series
+        }
+    } else if x.is_nan() {
+        x
+    } else {
+        x.sin()
+    }
+}
+
+/// The series part of [`sin4`].
+#[inline(always)]
+fn sine_series4(x: f64x4) -> f64x4 {
+    let x2 = x * x;
+    x + x * (x2 * estrin(&SIN_TAIL, x2))
+}
+
+/// sin of each lane: the series for 0 < |x| <= pi/4, libm's sin beyond.
+#[inline(always)]
+pub fn sin4(x: f64x4) -> f64x4 {
+    let series = sine_series4(x).to_array();
+    let x = x.to_array();
+    f64x4::new(std::array::from_fn(|l| sine_of_lane(x[l], series[l])))
+}
+
+/// [`sin4`] of one value: the same bits as its lane.
+#[inline(always)]
+pub fn sin(x: f64) -> f64 {
+    let series = if x.abs() <= SIN_SERIES_LIMIT {
+        sine_series4(f64x4::splat(x)).to_array()[0]
+    } else {
+        f64::NAN
+    };
+    sine_of_lane(x, series)
 }
 
 /// asin(sqrt q) of each lane, q in [0, 1] (NaN elsewhere).
@@ -203,16 +266,59 @@ mod tests {
     }
 
     #[test]
+    fn sin_is_libms_within_a_few_ulps() {
+        let n = 400_000;
+        let mut xs: Vec<f64> = (0..=n).map(|k| -1.0 + 2.0 * k as f64 / n as f64).collect();
+        // The switch to libm, tiny angles, and the fall-back far out.
+        let limit = SIN_SERIES_LIMIT;
+        xs.extend([
+            limit,
+            -limit,
+            f64::from_bits(limit.to_bits() + 1),
+            f64::from_bits(limit.to_bits() - 1),
+            1e-300,
+            -1e-20,
+            0.0,
+            -0.0,
+            3.0,
+            100.0,
+        ]);
+        let worst = worst_relative(sin4, f64::sin, &xs);
+        // Within 2 ulps: the series' terms are small beside x, so x + x (...) rounds once
+        // where it matters; libm's own sin is within 1 ulp.
+        assert!(
+            worst <= 2.0 * f64::EPSILON,
+            "largest relative difference from libm {worst:e}"
+        );
+        assert_eq!(lanes(sin4, -0.0).to_bits(), (-0.0f64).to_bits());
+        assert!(lanes(sin4, f64::NAN).is_nan());
+        assert!(lanes(sin4, f64::INFINITY).is_nan());
+        for &x in &xs {
+            assert_eq!(sin(x).to_bits(), lanes(sin4, x).to_bits(), "at {x:e}");
+        }
+    }
+
+    #[test]
+    fn the_sine_series_is_the_factorials() {
+        // -1/3!, 1/5!, -1/7! and 1/17!.
+        assert_eq!(SIN_TAIL[..3], [-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0]);
+        assert_eq!(SIN_TAIL[7], 1.0 / 355_687_428_096_000.0);
+    }
+
+    #[test]
     fn a_lane_does_not_depend_on_the_others() {
         let q = [0.01, 0.3, 0.9999, 0.25];
         let x = [-30.0, 0.5, 3.7, -1e-9];
+        let a = [0.3, -2.0, 1e-8, 0.78];
         let together = (
             asin_of_sqrt4(f64x4::new(q)).to_array(),
             exp4(f64x4::new(x)).to_array(),
+            sin4(f64x4::new(a)).to_array(),
         );
         for l in 0..4 {
             assert_eq!(together.0[l].to_bits(), lanes(asin_of_sqrt4, q[l]).to_bits());
             assert_eq!(together.1[l].to_bits(), lanes(exp4, x[l]).to_bits());
+            assert_eq!(together.2[l].to_bits(), lanes(sin4, a[l]).to_bits());
         }
     }
 }

@@ -4,9 +4,9 @@
 //!
 //! A lane does the scalar evaluation's operations in its order; the vector add, multiply,
 //! divide and square root round as the scalar ones do (IEEE 754, no fused multiply-add),
-//! the sine is the scalar one lane by lane (the table's asin and exp are
-//! [`crate::lane_math`]'s four-lane ones in both), and each branch of the scalar code is taken
-//! lane by lane on the vector results.
+//! the washino sine and the table's asin and exp are [`crate::lane_math`]'s four-lane
+//! ones in both, and each branch of the scalar code is taken lane by lane on the vector
+//! results.
 
 use super::{Form, Interpolant, Prepared, DEGREE};
 use crate::closed_form::WashinoBridge;
@@ -69,24 +69,18 @@ fn washino4(bridge: &WashinoBridge, gap: [f64; LANES]) -> [f64; LANES] {
     let prefactor = s(-1.0) + (s(1.0) + s(bridge.two_volume) / (s(bridge.pi_r_eff) * g * g)).sqrt();
     let d_sp_sp = s(0.5) * g * prefactor;
     let ratio = g / (s(2.0) * d_sp_sp);
-    let alpha = (g / s(bridge.r_eff) * prefactor).sqrt().to_array();
-    // The sine only where the vector value is kept (a gap of 0 stands for a lane without
-    // a bridge, and takes the touching value).
+    let alpha = (g / s(bridge.r_eff) * prefactor).sqrt();
+    // A gap of 0 stands for a lane without a bridge (its angle is NaN, and `sin4` passes
+    // it through); it takes the touching value below.
     let kept: [bool; LANES] = std::array::from_fn(|l| gap[l] > 0.0);
-    let sin_alpha: [f64; LANES] = std::array::from_fn(|l| if kept[l] { alpha[l].sin() } else { 0.0 });
+    let sin_alpha = crate::lane_math::sin4(alpha);
     let sin_alpha_theta = if bridge.contact_angle == 0.0 {
         sin_alpha
     } else {
-        std::array::from_fn(|l| {
-            if kept[l] {
-                (alpha[l] + bridge.contact_angle).sin()
-            } else {
-                0.0
-            }
-        })
+        crate::lane_math::sin4(alpha + s(bridge.contact_angle))
     };
     let value = s(bridge.scale)
-        * (s(bridge.cos_theta) / (s(1.0) + ratio) + f64x4::new(sin_alpha) * f64x4::new(sin_alpha_theta));
+        * (s(bridge.cos_theta) / (s(1.0) + ratio) + sin_alpha * sin_alpha_theta);
     let (value, prefactor) = (value.to_array(), prefactor.to_array());
     std::array::from_fn(|l| {
         if kept[l] && prefactor[l].is_finite() {
