@@ -242,60 +242,51 @@ impl<C: ContactLaw> PairPass for ContactPass<'_, C> {
         let sum = g.ri + g.rj;
         let reach = sum.to_array();
         let touching: [bool; LANES] = std::array::from_fn(|l| g.dist2[l] < reach[l] * reach[l]);
-        // Inlined always: left to itself, the compiler keeps this closure out of line in the
-        // parallel pass (not in the one-thread one), and the four lanes' geometry then goes
-        // through memory.
-        let vector = touching.iter().any(|&t| t).then(
-            #[inline(always)]
-            || {
-                let (vel, ang, mass) = (&particles.velocity, &particles.angular_velocity, &particles.mass);
-                let (i, j) = (|l: usize| g.ij[l].0, |l: usize| g.ij[l].1);
-                let relative = Vec3x4::gather(|l| vel[i(l)]) - Vec3x4::gather(|l| vel[j(l)]);
-                let (mi, mj) = (gather(|l| mass[i(l)]), gather(|l| mass[j(l)]));
-                let geometry = PairGeometry4 {
-                    normal: g.normal,
-                    overlap: sum - g.dist,
-                    relative_velocity: if <C::Arm as TorqueArm>::ON {
-                        let spin =
-                            Vec3x4::gather(|l| ang[i(l)]) * g.ri + Vec3x4::gather(|l| ang[j(l)]) * g.rj;
-                        relative + spin.cross(g.normal)
-                    } else {
-                        relative
-                    },
-                    reduced_mass: mi * mj / (mi + mj),
-                    reduced_radius: g.ri * g.rj / sum,
-                };
-                let mut updated = *hist;
-                let (force, tangential) = law.pair4(&geometry, &mut updated, self.dt);
-                let arm = g.normal.cross(tangential).lanes();
-                (force.lanes(), arm, updated, geometry.reduced_radius.to_array())
+        if !touching.iter().any(|&t| t) {
+            for l in 0..LANES {
+                let (i, j) = g.ij[l];
+                self.pair(i, j, g.d[l], g.dist2[l], &mut out[l], &mut hist[l]);
+            }
+            return;
+        }
+        let (vel, ang, mass) = (&particles.velocity, &particles.angular_velocity, &particles.mass);
+        let (i, j) = (|l: usize| g.ij[l].0, |l: usize| g.ij[l].1);
+        let relative = Vec3x4::gather(|l| vel[i(l)]) - Vec3x4::gather(|l| vel[j(l)]);
+        let (mi, mj) = (gather(|l| mass[i(l)]), gather(|l| mass[j(l)]));
+        let geometry = PairGeometry4 {
+            normal: g.normal,
+            overlap: sum - g.dist,
+            relative_velocity: if <C::Arm as TorqueArm>::ON {
+                let spin = Vec3x4::gather(|l| ang[i(l)]) * g.ri + Vec3x4::gather(|l| ang[j(l)]) * g.rj;
+                relative + spin.cross(g.normal)
+            } else {
+                relative
             },
-        );
-        let normal = g.normal.lanes();
+            reduced_mass: mi * mj / (mi + mj),
+            reduced_radius: g.ri * g.rj / sum,
+        };
+        let mut updated = *hist;
+        let (force, tangential) = law.pair4(&geometry, &mut updated, self.dt);
+        let arm = g.normal.cross(tangential);
+        // Each lane's results go straight to its outputs, read from the vectors where they
+        // are: gathered first into arrays of vectors (one value for the whole group), they
+        // went through the stack in pieces, and wide reloads of narrow stores stalled.
         for l in 0..LANES {
-            match &vector {
-                Some((force, arm, updated, reduced_radius)) if touching[l] => {
-                    let mut force = force[l];
-                    if C::DISTANT {
-                        force += normal[l] * law.distant(0.0, reduced_radius[l]);
-                    }
-                    // Field by field: compiled as the pool's threads run it, a whole
-                    // `PairForce` built first went through the stack, and its wide reload
-                    // waited on the narrow stores (a failed store-to-load forwarding, 12 %
-                    // of the pass's samples).
-                    out[l].force = force;
-                    out[l].arm = C::Arm::from_arm(arm[l]);
-                    hist[l] = updated[l];
+            if touching[l] {
+                let mut f = force.lane(l);
+                if C::DISTANT {
+                    f += g.normal.lane(l) * law.distant(0.0, geometry.reduced_radius.as_array_ref()[l]);
                 }
+                out[l].force = f;
+                out[l].arm = C::Arm::from_arm(arm.lane(l));
+                hist[l] = updated[l];
+            } else if !C::DISTANT {
                 // What `pair` writes for a pair apart, without its tests again.
-                Some(_) if !C::DISTANT => {
-                    out[l] = PairForce::<C::Arm>::default();
-                    hist[l] = C::History::default();
-                }
-                _ => {
-                    let (i, j) = g.ij[l];
-                    self.pair(i, j, g.d[l], g.dist2[l], &mut out[l], &mut hist[l]);
-                }
+                out[l] = PairForce::<C::Arm>::default();
+                hist[l] = C::History::default();
+            } else {
+                let (i, j) = g.ij[l];
+                self.pair(i, j, g.d[l], g.dist2[l], &mut out[l], &mut hist[l]);
             }
         }
     }

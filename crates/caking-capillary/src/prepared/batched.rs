@@ -79,8 +79,7 @@ fn washino4(bridge: &WashinoBridge, gap: [f64; LANES]) -> [f64; LANES] {
     } else {
         crate::lane_math::sin4(alpha + s(bridge.contact_angle))
     };
-    let value = s(bridge.scale)
-        * (s(bridge.cos_theta) / (s(1.0) + ratio) + sin_alpha * sin_alpha_theta);
+    let value = s(bridge.scale) * (s(bridge.cos_theta) / (s(1.0) + ratio) + sin_alpha * sin_alpha_theta);
     let (value, prefactor) = (value.to_array(), prefactor.to_array());
     std::array::from_fn(|l| {
         if kept[l] && prefactor[l].is_finite() {
