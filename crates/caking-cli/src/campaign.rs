@@ -152,12 +152,12 @@ fn out_dir(a: &FolderArgs) -> PathBuf {
 /// the 2-core AMD EPYC, 2026-12-18 13:35 UTC at 1d2c7ed, fastest of three); a dry scene at
 /// the dry rate; other laws at the slowest measured.
 const MEASURED_RATES: [(&str, f64); 4] = [
-    ("washino", 5.62e6),
-    ("toroidal", 6.58e6),
-    ("young-laplace", 5.88e6),
-    ("tabulated", 5.25e6),
+    ("washino", 5.71e6),
+    ("toroidal", 6.50e6),
+    ("young-laplace", 5.80e6),
+    ("tabulated", 5.17e6),
 ];
-const DRY_RATE: f64 = 22.8e6;
+const DRY_RATE: f64 = 22.6e6;
 const RATE_SOURCE: &str =
     "the README's throughput table: `cargo xtask bench`, one thread, the seed's REV of 10 000 \
                            spheres, the 2-core AMD EPYC, 2026-12-18; --rate R for your machine";
