@@ -348,7 +348,7 @@ impl TabulatedExact {
             force_unit: 2.0 * PI * radius * surface_tension,
             rupture_gap_star: self.rupture_gap_star(v_star, theta)?,
             half_over_sqrt_volume: 0.5 / (4.0 / 3.0 * PI * v_star).sqrt(),
-            dw,
+            inv_dw: 1.0 / dw,
             n_w: self.n_w,
             ln_g,
         })
@@ -368,7 +368,10 @@ pub struct TableSlice {
     rupture_gap_star: f64,
     /// 1 / (2 sqrt(V / R^3)): Willett's S = s / R times this.
     half_over_sqrt_volume: f64,
-    dw: f64,
+    /// 1 / the eta step: the coordinate is multiplied by it (a division cost 3 % of the
+    /// bridge loop, `cargo bench -p caking-engine --bench bridge_loop`; the slice stays
+    /// within 1.3e-15 of `evaluate`).
+    inv_dw: f64,
     n_w: usize,
     ln_g: Vec<f64>,
 }
@@ -390,7 +393,7 @@ impl TableSlice {
         // f64::clamp(q, 0, 1): NaN stays NaN.
         let q = q.cmp_lt(s(0.0)).blend(s(0.0), q);
         let q = q.cmp_gt(s(1.0)).blend(s(1.0), q);
-        let t = s(2.0 / PI) * crate::lane_math::asin_of_sqrt4(q) / s(self.dw);
+        let t = s(2.0 / PI) * crate::lane_math::asin_of_sqrt4(q) * s(self.inv_dw);
         // `stencil` lane by lane: the first node and the local coordinate.
         let last = self.n_w as isize - 3;
         let first: [usize; 4] = t.floor().to_array().map(|f| (f as isize).clamp(1, last) as usize);

@@ -6,7 +6,8 @@
 //! prepared form is built once and evaluated by its own code). Tolerances:
 //! - closed forms: the same bits (a prepared closed form evaluates the same formula);
 //! - tabulated: 1e-12 relative (the same interpolation, its sums taken in another order,
-//!   and asin and exp from `lane_math` instead of libm: within 4 ulps each);
+//!   its coordinate multiplied by 1 / d_eta instead of divided by d_eta, and asin and exp
+//!   from `lane_math` instead of libm: within 4 ulps each; measured about 1e-15);
 //! - toroidal, toroidal-gorge, young-laplace: 1e-6 relative, the bound the prepared forms
 //!   promise (built to 1e-7 at check points between nodes, see `prepared::BUILD_TOLERANCE`).
 //!
