@@ -149,7 +149,7 @@ fn out_dir(a: &FolderArgs) -> PathBuf {
 
 /// Particle-steps per second of one thread on the seed's REV of 10 000 spheres, per bridge
 /// law: the README's throughput table (`cargo xtask bench --peers --threads 1,2 --repeat 3`,
-/// the 2-core AMD EPYC, 2026-12-18 13:35 UTC at 1d2c7ed, fastest of three); a dry scene at
+/// the 2-core AMD EPYC, 2026-12-18 16:54 UTC at c6020ca, fastest of three); a dry scene at
 /// the dry rate; other laws at the slowest measured.
 const MEASURED_RATES: [(&str, f64); 4] = [
     ("washino", 5.71e6),

@@ -268,9 +268,9 @@ impl<C: ContactLaw> PairPass for ContactPass<'_, C> {
         let mut updated = *hist;
         let (force, tangential) = law.pair4(&geometry, &mut updated, self.dt);
         let arm = g.normal.cross(tangential);
-        // Each lane's results go straight to its outputs, read from the vectors where they
-        // are: gathered first into arrays of vectors (one value for the whole group), they
-        // went through the stack in pieces, and wide reloads of narrow stores stalled.
+        // Each lane's results go straight to its outputs, read from the law's vectors:
+        // copied first into per-lane arrays (one tuple for the group), they went through
+        // the stack in pieces, and wide reloads of the narrow stores stalled.
         for l in 0..LANES {
             if touching[l] {
                 let mut f = force.lane(l);
