@@ -19,12 +19,15 @@
 //!   x^19 / 19!, is below 2e-19 of sin x at pi/4).
 
 use std::f64::consts::{FRAC_PI_2, LOG2_E};
-use wide::{f64x4, CmpGt, CmpLe, CmpLt};
+use wide::{f64x4, u64x4, CmpGe, CmpGt, CmpLe, CmpLt};
 
 /// ln 2's high part: its 32 leading bits, so that k ln2_hi is exact for |k| < 2^21.
 const LN2_HI: f64 = f64::from_bits(0x3fe6_2e42_fee0_0000);
 /// ln 2 - LN2_HI.
 const LN2_LO: f64 = f64::from_bits(0x3dea_39ef_3579_3c76);
+/// 2^52: a double of this magnitude has unit spacing, so adding it to a small integer
+/// leaves the integer in the low mantissa bits.
+const TWO_TO_52: f64 = 4_503_599_627_370_496.0;
 /// Beyond these arguments exp over- or underflows (or is subnormal): libm's answer.
 const EXP_LIMITS: (f64, f64) = (-708.0, 709.0);
 
@@ -118,8 +121,15 @@ pub fn exp4(x: f64x4) -> f64x4 {
     let s = f64x4::splat;
     let k = (x * s(LOG2_E) + s(0.5)).floor();
     let r = (x - k * s(LN2_HI)) - k * s(LN2_LO);
-    let e = estrin(&EXP_SERIES, r).to_array();
-    let (k, x) = (k.to_array(), x.to_array());
+    let e = estrin(&EXP_SERIES, r);
+    if (x.cmp_ge(s(EXP_LIMITS.0)) & x.cmp_le(s(EXP_LIMITS.1))).all() {
+        // 2^k in the vector: k + 1023 + 2^52 holds k + 1023 (in [1, 2046]) in its low
+        // mantissa bits, which the shift moves into the exponent field: the bits the
+        // scalar f64::from_bits((k + 1023) << 52) below gives.
+        let biased: u64x4 = bytemuck::cast(k + s(1023.0 + TWO_TO_52));
+        return e * bytemuck::cast::<u64x4, f64x4>(biased << 52);
+    }
+    let (e, k, x) = (e.to_array(), k.to_array(), x.to_array());
     f64x4::new(std::array::from_fn(|l| {
         if x[l] >= EXP_LIMITS.0 && x[l] <= EXP_LIMITS.1 {
             // 2^k as a double: k is in [-1022, 1023] here.
@@ -295,6 +305,19 @@ mod tests {
         assert!(lanes(sin4, f64::INFINITY).is_nan());
         for &x in &xs {
             assert_eq!(sin(x).to_bits(), lanes(sin4, x).to_bits(), "at {x:e}");
+        }
+    }
+
+    #[test]
+    fn exps_vector_scale_is_the_lane_by_lane_one() {
+        // One lane past the limits sends all four through the lane-by-lane scaling; the
+        // other three must keep the bits the vector scaling gave them.
+        for k in 0..=20_000 {
+            let x = -708.0 + 1417.0 * k as f64 / 20_000.0;
+            let alone = lanes(exp4, x);
+            let beside_far = exp4(f64x4::new([x, 800.0, x, x])).to_array();
+            assert_eq!(alone.to_bits(), beside_far[0].to_bits(), "at {x:e}");
+            assert_eq!(beside_far[1], f64::INFINITY);
         }
     }
 

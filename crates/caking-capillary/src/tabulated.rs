@@ -395,9 +395,12 @@ impl TableSlice {
         let q = q.cmp_gt(s(1.0)).blend(s(1.0), q);
         let t = s(2.0 / PI) * crate::lane_math::asin_of_sqrt4(q) * s(self.inv_dw);
         // `stencil` lane by lane: the first node and the local coordinate.
-        let last = self.n_w as isize - 3;
-        let first: [usize; 4] = t.floor().to_array().map(|f| (f as isize).clamp(1, last) as usize);
-        let u = t - f64x4::new(first.map(|i| i as f64));
+        // Clamped in the vector, so that u needs no vector rebuilt from the lanes' indices.
+        // fast_max(1) answers 1 for a NaN lane (maxpd's second operand), so a NaN gap
+        // stays in the table.
+        let node_0 = t.floor().fast_max(s(1.0)).fast_min(s((self.n_w - 3) as f64));
+        let first: [usize; 4] = node_0.to_array().map(|f| f as usize);
+        let u = t - node_0;
         let one = s(1.0);
         let two = s(2.0);
         let weights = [
