@@ -115,6 +115,16 @@ fn estrin<const N: usize>(c: &[f64; N], x: f64x4) -> f64x4 {
     terms[0]
 }
 
+/// The lanes of `x`, each a whole number in [0, 2^32), as indices: the low mantissa bits
+/// of x + 2^52, which holds such an x exactly. Four conversions in the vector, where `as
+/// usize` on each lane is a saturating conversion of a dozen instructions (1.5 % of the
+/// tabulated bench REV's instructions under cachegrind). A NaN lane gives 0.
+#[inline(always)]
+pub fn small_indices4(x: f64x4) -> [usize; 4] {
+    let bits: u64x4 = bytemuck::cast(x + f64x4::splat(TWO_TO_52));
+    (bits & u64x4::splat(0xffff_ffff)).to_array().map(|b| b as usize)
+}
+
 /// exp of each lane.
 #[inline(always)]
 pub fn exp4(x: f64x4) -> f64x4 {
@@ -319,6 +329,19 @@ mod tests {
             assert_eq!(alone.to_bits(), beside_far[0].to_bits(), "at {x:e}");
             assert_eq!(beside_far[1], f64::INFINITY);
         }
+    }
+
+    #[test]
+    fn small_indices_are_the_whole_numbers() {
+        let whole = [0.0, 1.0, 22.0, 255.0, 65_536.0, 4_294_967_295.0];
+        for w in whole.windows(4) {
+            let got = small_indices4(f64x4::new([w[0], w[1], w[2], w[3]]));
+            assert_eq!(got, [w[0] as usize, w[1] as usize, w[2] as usize, w[3] as usize]);
+        }
+        assert_eq!(
+            small_indices4(f64x4::new([f64::NAN, 3.0, -0.0, 7.0])),
+            [0, 3, 0, 7]
+        );
     }
 
     #[test]

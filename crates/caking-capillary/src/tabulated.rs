@@ -399,7 +399,7 @@ impl TableSlice {
         // fast_max(1) answers 1 for a NaN lane (maxpd's second operand), so a NaN gap
         // stays in the table.
         let node_0 = t.floor().fast_max(s(1.0)).fast_min(s((self.n_w - 3) as f64));
-        let first: [usize; 4] = node_0.to_array().map(|f| f as usize);
+        let first = crate::lane_math::small_indices4(node_0);
         let u = t - node_0;
         let one = s(1.0);
         let two = s(2.0);

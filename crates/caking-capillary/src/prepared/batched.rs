@@ -100,8 +100,11 @@ fn interpolated4(i: &Interpolant, gap: [f64; LANES]) -> [f64; LANES] {
     let x = x.cmp_lt(s(0.0)).blend(s(0.0), x);
     let x = x.cmp_gt(s(1.0)).blend(s(1.0), x);
     let t = x.sqrt() * s(i.pieces as f64);
-    let piece: [usize; LANES] = t.to_array().map(|t| (t as usize).min(i.pieces - 1));
-    let u = s(2.0) * (t - f64x4::new(piece.map(|p| p as f64))) - s(1.0);
+    // The piece, min(floor(t), pieces - 1), in the vector (fast_min answers pieces - 1 for
+    // a NaN lane, whose value stays NaN).
+    let piece_at = t.floor().fast_min(s((i.pieces - 1) as f64));
+    let piece = crate::lane_math::small_indices4(piece_at);
+    let u = s(2.0) * (t - piece_at) - s(1.0);
     // A piece's coefficients as a fixed-size row: one bounds check, none per coefficient.
     let row = |p: usize| -> &[f64; DEGREE + 1] {
         i.coefficients[p * (DEGREE + 1)..]
