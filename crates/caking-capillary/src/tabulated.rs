@@ -300,7 +300,8 @@ impl TabulatedExact {
         if gap_star > sc {
             return Ok(None);
         }
-        let w = (2.0 / PI) * (gap_star / sc).clamp(0.0, 1.0).sqrt().asin();
+        // s / s_c as a product by 1 / s_c, as the prepared slice computes it.
+        let w = (2.0 / PI) * (gap_star * (1.0 / sc)).clamp(0.0, 1.0).sqrt().asin();
         let (iw, ww) = stencil(w, 0.0, dw, self.n_w);
         let mut acc = 0.0;
         for (a, wa) in wl.iter().enumerate() {
@@ -349,6 +350,7 @@ impl TabulatedExact {
             rupture_gap_star: self.rupture_gap_star(v_star, theta)?,
             half_over_sqrt_volume: 0.5 / (4.0 / 3.0 * PI * v_star).sqrt(),
             inv_dw: 1.0 / dw,
+            inv_rupture_gap_star: 1.0 / self.rupture_gap_star(v_star, theta)?,
             n_w: self.n_w,
             ln_g,
         })
@@ -372,6 +374,10 @@ pub struct TableSlice {
     /// bridge loop, `cargo bench -p caking-engine --bench bridge_loop`; the slice stays
     /// within 1.3e-15 of `evaluate`).
     inv_dw: f64,
+    /// R / s_c: q = s / s_c is (s / R) times it, as [`TabulatedExact::force_normalised`]
+    /// computes it (the same bits: near rupture eta = (2/pi) asin(sqrt q) turns a unit in
+    /// the last place of q into 1e-8 of the force).
+    inv_rupture_gap_star: f64,
     n_w: usize,
     ln_g: Vec<f64>,
 }
@@ -389,7 +395,7 @@ impl TableSlice {
         use wide::{f64x4, CmpGt, CmpLt};
         let s = f64x4::splat;
         let gap_star = f64x4::new(gap) / s(self.radius);
-        let q = gap_star / s(self.rupture_gap_star);
+        let q = gap_star * s(self.inv_rupture_gap_star);
         // f64::clamp(q, 0, 1): NaN stays NaN.
         let q = q.cmp_lt(s(0.0)).blend(s(0.0), q);
         let q = q.cmp_gt(s(1.0)).blend(s(1.0), q);
@@ -413,7 +419,8 @@ impl TableSlice {
         let inner = weights[0] * node(0) + weights[1] * node(1) + weights[2] * node(2) + weights[3] * node(3);
         let scaled_half_gap = gap_star * s(self.half_over_sqrt_volume);
         let decay = one + s(2.1) * scaled_half_gap + s(10.0) * scaled_half_gap * scaled_half_gap;
-        let force = (s(self.force_unit) * (crate::lane_math::exp4(inner) / decay)).to_array();
+        let unit_over_decay = s(self.force_unit) / decay;
+        let force = (crate::lane_math::exp4(inner) * unit_over_decay).to_array();
         let beyond = gap_star.to_array().map(|g| g > self.rupture_gap_star);
         std::array::from_fn(|l| (!beyond[l]).then_some(force[l]))
     }
