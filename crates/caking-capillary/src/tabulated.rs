@@ -345,7 +345,7 @@ impl TabulatedExact {
             })
             .collect();
         Ok(TableSlice {
-            radius,
+            inv_radius: 1.0 / radius,
             force_unit: 2.0 * PI * radius * surface_tension,
             rupture_gap_star: self.rupture_gap_star(v_star, theta)?,
             half_over_sqrt_volume: 0.5 / (4.0 / 3.0 * PI * v_star).sqrt(),
@@ -364,7 +364,8 @@ impl TabulatedExact {
 /// the four, so it has the same bits in either).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TableSlice {
-    radius: f64,
+    /// 1 / R [1/m]: s / R is one product, as [`TabulatedExact`]'s `evaluate` computes it.
+    inv_radius: f64,
     /// 2 pi R gamma [N].
     force_unit: f64,
     rupture_gap_star: f64,
@@ -394,7 +395,7 @@ impl TableSlice {
     pub fn force4(&self, gap: [f64; 4]) -> [Option<f64>; 4] {
         use wide::{f64x4, CmpGt, CmpLt};
         let s = f64x4::splat;
-        let gap_star = f64x4::new(gap) / s(self.radius);
+        let gap_star = f64x4::new(gap) * s(self.inv_radius);
         let q = gap_star * s(self.inv_rupture_gap_star);
         // f64::clamp(q, 0, 1): NaN stays NaN.
         let q = q.cmp_lt(s(0.0)).blend(s(0.0), q);
@@ -449,7 +450,8 @@ impl BridgeLaw for TabulatedExact {
         let r = input.effective_radius();
         let v_star = input.volume / (4.0 / 3.0 * PI * r.powi(3));
         Ok(
-            match self.force_normalised(v_star, input.gap / r, input.contact_angle)? {
+            // s / R as a product by 1 / R, as the prepared slice computes it.
+            match self.force_normalised(v_star, input.gap * (1.0 / r), input.contact_angle)? {
                 Some(f) => BridgeOutcome::Bridge(BridgeForce {
                     force: 2.0 * PI * r * input.surface_tension * f,
                     filling_angle: None,
