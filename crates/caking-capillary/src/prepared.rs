@@ -245,7 +245,10 @@ impl Interpolant {
         let t = x.sqrt() * self.pieces as f64;
         let p = (t as usize).min(self.pieces - 1);
         let u = 2.0 * (t - p as f64) - 1.0;
-        self.scaled(p, u) / self.decay(gap)
+        // The reciprocal of the decay factor beside the polynomial, then a product: a
+        // division after the polynomial lengthened the bridge's chain of dependent
+        // operations (`cargo bench -p caking-engine --bench bridge_loop`).
+        self.scaled(p, u) * (1.0 / self.decay(gap))
     }
 
     /// The lower end of the domain s_lo [m].

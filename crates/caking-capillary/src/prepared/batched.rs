@@ -135,7 +135,7 @@ fn estrin(c: impl Fn(usize) -> f64x4, u: f64x4, g: f64x4, i: &Interpolant) -> [f
     let q2 = (c(8) + c(9) * u) + (c(10) + c(11) * u) * u2;
     let scaled = (q0 + q1 * u4) + (q2 + c(12) * u4) * u8;
     let decay = s(1.0) + g * (s(i.c1) + s(i.c2) * g);
-    (scaled / decay).to_array()
+    (scaled * (s(1.0) / decay)).to_array()
 }
 
 #[cfg(test)]
