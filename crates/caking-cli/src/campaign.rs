@@ -149,15 +149,15 @@ fn out_dir(a: &FolderArgs) -> PathBuf {
 
 /// Particle-steps per second of one thread on the seed's REV of 10 000 spheres, per bridge
 /// law: the README's throughput table (`cargo xtask bench --peers --threads 1,2 --repeat 3`,
-/// the 2-core AMD EPYC, 2026-12-18 16:54 UTC at c6020ca, fastest of three); a dry scene at
+/// the 2-core AMD EPYC, 2026-12-18 19:35 UTC at a2b4fa7, fastest of three); a dry scene at
 /// the dry rate; other laws at the slowest measured.
 const MEASURED_RATES: [(&str, f64); 4] = [
     ("washino", 5.71e6),
-    ("toroidal", 6.50e6),
-    ("young-laplace", 5.80e6),
-    ("tabulated", 5.17e6),
+    ("toroidal", 6.68e6),
+    ("young-laplace", 6.03e6),
+    ("tabulated", 5.72e6),
 ];
-const DRY_RATE: f64 = 22.6e6;
+const DRY_RATE: f64 = 23.0e6;
 const RATE_SOURCE: &str =
     "the README's throughput table: `cargo xtask bench`, one thread, the seed's REV of 10 000 \
                            spheres, the 2-core AMD EPYC, 2026-12-18; --rate R for your machine";
