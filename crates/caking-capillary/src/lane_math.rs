@@ -2,7 +2,8 @@
 //! washino bridge's filling angle: vector operations
 //! (`wide::f64x4`) in place of libm's scalar calls, each within a few units in the last
 //! place of libm's (the tests measure it on dense grids), a lane's result independent of
-//! the other lanes'.
+//! the other lanes'; and whole-number lanes as indices ([`small_indices4`]: the table
+//! slice's stencil nodes, an interpolant's pieces).
 //!
 //! Both are series on a reduced range, with coefficients that are exact ratios of
 //! integers (below 2^53) rounded once:
