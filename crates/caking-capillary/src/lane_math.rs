@@ -5,7 +5,7 @@
 //! the other lanes'; and whole-number lanes as indices ([`small_indices4`]: the table
 //! slice's stencil nodes, an interpolant's pieces).
 //!
-//! Both are series on a reduced range, with coefficients that are exact ratios of
+//! Each is a series on a reduced range, with coefficients that are exact ratios of
 //! integers (below 2^53) rounded once:
 //! - exp x = 2^k exp r, k = floor(x / ln 2 + 1/2), r = x - k ln 2 (ln 2 split in a high
 //!   part with trailing zeros, so k ln2_hi is exact, and a low part, as fdlibm's e_exp.c

@@ -344,13 +344,14 @@ impl TabulatedExact {
                 acc
             })
             .collect();
+        let rupture_gap_star = self.rupture_gap_star(v_star, theta)?;
         Ok(TableSlice {
             inv_radius: 1.0 / radius,
             force_unit: 2.0 * PI * radius * surface_tension,
-            rupture_gap_star: self.rupture_gap_star(v_star, theta)?,
+            rupture_gap_star,
             half_over_sqrt_volume: 0.5 / (4.0 / 3.0 * PI * v_star).sqrt(),
             inv_dw: 1.0 / dw,
-            inv_rupture_gap_star: 1.0 / self.rupture_gap_star(v_star, theta)?,
+            inv_rupture_gap_star: 1.0 / rupture_gap_star,
             n_w: self.n_w,
             ln_g,
         })
